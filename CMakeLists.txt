@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(fras VERSION 0.1.0 DESCRIPTION "Framework for autonomous Robot-Assisted Surgery in deformable anatomy"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+
+option(FRAS_BUILD_TESTS "Build the test suite" ON)
+option(FRAS_BUILD_BENCH "Build the benchmarks" ON)
+option(FRAS_WITH_MPI "Distribute campaigns with MPI" OFF)
+option(FRAS_WERROR "Treat warnings as errors in project code" ON)
+set(FRAS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(GNUInstallDirs)
+include(FrasDependencies)
+
+# Every project target gets the same warnings; third-party headers are included as SYSTEM.
+add_library(fras_warnings INTERFACE)
+target_compile_options(fras_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                               $<$<BOOL:${FRAS_WERROR}>:-Werror>)
+if(FRAS_SANITIZE)
+  target_compile_options(fras_warnings INTERFACE -fsanitize=${FRAS_SANITIZE} -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=all)
+  target_link_options(fras_warnings INTERFACE -fsanitize=${FRAS_SANITIZE})
+endif()
+
+# The single library: each module's CMakeLists adds its sources to it.
+add_library(fras SHARED)
+add_library(fras::fras ALIAS fras)
+set_target_properties(fras PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+                                      EXPORT_NAME fras)
+target_include_directories(fras PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fras>)
+target_link_libraries(fras PUBLIC Eigen3::Eigen PRIVATE fras_warnings)
+target_compile_definitions(fras PRIVATE FRAS_VERSION="${PROJECT_VERSION}"
+                                        FRAS_ASP_BUILD_DIR="${PROJECT_SOURCE_DIR}/asp"
+                                        FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")
+
+# Modules in DESIGN.md's dependency order.
+foreach(module core sim robot awareness reasoner motion framework experiments)
+  add_subdirectory(src/${module})
+endforeach()
+add_subdirectory(apps/fras)
+
+if(FRAS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FRAS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(FrasInstall)

@@ -1,0 +1,48 @@
+#pragma once
+/// The `fras` CLI: each subcommand lives in its own cmd_<name>.cpp and registers itself here.
+
+#include "core/config.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fras::cli {
+
+/// Exit codes of DESIGN.md.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNoSuccess = 3;
+
+/// Options every subcommand takes.
+struct CommonOptions {
+  std::string config_path;  ///< --config FILE
+  std::vector<std::string> overrides;  ///< --set key=value
+  bool json = false;        ///< --json: one JSON object as the last line of stdout
+
+  /// The effective config (validated; throws InputError).
+  Config load() const;
+};
+
+/// Adds --config, --set and --json to a subcommand.
+void add_common_options(CLI::App& command, CommonOptions& options);
+
+/// A subcommand's body: returns the exit code. InputError → 2 and other errors → 1 are mapped
+/// by main().
+using Handler = std::function<int()>;
+
+/// Each registers its subcommand on `app` and sets `handler` to run when it is selected.
+void add_config_command(CLI::App& app, Handler& handler);
+void add_sim_command(CLI::App& app, Handler& handler);
+void add_plan_command(CLI::App& app, Handler& handler);
+void add_plan_bench_command(CLI::App& app, Handler& handler);
+void add_run_command(CLI::App& app, Handler& handler);
+void add_campaign_command(CLI::App& app, Handler& handler);
+
+/// The default config file: configs/paper.yaml in the source tree or the installed copy.
+std::string default_config_path();
+
+}  // namespace fras::cli

@@ -1,0 +1,64 @@
+// fras: the command line. Subcommands are in cmd_*.cpp; see DESIGN.md's contract table.
+
+#include "command.hpp"
+#include "core/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+namespace fras::cli {
+
+Config CommonOptions::load() const { return load_config(config_path, overrides); }
+
+void add_common_options(CLI::App& command, CommonOptions& options) {
+  options.config_path = default_config_path();
+  command.add_option("--config", options.config_path, "YAML config file")->capture_default_str();
+  command.add_option("--set", options.overrides, "Override a setting: key=value (dotted key)")
+      ->take_all()
+      ->allow_extra_args(false);
+  command.add_flag("--json", options.json, "Print one JSON object as the last line of stdout");
+}
+
+std::string default_config_path() {
+  for (const char* candidate : {"configs/paper.yaml", FRAS_CONFIG_INSTALL_PATH}) {
+    if (std::filesystem::exists(candidate)) return candidate;
+  }
+  return "configs/paper.yaml";
+}
+
+}  // namespace fras::cli
+
+int main(int argc, char** argv) {
+  using namespace fras::cli;
+  CLI::App app{"fras — autonomous tissue retraction with ASP task reasoning, situation awareness "
+               "and FE tissue simulation"};
+  app.set_version_flag("--version", std::string("fras ") + FRAS_VERSION);
+  app.require_subcommand(1);
+  Handler handler;
+  add_run_command(app, handler);
+  add_campaign_command(app, handler);
+  add_plan_command(app, handler);
+  add_plan_bench_command(app, handler);
+  add_sim_command(app, handler);
+  add_config_command(app, handler);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  try {
+    return handler ? handler() : kExitInternal;
+  } catch (const fras::InputError& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "fras: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "fras: internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+}

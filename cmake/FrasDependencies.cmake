@@ -1,0 +1,31 @@
+# Finds every third-party dependency; all come from Debian packages (scripts/setup.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+
+# CHOLMOD (SuiteSparse 5.x in bookworm ships no CMake config).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(fras_cholmod INTERFACE)
+target_include_directories(fras_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(fras_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+
+# clingo: Debian's gringo ships libclingo.so.3.0 without headers; scripts/setup.sh puts the
+# headers of the same version into build-deps/clingo.
+set(FRAS_CLINGO_INCLUDE_DIR "${PROJECT_SOURCE_DIR}/build-deps/clingo" CACHE PATH "Folder with clingo.h and clingo.hh")
+if(NOT EXISTS "${FRAS_CLINGO_INCLUDE_DIR}/clingo.hh")
+  message(FATAL_ERROR "clingo.hh not found in ${FRAS_CLINGO_INCLUDE_DIR}: run scripts/setup.sh first")
+endif()
+find_library(CLINGO_LIBRARY NAMES clingo libclingo.so.3.0 libclingo.so.3 PATHS /usr/lib /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} REQUIRED)
+add_library(fras_clingo INTERFACE)
+target_include_directories(fras_clingo SYSTEM INTERFACE ${FRAS_CLINGO_INCLUDE_DIR})
+target_link_libraries(fras_clingo INTERFACE ${CLINGO_LIBRARY})
+
+if(FRAS_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()

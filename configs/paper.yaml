@@ -1,0 +1,50 @@
+# The paper's standard setup (DESIGN.md domain table; §IV). Units are in the key names.
+seed: 1
+tissue:
+  size_mm: [100, 120, 5]     # x × y × z (§IV)
+  element_mm: 5              # in-plane element size of the structured box mesh
+  layers: 2                  # element layers through the thickness
+  mesh: ""                   # patient-specific tetrahedral mesh (.msh, .vtk, .vtu); "" = box
+  material: stvk             # stvk | neo_hookean | corotated (§IV: St Venant–Kirchhoff)
+  young_modulus_kpa: 3.0     # §IV
+  poisson_ratio: 0.45        # §IV
+  density_kg_m3: 1000
+  gravity_m_s2: 9.81         # along −z
+  support: true              # rigid plane z = 0 under the tissue
+attachments:
+  fraction: 0.3              # f: share of the N×N blocks holding an AP disc (§IV-B)
+  patch_radius_mm: 5         # AP disc radius, at most half a block
+roi:
+  margin_mm: 15              # ROI at least this far inside the tissue edges
+awareness:
+  grid: 7                    # N (§IV-A)
+  visibility_threshold: 0.7  # δ (§IV)
+  close_radius_mm: 10        # P_close radius and "far enough" distance (Alg. 1–2)
+  jaw_closed_deg: 20         # Alg. 2
+  at_radius_mm: 5            # Alg. 2
+force:
+  limit_n: 0.5               # ε (§IV-A); 0 = no limit
+  measure: tool              # tool | max_node (the paper's literal max over nodes)
+grasp:
+  capture_radius_mm: 5       # §III-B.4
+motion:
+  pull_height_mm: 50         # h (§III-B.3)
+  speed_mm_s: 10
+  accel_mm_s2: 50
+  safe_height_mm: 10
+  tick_s: 0.05
+  jaw_time_s: 0.5
+reasoner:
+  objective: clearance       # clearance | paper
+  clearance_cap_mm: 30
+  deadline_ms: 1000
+  max_replans: 5
+  ignore_aps_first_grasp: false   # Scenario C
+  max_horizon: 12
+solver:
+  tolerance: 1.0e-6          # free-node residual relative to the tissue weight
+  max_newton_iterations: 30
+  max_halvings: 6
+  dynamic: false
+  dt_s: 0.05
+  threads: 0                 # 0 = all cores

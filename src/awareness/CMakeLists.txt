@@ -1,0 +1,1 @@
+# Module awareness: sources are added to the fras library as they are written.

@@ -1,0 +1,337 @@
+#include "core/config.hpp"
+
+#include "core/errors.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace fras {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// One setting: its dotted key, how to read it from a YAML node into the Config, and how to
+/// write it back. The table below is the single source of truth for keys, types and ranges.
+struct Field {
+  std::string key;
+  std::string expected;  ///< "a number in [0, 1]", for error messages
+  std::function<void(Config&, const YAML::Node&, const std::string& where)> read;
+  std::function<void(const Config&, YAML::Emitter&)> write;
+};
+
+[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
+  throw InputError(fmt::format("{}: {}: {}", where, key, what));
+}
+
+double as_number(const YAML::Node& node, const std::string& where, const std::string& key,
+                 const std::string& expected) {
+  if (!node.IsScalar()) fail(where, key, "expected " + expected);
+  const std::string text = node.Scalar();
+  double value = 0.0;
+  try {
+    std::size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    fail(where, key, fmt::format("expected {}, got '{}'", expected, text));
+  }
+  if (!std::isfinite(value)) fail(where, key, fmt::format("expected {}, got '{}'", expected, text));
+  return value;
+}
+
+std::string describe_range(double lo, double hi, bool lo_open, bool hi_open) {
+  if (hi == kInf) return fmt::format("a number {} {}", lo_open ? ">" : ">=", lo);
+  return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+}
+
+
+template <typename Member>
+Field number_field(std::string key, Member member, double lo, double hi, bool lo_open = false,
+                   bool hi_open = false) {
+  const std::string expected = describe_range(lo, hi, lo_open, hi_open);
+  Field f;
+  f.key = key;
+  f.expected = expected;
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    const double v = as_number(n, where, key, expected);
+    if (v < lo || v > hi || (lo_open && v == lo) || (hi_open && v == hi)) {
+      fail(where, key, fmt::format("expected {}, got {}", expected, n.Scalar()));
+    }
+    member(c) = v;
+  };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << member(c); };
+  return f;
+}
+
+template <typename Member>
+Field integer_field(std::string key, Member member, long long lo, long long hi) {
+  const std::string expected = hi == std::numeric_limits<long long>::max()
+                                   ? fmt::format("an integer >= {}", lo)
+                                   : fmt::format("an integer in [{}, {}]", lo, hi);
+  Field f;
+  f.key = key;
+  f.expected = expected;
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    const double v = as_number(n, where, key, expected);
+    if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi)) {
+      fail(where, key, fmt::format("expected {}, got {}", expected, n.Scalar()));
+    }
+    member(c) = static_cast<std::remove_reference_t<decltype(member(c))>>(v);
+  };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << member(c); };
+  return f;
+}
+
+template <typename Member>
+Field bool_field(std::string key, Member member) {
+  Field f;
+  f.key = key;
+  f.expected = "true or false";
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      fail(where, key, fmt::format("expected true or false, got '{}'", n.IsScalar() ? n.Scalar() : "a collection"));
+    }
+    member(c) = v;
+  };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << member(c); };
+  return f;
+}
+
+template <typename Member>
+Field string_field(std::string key, Member member) {
+  Field f;
+  f.key = key;
+  f.expected = "a string";
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    if (!n.IsScalar()) fail(where, key, "expected a string");
+    member(c) = n.Scalar();
+  };
+  f.write = [=](const Config& c, YAML::Emitter& e) {
+    e << YAML::DoubleQuoted << member(c);
+  };
+  return f;
+}
+
+template <typename Enum, typename Member>
+Field enum_field(std::string key, Member member, std::vector<std::pair<std::string, Enum>> names) {
+  std::string expected = "one of";
+  for (std::size_t i = 0; i < names.size(); ++i) expected += (i ? ", " : " ") + names[i].first;
+  Field f;
+  f.key = key;
+  f.expected = expected;
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    if (n.IsScalar()) {
+      for (const auto& [name, value] : names) {
+        if (n.Scalar() == name) {
+          member(c) = value;
+          return;
+        }
+      }
+    }
+    fail(where, key, fmt::format("expected {}, got '{}'", expected, n.IsScalar() ? n.Scalar() : "a collection"));
+  };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << to_string(member(c)); };
+  return f;
+}
+
+#define FRAS_MEMBER(path) [](auto& c) -> auto& { return c.path; }
+
+std::vector<Field> make_fields() {
+  std::vector<Field> f;
+  f.push_back(integer_field("seed", FRAS_MEMBER(seed), 0, std::numeric_limits<long long>::max()));
+  {
+    Field size;
+    size.key = "tissue.size_mm";
+    size.expected = "a list of 3 numbers > 0 (x, y, z in mm)";
+    size.read = [expected = size.expected](Config& c, const YAML::Node& n, const std::string& where) {
+      if (!n.IsSequence() || n.size() != 3) fail(where, "tissue.size_mm", "expected " + expected);
+      for (std::size_t i = 0; i < 3; ++i) {
+        const double v = as_number(n[i], where, "tissue.size_mm", expected);
+        if (v <= 0) fail(where, "tissue.size_mm", fmt::format("expected {}, got {}", expected, v));
+        c.tissue.size_mm[i] = v;
+      }
+    };
+    size.write = [](const Config& c, YAML::Emitter& e) {
+      e << YAML::Flow << YAML::BeginSeq << c.tissue.size_mm[0] << c.tissue.size_mm[1]
+        << c.tissue.size_mm[2] << YAML::EndSeq;
+    };
+    f.push_back(size);
+  }
+  f.push_back(number_field("tissue.element_mm", FRAS_MEMBER(tissue.element_mm), 0.1, kInf));
+  f.push_back(integer_field("tissue.layers", FRAS_MEMBER(tissue.layers), 1, 64));
+  f.push_back(string_field("tissue.mesh", FRAS_MEMBER(tissue.mesh)));
+  f.push_back(enum_field<MaterialModel>("tissue.material", FRAS_MEMBER(tissue.material),
+                                        {{"stvk", MaterialModel::stvk},
+                                         {"neo_hookean", MaterialModel::neo_hookean},
+                                         {"corotated", MaterialModel::corotated}}));
+  f.push_back(number_field("tissue.young_modulus_kpa", FRAS_MEMBER(tissue.young_modulus_kpa), 0, kInf, true));
+  f.push_back(number_field("tissue.poisson_ratio", FRAS_MEMBER(tissue.poisson_ratio), 0, 0.5, false, true));
+  f.push_back(number_field("tissue.density_kg_m3", FRAS_MEMBER(tissue.density_kg_m3), 0, kInf, true));
+  f.push_back(number_field("tissue.gravity_m_s2", FRAS_MEMBER(tissue.gravity_m_s2), 0, kInf));
+  f.push_back(bool_field("tissue.support", FRAS_MEMBER(tissue.support)));
+  f.push_back(number_field("attachments.fraction", FRAS_MEMBER(attachments.fraction), 0, 1));
+  f.push_back(number_field("attachments.patch_radius_mm", FRAS_MEMBER(attachments.patch_radius_mm), 0, kInf, true));
+  f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
+  f.push_back(integer_field("awareness.grid", FRAS_MEMBER(awareness.grid), 2, 64));
+  f.push_back(number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
+  f.push_back(number_field("awareness.close_radius_mm", FRAS_MEMBER(awareness.close_radius_mm), 0, kInf, true));
+  f.push_back(number_field("awareness.jaw_closed_deg", FRAS_MEMBER(awareness.jaw_closed_deg), 0, 180, true));
+  f.push_back(number_field("awareness.at_radius_mm", FRAS_MEMBER(awareness.at_radius_mm), 0, kInf, true));
+  f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
+  f.push_back(enum_field<ForceMeasure>("force.measure", FRAS_MEMBER(force.measure),
+                                       {{"tool", ForceMeasure::tool}, {"max_node", ForceMeasure::max_node}}));
+  f.push_back(number_field("grasp.capture_radius_mm", FRAS_MEMBER(grasp.capture_radius_mm), 0, kInf, true));
+  f.push_back(number_field("motion.pull_height_mm", FRAS_MEMBER(motion.pull_height_mm), 0, kInf, true));
+  f.push_back(number_field("motion.speed_mm_s", FRAS_MEMBER(motion.speed_mm_s), 0, kInf, true));
+  f.push_back(number_field("motion.accel_mm_s2", FRAS_MEMBER(motion.accel_mm_s2), 0, kInf, true));
+  f.push_back(number_field("motion.safe_height_mm", FRAS_MEMBER(motion.safe_height_mm), 0, kInf));
+  f.push_back(number_field("motion.tick_s", FRAS_MEMBER(motion.tick_s), 0, 10, true));
+  f.push_back(number_field("motion.jaw_time_s", FRAS_MEMBER(motion.jaw_time_s), 0, 60, true));
+  f.push_back(enum_field<Objective>("reasoner.objective", FRAS_MEMBER(reasoner.objective),
+                                    {{"clearance", Objective::clearance}, {"paper", Objective::paper}}));
+  f.push_back(number_field("reasoner.clearance_cap_mm", FRAS_MEMBER(reasoner.clearance_cap_mm), 0, kInf, true));
+  f.push_back(number_field("reasoner.deadline_ms", FRAS_MEMBER(reasoner.deadline_ms), 0, kInf, true));
+  f.push_back(integer_field("reasoner.max_replans", FRAS_MEMBER(reasoner.max_replans), 0, 100));
+  f.push_back(bool_field("reasoner.ignore_aps_first_grasp", FRAS_MEMBER(reasoner.ignore_aps_first_grasp)));
+  f.push_back(integer_field("reasoner.max_horizon", FRAS_MEMBER(reasoner.max_horizon), 1, 100));
+  f.push_back(number_field("solver.tolerance", FRAS_MEMBER(solver.tolerance), 0, 1, true));
+  f.push_back(integer_field("solver.max_newton_iterations", FRAS_MEMBER(solver.max_newton_iterations), 1, 1000));
+  f.push_back(integer_field("solver.max_halvings", FRAS_MEMBER(solver.max_halvings), 0, 30));
+  f.push_back(bool_field("solver.dynamic", FRAS_MEMBER(solver.dynamic)));
+  f.push_back(number_field("solver.dt_s", FRAS_MEMBER(solver.dt_s), 0, 10, true));
+  f.push_back(integer_field("solver.threads", FRAS_MEMBER(solver.threads), 0, 1024));
+  return f;
+}
+
+#undef FRAS_MEMBER
+
+const std::vector<Field>& fields() {
+  static const std::vector<Field> kFields = make_fields();
+  return kFields;
+}
+
+const Field* find_field(const std::string& key) {
+  for (const Field& f : fields()) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+bool is_group(const std::string& prefix) {
+  for (const Field& f : fields()) {
+    if (f.key.rfind(prefix + ".", 0) == 0) return true;
+  }
+  return false;
+}
+
+void read_map(Config& config, const YAML::Node& node, const std::string& prefix, const std::string& where) {
+  for (const auto& item : node) {
+    const std::string name = item.first.as<std::string>();
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (const Field* field = find_field(key)) {
+      field->read(config, item.second, where);
+    } else if (is_group(key)) {
+      if (!item.second.IsMap()) fail(where, key, "expected a mapping of settings");
+      read_map(config, item.second, key, where);
+    } else {
+      fail(where, key, "unknown key");
+    }
+  }
+}
+
+void validate(const Config& c, const std::string& where) {
+  if (2 * c.roi.margin_mm >= std::min(c.tissue.size_mm[0], c.tissue.size_mm[1])) {
+    fail(where, "roi.margin_mm",
+         fmt::format("expected less than half the smaller tissue side ({} mm), got {}",
+                     0.5 * std::min(c.tissue.size_mm[0], c.tissue.size_mm[1]), c.roi.margin_mm));
+  }
+  if (c.tissue.mesh.empty() && c.tissue.element_mm > std::min(c.tissue.size_mm[0], c.tissue.size_mm[1])) {
+    fail(where, "tissue.element_mm", "expected at most the smaller tissue side");
+  }
+}
+
+}  // namespace
+
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  Config config;
+  const std::string where = path.empty() ? std::string("<defaults>") : path.string();
+  if (!path.empty()) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(path.string());
+    } catch (const YAML::BadFile&) {
+      throw InputError(fmt::format("{}: cannot open config file", where));
+    } catch (const YAML::Exception& e) {
+      throw InputError(fmt::format("{}:{}: invalid YAML: {}", where, e.mark.line + 1, e.msg));
+    }
+    if (root.IsNull()) {
+      // An empty file means all defaults.
+    } else if (!root.IsMap()) {
+      throw InputError(fmt::format("{}: expected a mapping of settings at the top level", where));
+    } else {
+      read_map(config, root, "", where);
+    }
+  }
+  for (const std::string& assignment : overrides) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError(fmt::format("--set {}: expected key=value", assignment));
+    }
+    const std::string key = assignment.substr(0, eq);
+    const Field* field = find_field(key);
+    if (!field) throw InputError(fmt::format("--set: {}: unknown key", key));
+    YAML::Node value;
+    try {
+      value = YAML::Load(assignment.substr(eq + 1));
+    } catch (const YAML::Exception& e) {
+      throw InputError(fmt::format("--set: {}: expected {}, cannot parse '{}'", key, field->expected,
+                                   assignment.substr(eq + 1)));
+    }
+    if (value.IsNull()) value = YAML::Node(std::string());
+    field->read(config, value, "--set");
+  }
+  validate(config, overrides.empty() ? where : where + " (with --set)");
+  return config;
+}
+
+std::string dump_config(const Config& config) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  std::string group;
+  for (const Field& f : fields()) {
+    const auto dot = f.key.find('.');
+    const std::string g = dot == std::string::npos ? "" : f.key.substr(0, dot);
+    const std::string name = dot == std::string::npos ? f.key : f.key.substr(dot + 1);
+    if (g != group) {
+      if (!group.empty()) out << YAML::EndMap;
+      if (!g.empty()) out << YAML::Key << g << YAML::Value << YAML::BeginMap;
+      group = g;
+    }
+    out << YAML::Key << name << YAML::Value;
+    f.write(config, out);
+  }
+  if (!group.empty()) out << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+const char* to_string(MaterialModel model) {
+  switch (model) {
+    case MaterialModel::stvk: return "stvk";
+    case MaterialModel::neo_hookean: return "neo_hookean";
+    case MaterialModel::corotated: return "corotated";
+  }
+  return "?";
+}
+const char* to_string(ForceMeasure measure) { return measure == ForceMeasure::tool ? "tool" : "max_node"; }
+const char* to_string(Objective objective) { return objective == Objective::clearance ? "clearance" : "paper"; }
+
+}  // namespace fras

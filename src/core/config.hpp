@@ -1,0 +1,110 @@
+#pragma once
+/// Every setting of fras, grouped as in configs/paper.yaml. Defaults are the paper's values
+/// (DESIGN.md, domain table); units are in the names. Loaded and validated by load_config().
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fras {
+
+enum class MaterialModel { stvk, neo_hookean, corotated };
+enum class ForceMeasure { tool, max_node };
+enum class Objective { clearance, paper };
+
+struct TissueConfig {
+  std::array<double, 3> size_mm{100.0, 120.0, 5.0};  ///< x × y × z extent of the box mesh
+  double element_mm = 5.0;                            ///< in-plane element size of the box mesh
+  int layers = 2;                                     ///< element layers through the thickness
+  std::string mesh;                                   ///< patient-specific mesh file; "" = box
+  MaterialModel material = MaterialModel::stvk;
+  double young_modulus_kpa = 3.0;
+  double poisson_ratio = 0.45;
+  double density_kg_m3 = 1000.0;
+  double gravity_m_s2 = 9.81;  ///< along −z
+  bool support = true;         ///< rigid plane z = 0 under the tissue
+};
+
+struct AttachmentConfig {
+  double fraction = 0.3;         ///< f: share of the N×N blocks that hold an AP disc
+  double patch_radius_mm = 5.0;  ///< AP disc radius; clamped to half a block on fine grids
+};
+
+struct RoiConfig {
+  double margin_mm = 15.0;  ///< ROI at least this far inside the tissue edges
+};
+
+struct AwarenessConfig {
+  int grid = 7;                       ///< N of the N×N grasp-candidate grid
+  double visibility_threshold = 0.7;  ///< δ of Alg. 2
+  double close_radius_mm = 10.0;      ///< P_close radius (Alg. 1) and "far enough" (Alg. 2)
+  double jaw_closed_deg = 20.0;       ///< jaw angle below which the gripper is closed
+  double at_radius_mm = 5.0;          ///< at(A,B): tool tip within this of the block point
+};
+
+struct ForceConfig {
+  double limit_n = 0.5;                     ///< ε; 0 disables the force limit
+  ForceMeasure measure = ForceMeasure::tool;  ///< tool force, or the paper's max nodal force
+};
+
+struct GraspConfig {
+  double capture_radius_mm = 5.0;  ///< nodes within this of the tool tip follow the tool
+};
+
+struct MotionConfig {
+  double pull_height_mm = 50.0;  ///< h of §III-B.3
+  double speed_mm_s = 10.0;
+  double accel_mm_s2 = 50.0;
+  double safe_height_mm = 10.0;  ///< reach travels this far above the tissue
+  double tick_s = 0.05;          ///< control tick
+  double jaw_time_s = 0.5;       ///< duration of a jaw close or open
+};
+
+struct ReasonerConfig {
+  Objective objective = Objective::clearance;
+  double clearance_cap_mm = 30.0;
+  double deadline_ms = 1000.0;
+  int max_replans = 5;
+  bool ignore_aps_first_grasp = false;  ///< Scenario C
+  int max_horizon = 12;                 ///< steps the incremental solve may grow to
+};
+
+struct SolverConfig {
+  double tolerance = 1.0e-6;  ///< free-node force residual relative to the tissue weight
+  int max_newton_iterations = 30;
+  int max_halvings = 6;  ///< tool increment halvings before a tick fails
+  bool dynamic = false;  ///< implicit Euler instead of quasi-static
+  double dt_s = 0.05;    ///< time step of the dynamic solve
+  int threads = 0;       ///< assembly threads; 0 = all cores
+};
+
+struct Config {
+  std::uint64_t seed = 1;
+  TissueConfig tissue;
+  AttachmentConfig attachments;
+  RoiConfig roi;
+  AwarenessConfig awareness;
+  ForceConfig force;
+  GraspConfig grasp;
+  MotionConfig motion;
+  ReasonerConfig reasoner;
+  SolverConfig solver;
+};
+
+/// Loads a YAML config, applies `key=value` overrides (dotted keys), validates everything.
+/// An empty path means the built-in defaults (equal to configs/paper.yaml).
+/// @throws InputError one line naming the file, the dotted key and the allowed range.
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+
+/// The effective config as YAML, loadable by load_config.
+std::string dump_config(const Config& config);
+
+/// Names used in YAML for the enums.
+const char* to_string(MaterialModel model);
+const char* to_string(ForceMeasure measure);
+const char* to_string(Objective objective);
+
+}  // namespace fras

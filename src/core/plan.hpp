@@ -1,0 +1,50 @@
+#pragma once
+/// Actions and plans: what the task reasoner decides and the supervisor reads.
+
+#include "core/types.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fras {
+
+enum class ActionKind { reach, grasp, release, pull, move };
+
+struct Action {
+  ActionKind kind = ActionKind::reach;
+  Arm arm = Arm::psm1;
+  std::optional<BlockId> block;  ///< reach, grasp, pull and move name a block; release none
+  int step = 0;                  ///< time step t in the plan
+  std::string reason;            ///< why, in surgical terms
+
+  friend bool operator==(const Action& a, const Action& b) {
+    return a.kind == b.kind && a.arm == b.arm && a.block == b.block && a.step == b.step;
+  }
+};
+
+const char* to_string(ActionKind kind);
+/// "reach(psm1,b(3,5),0)"-style ASP atom of an action.
+std::string action_atom(const Action& action);
+
+enum class PlanStatus {
+  found,         ///< a plan to the goal
+  goal_reached,  ///< the ROI is already visible: empty plan
+  no_plan,       ///< no admissible plan; `reason` says why
+};
+
+struct Plan {
+  PlanStatus status = PlanStatus::no_plan;
+  std::vector<Action> actions;       ///< ordered by step
+  std::vector<long long> objective;  ///< clingo cost vector, highest priority first
+  bool optimal = false;              ///< proven optimal before the deadline
+  std::string reason;                ///< for no_plan: why; otherwise empty
+  std::vector<std::string> explanation;  ///< context in words, then one line per action
+  std::vector<std::string> atoms;    ///< the answer set's shown atoms
+  double ground_ms = 0.0;
+  double solve_ms = 0.0;
+  double total_ms = 0.0;
+  int horizon = 0;
+};
+
+}  // namespace fras

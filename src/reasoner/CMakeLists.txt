@@ -1,0 +1,1 @@
+# Module reasoner: sources are added to the fras library as they are written.

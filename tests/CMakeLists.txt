@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# fras_add_test(NAME sources...): one test executable per module folder.
+function(fras_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fras::fras fras_warnings GTest::gtest_main GTest::gmock fmt::fmt
+                                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FRAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS unit)
+endfunction()
+
+foreach(module core sim robot awareness reasoner motion framework experiments cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+fras_add_test(core_test config_test.cpp context_test.cpp)

@@ -1,0 +1,108 @@
+#include "core/config.hpp"
+#include "core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fras {
+namespace {
+
+std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("fras_config_test_" + name + ".yaml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::filesystem::path& path, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_config(path, overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, PaperFileEqualsBuiltInDefaults) {
+  const Config paper = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml");
+  EXPECT_EQ(dump_config(paper), dump_config(Config{}));
+  EXPECT_DOUBLE_EQ(paper.tissue.young_modulus_kpa, 3.0);
+  EXPECT_DOUBLE_EQ(paper.tissue.poisson_ratio, 0.45);
+  EXPECT_EQ(paper.awareness.grid, 7);
+  EXPECT_DOUBLE_EQ(paper.awareness.visibility_threshold, 0.7);
+  EXPECT_DOUBLE_EQ(paper.force.limit_n, 0.5);
+  EXPECT_DOUBLE_EQ(paper.motion.pull_height_mm, 50.0);
+}
+
+TEST(Config, DumpRoundTrips) {
+  Config c;
+  c.awareness.grid = 10;
+  c.reasoner.objective = Objective::paper;
+  c.tissue.mesh = "my mesh.msh";
+  const auto path = write_yaml("roundtrip", dump_config(c));
+  EXPECT_EQ(dump_config(load_config(path)), dump_config(c));
+}
+
+TEST(Config, UnknownKeyNamesFileAndDottedKey) {
+  const auto path = write_yaml("unknown", "tissue:\n  youngs_modulus: 3\n");
+  const std::string error = error_of(path);
+  EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+  EXPECT_NE(error.find("tissue.youngs_modulus: unknown key"), std::string::npos) << error;
+}
+
+TEST(Config, UnknownTopLevelGroup) {
+  EXPECT_NE(error_of(write_yaml("group", "robots: {n: 2}\n")).find("robots: unknown key"), std::string::npos);
+}
+
+TEST(Config, WrongTypeIsReported) {
+  const std::string error = error_of(write_yaml("type", "awareness:\n  grid: seven\n"));
+  EXPECT_NE(error.find("awareness.grid: expected an integer in [2, 64], got 'seven'"), std::string::npos) << error;
+  EXPECT_NE(error_of(write_yaml("type2", "tissue:\n  support: maybe\n")).find("tissue.support: expected true or false"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("type3", "tissue: 5\n")).find("tissue: expected a mapping"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeValuesAreReportedWithTheRange) {
+  EXPECT_NE(error_of(write_yaml("delta", "awareness: {visibility_threshold: 1.5}\n"))
+                .find("awareness.visibility_threshold: expected a number in [0, 1], got 1.5"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("grid", "awareness: {grid: 1}\n")).find("awareness.grid: expected an integer in [2, 64]"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("size", "tissue: {size_mm: [100, -1, 5]}\n")).find("tissue.size_mm: expected"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("nu", "tissue: {poisson_ratio: 0.5}\n")).find("tissue.poisson_ratio: expected a number in [0, 0.5)"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("enum", "force: {measure: peak}\n")).find("force.measure: expected one of tool, max_node"),
+            std::string::npos);
+}
+
+TEST(Config, CrossFieldRoiMarginBelowHalfTheTissue) {
+  const std::string error = error_of(write_yaml("margin", "roi: {margin_mm: 50}\n"));
+  EXPECT_NE(error.find("roi.margin_mm: expected less than half the smaller tissue side"), std::string::npos) << error;
+}
+
+TEST(Config, InvalidYamlGivesLine) {
+  const std::string error = error_of(write_yaml("syntax", "tissue:\n  size_mm: [1, 2\n"));
+  EXPECT_NE(error.find("invalid YAML"), std::string::npos) << error;
+}
+
+TEST(Config, MissingFile) {
+  EXPECT_NE(error_of("/nonexistent/fras.yaml").find("cannot open config file"), std::string::npos);
+}
+
+TEST(Config, SetOverridesAreAppliedAndValidated) {
+  const Config c = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml",
+                               {"awareness.grid=10", "force.limit_n=0", "reasoner.objective=paper", "tissue.size_mm=[80, 90, 4]"});
+  EXPECT_EQ(c.awareness.grid, 10);
+  EXPECT_DOUBLE_EQ(c.force.limit_n, 0.0);
+  EXPECT_EQ(c.reasoner.objective, Objective::paper);
+  EXPECT_DOUBLE_EQ(c.tissue.size_mm[1], 90.0);
+  EXPECT_NE(error_of(FRAS_SOURCE_DIR "/configs/paper.yaml", {"awareness.grid=1"}).find("--set: awareness.grid: expected"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"awareness.gird=7"}).find("--set: awareness.gird: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("", {"awareness.grid"}).find("expected key=value"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fras
