@@ -16,6 +16,8 @@ option(FRAS_WERROR "Treat warnings as errors in project code" ON)
 set(FRAS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(GNUInstallDirs)
+# Installed executables find libfras relative to themselves.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(FrasDependencies)
 
 # Every project target gets the same warnings; third-party headers are included as SYSTEM.

@@ -13,9 +13,11 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/asp/ DESTINATION ${CMAKE_INSTALL_DATADIR
         FILES_MATCHING PATTERN "*.lp")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fras/configs)
 install(EXPORT frasTargets NAMESPACE fras:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fras)
+set(FRAS_ASP_INSTALL_REL ${CMAKE_INSTALL_DATADIR}/fras/asp)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/frasConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/frasConfig.cmake
-                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fras)
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fras
+                              PATH_VARS FRAS_ASP_INSTALL_REL)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/frasConfigVersion.cmake
                                  COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/frasConfig.cmake ${PROJECT_BINARY_DIR}/frasConfigVersion.cmake

@@ -13,8 +13,9 @@ void add_campaign_command(CLI::App& app, Handler& handler) {
   CLI::App* command = app.add_subcommand("campaign", "Many episodes in parallel, summarised like §IV-A");
   add_common_options(*command, *options);
   command->allow_extras();
-  command->callback([&handler] {
-    handler = [] {
+  command->callback([&handler, options] {
+    handler = [options] {
+      options->load();  // validate the config before reporting anything
       fmt::print(stderr, "fras campaign: not available yet: module framework (issue 6) is not built\n");
       return kExitInternal;
     };

@@ -13,8 +13,9 @@ void add_run_command(CLI::App& app, Handler& handler) {
   CLI::App* command = app.add_subcommand("run", "One tissue-retraction episode with its interpretable trace");
   add_common_options(*command, *options);
   command->allow_extras();
-  command->callback([&handler] {
-    handler = [] {
+  command->callback([&handler, options] {
+    handler = [options] {
+      options->load();  // validate the config before reporting anything
       fmt::print(stderr, "fras run: not available yet: module framework (issue 6) is not built\n");
       return kExitInternal;
     };

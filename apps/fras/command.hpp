@@ -19,9 +19,9 @@ inline constexpr int kExitNoSuccess = 3;
 
 /// Options every subcommand takes.
 struct CommonOptions {
-  std::string config_path;  ///< --config FILE
+  std::string config_path;             ///< --config FILE
   std::vector<std::string> overrides;  ///< --set key=value
-  bool json = false;        ///< --json: one JSON object as the last line of stdout
+  bool json = false;                   ///< --json: one JSON object as the last line of stdout
 
   /// The effective config (validated; throws InputError).
   Config load() const;

@@ -11,7 +11,9 @@
 
 namespace fras::cli {
 
-Config CommonOptions::load() const { return load_config(config_path, overrides); }
+Config CommonOptions::load() const {
+  return load_config(config_path, overrides);
+}
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
   options.config_path = default_config_path();
@@ -33,8 +35,9 @@ std::string default_config_path() {
 
 int main(int argc, char** argv) {
   using namespace fras::cli;
-  CLI::App app{"fras — autonomous tissue retraction with ASP task reasoning, situation awareness "
-               "and FE tissue simulation"};
+  CLI::App app{
+      "fras — autonomous tissue retraction with ASP task reasoning, situation awareness "
+      "and FE tissue simulation"};
   app.set_version_flag("--version", std::string("fras ") + FRAS_VERSION);
   app.require_subcommand(1);
   Handler handler;

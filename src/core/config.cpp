@@ -51,7 +51,6 @@ std::string describe_range(double lo, double hi, bool lo_open, bool hi_open) {
   return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
 }
 
-
 template <typename Member>
 Field number_field(std::string key, Member member, double lo, double hi, bool lo_open = false,
                    bool hi_open = false) {
@@ -97,7 +96,8 @@ Field bool_field(std::string key, Member member) {
   f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
     bool v = false;
     if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-      fail(where, key, fmt::format("expected true or false, got '{}'", n.IsScalar() ? n.Scalar() : "a collection"));
+      fail(where, key,
+           fmt::format("expected true or false, got '{}'", n.IsScalar() ? n.Scalar() : "a collection"));
     }
     member(c) = v;
   };
@@ -114,9 +114,7 @@ Field string_field(std::string key, Member member) {
     if (!n.IsScalar()) fail(where, key, "expected a string");
     member(c) = n.Scalar();
   };
-  f.write = [=](const Config& c, YAML::Emitter& e) {
-    e << YAML::DoubleQuoted << member(c);
-  };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << YAML::DoubleQuoted << member(c); };
   return f;
 }
 
@@ -136,13 +134,17 @@ Field enum_field(std::string key, Member member, std::vector<std::pair<std::stri
         }
       }
     }
-    fail(where, key, fmt::format("expected {}, got '{}'", expected, n.IsScalar() ? n.Scalar() : "a collection"));
+    fail(where, key,
+         fmt::format("expected {}, got '{}'", expected, n.IsScalar() ? n.Scalar() : "a collection"));
   };
   f.write = [=](const Config& c, YAML::Emitter& e) { e << to_string(member(c)); };
   return f;
 }
 
-#define FRAS_MEMBER(path) [](auto& c) -> auto& { return c.path; }
+#define FRAS_MEMBER(path) \
+  [](auto& c) -> auto& {  \
+    return c.path;        \
+  }
 
 std::vector<Field> make_fields() {
   std::vector<Field> f;
@@ -160,8 +162,8 @@ std::vector<Field> make_fields() {
       }
     };
     size.write = [](const Config& c, YAML::Emitter& e) {
-      e << YAML::Flow << YAML::BeginSeq << c.tissue.size_mm[0] << c.tissue.size_mm[1]
-        << c.tissue.size_mm[2] << YAML::EndSeq;
+      e << YAML::Flow << YAML::BeginSeq << c.tissue.size_mm[0] << c.tissue.size_mm[1] << c.tissue.size_mm[2]
+        << YAML::EndSeq;
     };
     f.push_back(size);
   }
@@ -178,11 +180,14 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("tissue.gravity_m_s2", FRAS_MEMBER(tissue.gravity_m_s2), 0, kInf));
   f.push_back(bool_field("tissue.support", FRAS_MEMBER(tissue.support)));
   f.push_back(number_field("attachments.fraction", FRAS_MEMBER(attachments.fraction), 0, 1));
-  f.push_back(number_field("attachments.patch_radius_mm", FRAS_MEMBER(attachments.patch_radius_mm), 0, kInf, true));
+  f.push_back(
+      number_field("attachments.patch_radius_mm", FRAS_MEMBER(attachments.patch_radius_mm), 0, kInf, true));
   f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
   f.push_back(integer_field("awareness.grid", FRAS_MEMBER(awareness.grid), 2, 64));
-  f.push_back(number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
-  f.push_back(number_field("awareness.close_radius_mm", FRAS_MEMBER(awareness.close_radius_mm), 0, kInf, true));
+  f.push_back(
+      number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
+  f.push_back(
+      number_field("awareness.close_radius_mm", FRAS_MEMBER(awareness.close_radius_mm), 0, kInf, true));
   f.push_back(number_field("awareness.jaw_closed_deg", FRAS_MEMBER(awareness.jaw_closed_deg), 0, 180, true));
   f.push_back(number_field("awareness.at_radius_mm", FRAS_MEMBER(awareness.at_radius_mm), 0, kInf, true));
   f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
@@ -197,13 +202,15 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("motion.jaw_time_s", FRAS_MEMBER(motion.jaw_time_s), 0, 60, true));
   f.push_back(enum_field<Objective>("reasoner.objective", FRAS_MEMBER(reasoner.objective),
                                     {{"clearance", Objective::clearance}, {"paper", Objective::paper}}));
-  f.push_back(number_field("reasoner.clearance_cap_mm", FRAS_MEMBER(reasoner.clearance_cap_mm), 0, kInf, true));
+  f.push_back(
+      number_field("reasoner.clearance_cap_mm", FRAS_MEMBER(reasoner.clearance_cap_mm), 0, kInf, true));
   f.push_back(number_field("reasoner.deadline_ms", FRAS_MEMBER(reasoner.deadline_ms), 0, kInf, true));
   f.push_back(integer_field("reasoner.max_replans", FRAS_MEMBER(reasoner.max_replans), 0, 100));
   f.push_back(bool_field("reasoner.ignore_aps_first_grasp", FRAS_MEMBER(reasoner.ignore_aps_first_grasp)));
   f.push_back(integer_field("reasoner.max_horizon", FRAS_MEMBER(reasoner.max_horizon), 1, 100));
   f.push_back(number_field("solver.tolerance", FRAS_MEMBER(solver.tolerance), 0, 1, true));
-  f.push_back(integer_field("solver.max_newton_iterations", FRAS_MEMBER(solver.max_newton_iterations), 1, 1000));
+  f.push_back(
+      integer_field("solver.max_newton_iterations", FRAS_MEMBER(solver.max_newton_iterations), 1, 1000));
   f.push_back(integer_field("solver.max_halvings", FRAS_MEMBER(solver.max_halvings), 0, 30));
   f.push_back(bool_field("solver.dynamic", FRAS_MEMBER(solver.dynamic)));
   f.push_back(number_field("solver.dt_s", FRAS_MEMBER(solver.dt_s), 0, 10, true));
@@ -331,7 +338,11 @@ const char* to_string(MaterialModel model) {
   }
   return "?";
 }
-const char* to_string(ForceMeasure measure) { return measure == ForceMeasure::tool ? "tool" : "max_node"; }
-const char* to_string(Objective objective) { return objective == Objective::clearance ? "clearance" : "paper"; }
+const char* to_string(ForceMeasure measure) {
+  return measure == ForceMeasure::tool ? "tool" : "max_node";
+}
+const char* to_string(Objective objective) {
+  return objective == Objective::clearance ? "clearance" : "paper";
+}
 
 }  // namespace fras

@@ -17,9 +17,9 @@ enum class Objective { clearance, paper };
 
 struct TissueConfig {
   std::array<double, 3> size_mm{100.0, 120.0, 5.0};  ///< x × y × z extent of the box mesh
-  double element_mm = 5.0;                            ///< in-plane element size of the box mesh
-  int layers = 2;                                     ///< element layers through the thickness
-  std::string mesh;                                   ///< patient-specific mesh file; "" = box
+  double element_mm = 5.0;                           ///< in-plane element size of the box mesh
+  int layers = 2;                                    ///< element layers through the thickness
+  std::string mesh;                                  ///< patient-specific mesh file; "" = box
   MaterialModel material = MaterialModel::stvk;
   double young_modulus_kpa = 3.0;
   double poisson_ratio = 0.45;
@@ -46,7 +46,7 @@ struct AwarenessConfig {
 };
 
 struct ForceConfig {
-  double limit_n = 0.5;                     ///< ε; 0 disables the force limit
+  double limit_n = 0.5;                       ///< ε; 0 disables the force limit
   ForceMeasure measure = ForceMeasure::tool;  ///< tool force, or the paper's max nodal force
 };
 

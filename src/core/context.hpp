@@ -13,12 +13,12 @@ namespace fras {
 
 struct BlockFacts {
   BlockId id;
-  Vec3 point_mm = Vec3::Zero();          ///< block point: top-surface node nearest the centre
-  bool fixed = false;                    ///< an AP lies in the block
-  bool above_roi = false;                ///< p_ROI lies in the block (x–y)
-  std::optional<Arm> reachable_by;       ///< arm nearest in |y| that can reach the point
-  std::string unreachable_reason;        ///< why no arm can reach it (when reachable_by is empty)
-  bool failed = false;                   ///< a grasp here failed before; never chosen again
+  Vec3 point_mm = Vec3::Zero();     ///< block point: top-surface node nearest the centre
+  bool fixed = false;               ///< an AP lies in the block
+  bool above_roi = false;           ///< p_ROI lies in the block (x–y)
+  std::optional<Arm> reachable_by;  ///< arm nearest in |y| that can reach the point
+  std::string unreachable_reason;   ///< why no arm can reach it (when reachable_by is empty)
+  bool failed = false;              ///< a grasp here failed before; never chosen again
 };
 
 struct ArmFacts {
@@ -30,19 +30,17 @@ struct ArmFacts {
 };
 
 struct Context {
-  int grid = 0;                      ///< N
-  std::vector<BlockFacts> blocks;    ///< N×N, index (j-1)*N + (i-1)
+  int grid = 0;                    ///< N
+  std::vector<BlockFacts> blocks;  ///< N×N, index (j-1)*N + (i-1)
   std::array<ArmFacts, 2> arms;
   bool visible_roi = false;
-  double visibility = 0.0;           ///< |P_v| / |P_close|
+  double visibility = 0.0;  ///< |P_v| / |P_close|
   Vec3 roi_mm = Vec3::Zero();
-  bool ignore_aps = false;           ///< Scenario C: ignore APs in this grasp selection
+  bool ignore_aps = false;  ///< Scenario C: ignore APs in this grasp selection
 
   const BlockFacts& block(BlockId id) const { return blocks.at(index(id)); }
   BlockFacts& block(BlockId id) { return blocks.at(index(id)); }
-  std::size_t index(BlockId id) const {
-    return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1));
-  }
+  std::size_t index(BlockId id) const { return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1)); }
 };
 
 /// distance(B1,B2) of DESIGN.md: Euclidean distance between block points in whole mm (rounded).

@@ -35,12 +35,12 @@ enum class PlanStatus {
 
 struct Plan {
   PlanStatus status = PlanStatus::no_plan;
-  std::vector<Action> actions;       ///< ordered by step
-  std::vector<long long> objective;  ///< clingo cost vector, highest priority first
-  bool optimal = false;              ///< proven optimal before the deadline
-  std::string reason;                ///< for no_plan: why; otherwise empty
+  std::vector<Action> actions;           ///< ordered by step
+  std::vector<long long> objective;      ///< clingo cost vector, highest priority first
+  bool optimal = false;                  ///< proven optimal before the deadline
+  std::string reason;                    ///< for no_plan: why; otherwise empty
   std::vector<std::string> explanation;  ///< context in words, then one line per action
-  std::vector<std::string> atoms;    ///< the answer set's shown atoms
+  std::vector<std::string> atoms;        ///< the answer set's shown atoms
   double ground_ms = 0.0;
   double solve_ms = 0.0;
   double total_ms = 0.0;

@@ -18,8 +18,12 @@ enum class Arm : std::uint8_t { psm1 = 0, psm2 = 1 };
 inline constexpr std::array<Arm, 2> kArms{Arm::psm1, Arm::psm2};
 
 /// ASP and display name of an arm: "psm1" or "psm2".
-inline const char* arm_name(Arm arm) { return arm == Arm::psm1 ? "psm1" : "psm2"; }
-inline int arm_index(Arm arm) { return static_cast<int>(arm); }
+inline const char* arm_name(Arm arm) {
+  return arm == Arm::psm1 ? "psm1" : "psm2";
+}
+inline int arm_index(Arm arm) {
+  return static_cast<int>(arm);
+}
 
 /// A block of the N×N grid over the tissue's x–y extent; i along x, j along y, both 1…N.
 struct BlockId {

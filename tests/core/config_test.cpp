@@ -57,29 +57,37 @@ TEST(Config, UnknownTopLevelGroup) {
 
 TEST(Config, WrongTypeIsReported) {
   const std::string error = error_of(write_yaml("type", "awareness:\n  grid: seven\n"));
-  EXPECT_NE(error.find("awareness.grid: expected an integer in [2, 64], got 'seven'"), std::string::npos) << error;
-  EXPECT_NE(error_of(write_yaml("type2", "tissue:\n  support: maybe\n")).find("tissue.support: expected true or false"),
+  EXPECT_NE(error.find("awareness.grid: expected an integer in [2, 64], got 'seven'"), std::string::npos)
+      << error;
+  EXPECT_NE(error_of(write_yaml("type2", "tissue:\n  support: maybe\n"))
+                .find("tissue.support: expected true or false"),
             std::string::npos);
-  EXPECT_NE(error_of(write_yaml("type3", "tissue: 5\n")).find("tissue: expected a mapping"), std::string::npos);
+  EXPECT_NE(error_of(write_yaml("type3", "tissue: 5\n")).find("tissue: expected a mapping"),
+            std::string::npos);
 }
 
 TEST(Config, OutOfRangeValuesAreReportedWithTheRange) {
   EXPECT_NE(error_of(write_yaml("delta", "awareness: {visibility_threshold: 1.5}\n"))
                 .find("awareness.visibility_threshold: expected a number in [0, 1], got 1.5"),
             std::string::npos);
-  EXPECT_NE(error_of(write_yaml("grid", "awareness: {grid: 1}\n")).find("awareness.grid: expected an integer in [2, 64]"),
+  EXPECT_NE(error_of(write_yaml("grid", "awareness: {grid: 1}\n"))
+                .find("awareness.grid: expected an integer in [2, 64]"),
             std::string::npos);
-  EXPECT_NE(error_of(write_yaml("size", "tissue: {size_mm: [100, -1, 5]}\n")).find("tissue.size_mm: expected"),
+  EXPECT_NE(
+      error_of(write_yaml("size", "tissue: {size_mm: [100, -1, 5]}\n")).find("tissue.size_mm: expected"),
+      std::string::npos);
+  EXPECT_NE(error_of(write_yaml("nu", "tissue: {poisson_ratio: 0.5}\n"))
+                .find("tissue.poisson_ratio: expected a number in [0, 0.5)"),
             std::string::npos);
-  EXPECT_NE(error_of(write_yaml("nu", "tissue: {poisson_ratio: 0.5}\n")).find("tissue.poisson_ratio: expected a number in [0, 0.5)"),
-            std::string::npos);
-  EXPECT_NE(error_of(write_yaml("enum", "force: {measure: peak}\n")).find("force.measure: expected one of tool, max_node"),
+  EXPECT_NE(error_of(write_yaml("enum", "force: {measure: peak}\n"))
+                .find("force.measure: expected one of tool, max_node"),
             std::string::npos);
 }
 
 TEST(Config, CrossFieldRoiMarginBelowHalfTheTissue) {
   const std::string error = error_of(write_yaml("margin", "roi: {margin_mm: 50}\n"));
-  EXPECT_NE(error.find("roi.margin_mm: expected less than half the smaller tissue side"), std::string::npos) << error;
+  EXPECT_NE(error.find("roi.margin_mm: expected less than half the smaller tissue side"), std::string::npos)
+      << error;
 }
 
 TEST(Config, InvalidYamlGivesLine) {
@@ -92,13 +100,15 @@ TEST(Config, MissingFile) {
 }
 
 TEST(Config, SetOverridesAreAppliedAndValidated) {
-  const Config c = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml",
-                               {"awareness.grid=10", "force.limit_n=0", "reasoner.objective=paper", "tissue.size_mm=[80, 90, 4]"});
+  const Config c = load_config(
+      FRAS_SOURCE_DIR "/configs/paper.yaml",
+      {"awareness.grid=10", "force.limit_n=0", "reasoner.objective=paper", "tissue.size_mm=[80, 90, 4]"});
   EXPECT_EQ(c.awareness.grid, 10);
   EXPECT_DOUBLE_EQ(c.force.limit_n, 0.0);
   EXPECT_EQ(c.reasoner.objective, Objective::paper);
   EXPECT_DOUBLE_EQ(c.tissue.size_mm[1], 90.0);
-  EXPECT_NE(error_of(FRAS_SOURCE_DIR "/configs/paper.yaml", {"awareness.grid=1"}).find("--set: awareness.grid: expected"),
+  EXPECT_NE(error_of(FRAS_SOURCE_DIR "/configs/paper.yaml", {"awareness.grid=1"})
+                .find("--set: awareness.grid: expected"),
             std::string::npos);
   EXPECT_NE(error_of("", {"awareness.gird=7"}).find("--set: awareness.gird: unknown key"), std::string::npos);
   EXPECT_NE(error_of("", {"awareness.grid"}).find("expected key=value"), std::string::npos);

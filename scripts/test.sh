@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# The test command (README quick start, and .ci/run): sets up, builds, and runs the whole
+# suite: format check, the Release build's tests (unit, end-to-end, install/consumer), and the
+# unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+jobs="${FRAS_JOBS:-$(nproc)}"
+start=$(date +%s)
+
+bash scripts/setup.sh
+bash scripts/check-format.sh
+
+echo "== release build"
+cmake --preset release >/dev/null
+cmake --build --preset release -j "$jobs"
+echo "== release tests"
+ctest --preset release -j "$jobs"
+
+echo "== asan+ubsan build"
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j "$jobs"
+echo "== asan+ubsan unit tests"
+# Heavy physics suites (names ending in Slow) run in the Release pass only.
+ctest --preset asan -j "$jobs" -E 'Slow\.'
+
+echo "== all tests passed in $(( $(date +%s) - start )) s"

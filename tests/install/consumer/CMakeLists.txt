@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.25)
+project(fras_consumer LANGUAGES CXX)
+find_package(fras 0.1 REQUIRED)
+add_executable(fras_consumer main.cpp)
+target_link_libraries(fras_consumer PRIVATE fras::fras)
+target_compile_features(fras_consumer PRIVATE cxx_std_20)
+target_compile_definitions(fras_consumer PRIVATE FRAS_ASP_DIR="${fras_ASP_DIR}")
