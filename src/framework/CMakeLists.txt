@@ -1,1 +1,1 @@
-# Module framework: sources are added to the fras library as they are written.
+target_sources(fras PRIVATE scenario.cpp)

@@ -1,0 +1,77 @@
+#include "framework/scenario.hpp"
+
+#include "core/errors.hpp"
+#include "core/rng.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace fras::framework {
+
+Environment make_environment(const Config& config, std::uint64_t seed) {
+  Environment env;
+  env.seed = seed;
+  env.x_max_mm = 0.5 * config.tissue.size_mm[0];
+  env.x_min_mm = -env.x_max_mm;
+  env.y_max_mm = 0.5 * config.tissue.size_mm[1];
+  env.y_min_mm = -env.y_max_mm;
+  const int n = config.awareness.grid;
+  const double block_x = config.tissue.size_mm[0] / n;
+  const double block_y = config.tissue.size_mm[1] / n;
+  const double radius = std::min(config.attachments.patch_radius_mm, 0.5 * std::min(block_x, block_y));
+
+  // Independent streams for the APs and the ROI, so that changing f keeps the ROI draw stable.
+  Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x5DEECE66DULL);
+
+  // Choose round(f · N²) distinct blocks (partial Fisher–Yates shuffle).
+  std::vector<int> blocks(static_cast<std::size_t>(n * n));
+  std::iota(blocks.begin(), blocks.end(), 0);
+  const auto count = static_cast<std::size_t>(std::lround(config.attachments.fraction * n * n));
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t pick = k + rng.below(blocks.size() - k);
+    std::swap(blocks[k], blocks[pick]);
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    const int i = blocks[k] % n, j = blocks[k] / n;
+    const double x0 = env.x_min_mm + i * block_x, y0 = env.y_min_mm + j * block_y;
+    AttachmentPatch patch;
+    patch.block = {i + 1, j + 1};
+    patch.radius_mm = radius;
+    // The whole disc lies inside its block.
+    patch.centre_mm = Vec3(rng.uniform(x0 + radius, x0 + block_x - radius),
+                           rng.uniform(y0 + radius, y0 + block_y - radius), 0.0);
+    env.attachments.push_back(patch);
+  }
+  std::sort(env.attachments.begin(), env.attachments.end(),
+            [](const AttachmentPatch& a, const AttachmentPatch& b) { return a.block < b.block; });
+
+  const double margin = config.roi.margin_mm;
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    const Vec3 roi(rng.uniform(env.x_min_mm + margin, env.x_max_mm - margin),
+                   rng.uniform(env.y_min_mm + margin, env.y_max_mm - margin), 0.0);
+    const bool clear = std::none_of(env.attachments.begin(), env.attachments.end(), [&](const AttachmentPatch& p) {
+      return (roi - p.centre_mm).head<2>().norm() <= p.radius_mm;
+    });
+    if (clear) {
+      env.roi_mm = roi;
+      return env;
+    }
+  }
+  throw InputError(fmt::format("seed {}: no ROI position {} mm inside the tissue edges is outside every "
+                               "attachment disc (attachments.fraction = {})",
+                               seed, margin, config.attachments.fraction));
+}
+
+std::string describe(const Environment& environment) {
+  std::string out = fmt::format("environment of seed {}: ROI at ({:.1f}, {:.1f}) mm; {} attachment points:",
+                                environment.seed, environment.roi_mm.x(), environment.roi_mm.y(),
+                                environment.attachments.size());
+  for (const AttachmentPatch& p : environment.attachments) {
+    out += fmt::format(" {}@({:.0f},{:.0f})", block_label(p.block), p.centre_mm.x(), p.centre_mm.y());
+  }
+  return out;
+}
+
+}  // namespace fras::framework

@@ -1,0 +1,39 @@
+#pragma once
+/// Random environments of the paper's evaluation (§IV, DESIGN.md "attachment points" and "ROI"):
+/// per seed, a fraction f of the N×N blocks each holds one attachment-point disc at a random
+/// point, and the ROI lies on the support under the tissue, at least `roi.margin_mm` inside the
+/// edges and outside every disc. The environment depends only on the seed and the config, not
+/// on the scenario, so standard, ignore_aps and nolimit run on the same tissues (§IV-A).
+
+#include "core/config.hpp"
+#include "core/types.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fras::framework {
+
+/// One attachment point: a disc on the tissue's bottom face (z = 0), tissue frame, mm.
+struct AttachmentPatch {
+  BlockId block;           ///< the grid block that holds it
+  Vec3 centre_mm;          ///< z = 0
+  double radius_mm = 5.0;  ///< configured radius, clamped to half the smaller block side
+};
+
+struct Environment {
+  std::uint64_t seed = 0;
+  Vec3 roi_mm = Vec3::Zero();  ///< p_ROI on the support, z = 0
+  std::vector<AttachmentPatch> attachments;
+  double x_min_mm = 0, x_max_mm = 0, y_min_mm = 0, y_max_mm = 0;  ///< tissue extent at rest
+};
+
+/// Draws the environment for `seed`. Blocks use the awareness grid N over the box extent
+/// (tissue.size_mm, centred at the origin).
+/// @throws InputError if no ROI position satisfies the margin and the AP discs (after 10000 draws).
+Environment make_environment(const Config& config, std::uint64_t seed);
+
+/// One line per patch and the ROI, for the trace.
+std::string describe(const Environment& environment);
+
+}  // namespace fras::framework
