@@ -51,23 +51,24 @@ Environment make_environment(const Config& config, std::uint64_t seed) {
   for (int attempt = 0; attempt < 10000; ++attempt) {
     const Vec3 roi(rng.uniform(env.x_min_mm + margin, env.x_max_mm - margin),
                    rng.uniform(env.y_min_mm + margin, env.y_max_mm - margin), 0.0);
-    const bool clear = std::none_of(env.attachments.begin(), env.attachments.end(), [&](const AttachmentPatch& p) {
-      return (roi - p.centre_mm).head<2>().norm() <= p.radius_mm;
-    });
+    const bool clear = std::none_of(
+        env.attachments.begin(), env.attachments.end(),
+        [&](const AttachmentPatch& p) { return (roi - p.centre_mm).head<2>().norm() <= p.radius_mm; });
     if (clear) {
       env.roi_mm = roi;
       return env;
     }
   }
-  throw InputError(fmt::format("seed {}: no ROI position {} mm inside the tissue edges is outside every "
-                               "attachment disc (attachments.fraction = {})",
-                               seed, margin, config.attachments.fraction));
+  throw InputError(
+      fmt::format("seed {}: no ROI position {} mm inside the tissue edges is outside every "
+                  "attachment disc (attachments.fraction = {})",
+                  seed, margin, config.attachments.fraction));
 }
 
 std::string describe(const Environment& environment) {
-  std::string out = fmt::format("environment of seed {}: ROI at ({:.1f}, {:.1f}) mm; {} attachment points:",
-                                environment.seed, environment.roi_mm.x(), environment.roi_mm.y(),
-                                environment.attachments.size());
+  std::string out = fmt::format(
+      "environment of seed {}: ROI at ({:.1f}, {:.1f}) mm; {} attachment points:", environment.seed,
+      environment.roi_mm.x(), environment.roi_mm.y(), environment.attachments.size());
   for (const AttachmentPatch& p : environment.attachments) {
     out += fmt::format(" {}@({:.0f},{:.0f})", block_label(p.block), p.centre_mm.x(), p.centre_mm.y());
   }

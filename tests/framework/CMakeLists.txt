@@ -1,0 +1,1 @@
+fras_add_test(framework_test scenario_test.cpp)

@@ -1,0 +1,74 @@
+#include "framework/scenario.hpp"
+
+#include "core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fras::framework {
+namespace {
+
+TEST(Environment, SameSeedSameEnvironment) {
+  const Config config;
+  const Environment a = make_environment(config, 42), b = make_environment(config, 42);
+  ASSERT_EQ(a.attachments.size(), b.attachments.size());
+  EXPECT_EQ(a.roi_mm, b.roi_mm);
+  for (std::size_t k = 0; k < a.attachments.size(); ++k) {
+    EXPECT_EQ(a.attachments[k].centre_mm, b.attachments[k].centre_mm);
+  }
+  EXPECT_NE(make_environment(config, 43).roi_mm, a.roi_mm);
+}
+
+TEST(Environment, FractionOfBlocksHoldOneDiscInsideTheBlock) {
+  Config config;
+  config.attachments.fraction = 0.3;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    const Environment env = make_environment(config, seed);
+    ASSERT_EQ(env.attachments.size(), 15u);  // round(0.3 · 49)
+    for (std::size_t k = 0; k < env.attachments.size(); ++k) {
+      const AttachmentPatch& p = env.attachments[k];
+      if (k > 0) {
+        EXPECT_NE(p.block, env.attachments[k - 1].block) << "one disc per block";
+      }
+      const double bx = 100.0 / 7, by = 120.0 / 7;
+      const double x0 = -50.0 + (p.block.i - 1) * bx, y0 = -60.0 + (p.block.j - 1) * by;
+      EXPECT_GE(p.centre_mm.x() - p.radius_mm, x0 - 1e-9);
+      EXPECT_LE(p.centre_mm.x() + p.radius_mm, x0 + bx + 1e-9);
+      EXPECT_GE(p.centre_mm.y() - p.radius_mm, y0 - 1e-9);
+      EXPECT_LE(p.centre_mm.y() + p.radius_mm, y0 + by + 1e-9);
+      EXPECT_DOUBLE_EQ(p.centre_mm.z(), 0.0);
+    }
+  }
+}
+
+TEST(Environment, RoiInsideMarginAndOutsideEveryDisc) {
+  Config config;
+  config.attachments.fraction = 0.7;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const Environment env = make_environment(config, seed);
+    EXPECT_GE(env.roi_mm.x(), -50.0 + 15.0);
+    EXPECT_LE(env.roi_mm.x(), 50.0 - 15.0);
+    EXPECT_GE(env.roi_mm.y(), -60.0 + 15.0);
+    EXPECT_LE(env.roi_mm.y(), 60.0 - 15.0);
+    EXPECT_DOUBLE_EQ(env.roi_mm.z(), 0.0);
+    for (const AttachmentPatch& p : env.attachments) {
+      EXPECT_GT((env.roi_mm - p.centre_mm).head<2>().norm(), p.radius_mm);
+    }
+  }
+}
+
+TEST(Environment, DiscRadiusClampedToHalfABlockOnFineGrids) {
+  Config config;
+  config.awareness.grid = 30;  // blocks of 3.33 × 4 mm
+  const Environment env = make_environment(config, 3);
+  ASSERT_FALSE(env.attachments.empty());
+  EXPECT_NEAR(env.attachments.front().radius_mm, 100.0 / 30 / 2, 1e-12);
+}
+
+TEST(Environment, NoFractionNoDiscs) {
+  Config config;
+  config.attachments.fraction = 0.0;
+  EXPECT_TRUE(make_environment(config, 1).attachments.empty());
+}
+
+}  // namespace
+}  // namespace fras::framework
