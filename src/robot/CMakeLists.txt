@@ -1,1 +1,3 @@
-# Module robot: sources are added to the fras library as they are written.
+# Module robot: dVRK PSM kinematics, the CRTK-named arm interface and the simulated PSM.
+target_sources(fras PRIVATE trapezoid.cpp psm_kinematics.cpp)
+target_link_libraries(fras PRIVATE fmt::fmt)
