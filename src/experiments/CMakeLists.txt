@@ -1,1 +1,1 @@
-# Module experiments: sources are added to the fras library as they are written.
+target_sources(fras PRIVATE campaign.cpp) target_link_libraries(fras PRIVATE nlohmann_json::nlohmann_json)

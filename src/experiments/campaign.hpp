@@ -1,0 +1,48 @@
+#pragma once
+/// Campaigns of episodes (§IV-A): many seeds run in parallel, summarised per scenario.
+/// Each episode depends only on its config and seed, so results are identical whatever the
+/// number of threads or MPI ranks.
+
+#include "framework/episode.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fras::experiments {
+
+/// The §IV-A figures of one scenario.
+struct ScenarioSummary {
+  framework::ScenarioKind scenario = framework::ScenarioKind::standard;
+  int episodes = 0;
+  double success_rate = 0.0;  ///< share of episodes with visibility ≥ δ
+  double visibility_mean = 0.0, visibility_std = 0.0;
+  int replans_lateral = 0;  ///< episodes that re-planned a lateral move (Scenario B)
+  int replans_regrasp = 0;  ///< episodes that re-grasped (Scenario C)
+  double max_force_mean_n = 0.0, max_force_std_n = 0.0, max_force_peak_n = 0.0;
+  double plan_ms_mean = 0.0;
+  double sim_ms_per_tick_mean = 0.0;
+  double wall_s = 0.0;  ///< wall time of the whole scenario
+};
+
+using EpisodeRunner = std::function<framework::EpisodeResult(std::uint64_t seed)>;
+/// Called after each finished episode with (finished, total).
+using Progress = std::function<void(int, int)>;
+
+/// Runs `runner` for every seed on `jobs` threads (0 = all cores); results in seed order.
+/// An episode that throws stops the campaign with that error after the running ones finish.
+std::vector<framework::EpisodeResult> run_episodes(const std::vector<std::uint64_t>& seeds, int jobs,
+                                                   const EpisodeRunner& runner,
+                                                   const Progress& progress = {});
+
+/// Mean, sample std (n − 1) and counts over the episodes; `wall_s` as measured by the caller.
+ScenarioSummary summarize(framework::ScenarioKind scenario,
+                          const std::vector<framework::EpisodeResult>& results, double wall_s);
+
+std::string to_json(const ScenarioSummary& summary);
+/// A fixed-width table row, and its header, for the terminal.
+std::string summary_header();
+std::string summary_row(const ScenarioSummary& summary);
+
+}  // namespace fras::experiments

@@ -1,0 +1,71 @@
+#include "framework/episode.hpp"
+
+#include "core/errors.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+namespace fras::framework {
+
+const char* to_string(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::standard: return "standard";
+    case ScenarioKind::ignore_aps: return "ignore_aps";
+    case ScenarioKind::nolimit: return "nolimit";
+  }
+  return "?";
+}
+
+ScenarioKind parse_scenario(const std::string& name) {
+  for (ScenarioKind kind : {ScenarioKind::standard, ScenarioKind::ignore_aps, ScenarioKind::nolimit}) {
+    if (name == to_string(kind)) return kind;
+  }
+  throw InputError(fmt::format("--scenario: expected one of standard, ignore_aps, nolimit, got '{}'", name));
+}
+
+Config scenario_config(Config config, ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::standard: break;
+    case ScenarioKind::ignore_aps: config.reasoner.ignore_aps_first_grasp = true; break;
+    case ScenarioKind::nolimit: config.force.limit_n = 0.0; break;
+  }
+  return config;
+}
+
+const char* to_string(ReplanKind kind) {
+  switch (kind) {
+    case ReplanKind::lateral: return "lateral";
+    case ReplanKind::regrasp: return "regrasp";
+    case ReplanKind::other: return "other";
+  }
+  return "?";
+}
+
+bool EpisodeResult::replanned(ReplanKind kind) const {
+  return std::any_of(replans.begin(), replans.end(), [kind](const Replan& r) { return r.kind == kind; });
+}
+
+std::string to_json(const EpisodeResult& result, bool with_curve) {
+  nlohmann::json replans = nlohmann::json::array();
+  for (const Replan& r : result.replans) {
+    replans.push_back({{"kind", to_string(r.kind)}, {"t_s", r.t_s}, {"trigger", r.trigger}});
+  }
+  nlohmann::json j = {{"seed", result.seed},
+                      {"scenario", to_string(result.scenario)},
+                      {"visible", result.visible},
+                      {"visibility", result.visibility},
+                      {"replans", replans},
+                      {"max_tool_force_N", result.max_tool_force_n},
+                      {"plan_ms", result.plan_ms},
+                      {"ticks", result.ticks},
+                      {"sim_ms_per_tick", result.sim_ms_per_tick},
+                      {"wall_s", result.wall_s},
+                      {"episode_s", result.episode_s},
+                      {"end_reason", result.end_reason}};
+  if (with_curve) j["force_curve"] = result.force_curve;
+  return j.dump();
+}
+
+}  // namespace fras::framework

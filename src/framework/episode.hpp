@@ -1,0 +1,64 @@
+#pragma once
+/// One tissue-retraction episode: its scenario, the result that `fras run` and campaigns report
+/// (DESIGN.md JSON contract), and the observer through which the loop shows what it does.
+
+#include "core/config.hpp"
+#include "core/context.hpp"
+#include "core/plan.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fras::framework {
+
+/// The three evaluation settings of §IV-A.
+enum class ScenarioKind {
+  standard,    ///< A/B: grasp away from APs; lateral move if the force limit stops the pull
+  ignore_aps,  ///< C: first grasp ignores APs; re-grasp when the force limit trips
+  nolimit,     ///< A with ε = ∞: the forces that would have been applied
+};
+const char* to_string(ScenarioKind kind);
+/// @throws InputError for an unknown name.
+ScenarioKind parse_scenario(const std::string& name);
+/// The config an episode of this scenario runs with (ignore_aps sets the first-grasp flag,
+/// nolimit sets force.limit_n = 0).
+Config scenario_config(Config config, ScenarioKind kind);
+
+/// Why the reasoner was called again.
+enum class ReplanKind { lateral, regrasp, other };
+const char* to_string(ReplanKind kind);
+
+struct Replan {
+  ReplanKind kind = ReplanKind::other;
+  double t_s = 0.0;     ///< episode time of the re-plan
+  std::string trigger;  ///< "force limit", "grasp captured nothing", "expected effect ...", ...
+};
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  ScenarioKind scenario = ScenarioKind::standard;
+  bool visible = false;     ///< visibility ≥ δ at the end (campaign success)
+  double visibility = 0.0;  ///< |P_v| / |P_close| at the end
+  std::vector<Replan> replans;
+  double max_tool_force_n = 0.0;  ///< over the episode, the measure the force limit uses
+  std::vector<double> plan_ms;    ///< each planning call
+  int ticks = 0;
+  double sim_ms_per_tick = 0.0;  ///< mean FE time per control tick that moved the tissue
+  double wall_s = 0.0;
+  double episode_s = 0.0;  ///< simulated time
+  std::string end_reason;  ///< "ROI exposed", "no admissible grasp: ...", "re-plan limit (5) reached", ...
+  /// (tool height above its grasp height in mm, tool force in N) at every pull tick.
+  std::vector<std::array<double, 2>> force_curve;
+
+  bool replanned(ReplanKind kind) const;
+};
+
+/// The episode as one JSON object (DESIGN.md keys: seed, scenario, visible, visibility, replans,
+/// max_tool_force_N, plan_ms, ticks, sim_ms_per_tick, wall_s, end_reason; plus force_curve
+/// when `with_curve`).
+std::string to_json(const EpisodeResult& result, bool with_curve);
+
+}  // namespace fras::framework

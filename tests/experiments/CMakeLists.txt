@@ -1,0 +1,1 @@
+fras_add_test(experiments_test campaign_test.cpp)
