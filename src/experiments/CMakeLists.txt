@@ -1,1 +1,2 @@
-target_sources(fras PRIVATE campaign.cpp) target_link_libraries(fras PRIVATE nlohmann_json::nlohmann_json)
+target_sources(fras PRIVATE campaign.cpp)
+target_link_libraries(fras PRIVATE nlohmann_json::nlohmann_json)

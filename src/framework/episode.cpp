@@ -68,4 +68,37 @@ std::string to_json(const EpisodeResult& result, bool with_curve) {
   return j.dump();
 }
 
+EpisodeResult episode_from_json(const std::string& text) {
+  EpisodeResult r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    r.seed = j.at("seed").get<std::uint64_t>();
+    r.scenario = parse_scenario(j.at("scenario").get<std::string>());
+    r.visible = j.at("visible").get<bool>();
+    r.visibility = j.at("visibility").get<double>();
+    for (const auto& replan : j.at("replans")) {
+      Replan item;
+      const std::string kind = replan.at("kind").get<std::string>();
+      item.kind = kind == "lateral"   ? ReplanKind::lateral
+                  : kind == "regrasp" ? ReplanKind::regrasp
+                                      : ReplanKind::other;
+      item.t_s = replan.at("t_s").get<double>();
+      item.trigger = replan.at("trigger").get<std::string>();
+      r.replans.push_back(item);
+    }
+    r.max_tool_force_n = j.at("max_tool_force_N").get<double>();
+    r.plan_ms = j.at("plan_ms").get<std::vector<double>>();
+    r.ticks = j.at("ticks").get<int>();
+    r.sim_ms_per_tick = j.at("sim_ms_per_tick").get<double>();
+    r.wall_s = j.at("wall_s").get<double>();
+    r.episode_s = j.at("episode_s").get<double>();
+    r.end_reason = j.at("end_reason").get<std::string>();
+    if (j.contains("force_curve"))
+      r.force_curve = j.at("force_curve").get<std::vector<std::array<double, 2>>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("episode JSON: {}", e.what()));
+  }
+  return r;
+}
+
 }  // namespace fras::framework

@@ -60,5 +60,8 @@ struct EpisodeResult {
 /// max_tool_force_N, plan_ms, ticks, sim_ms_per_tick, wall_s, end_reason; plus force_curve
 /// when `with_curve`).
 std::string to_json(const EpisodeResult& result, bool with_curve);
+/// Parses what to_json wrote (used to gather results across MPI ranks and to re-read --out files).
+/// @throws InputError for malformed text.
+EpisodeResult episode_from_json(const std::string& text);
 
 }  // namespace fras::framework

@@ -1,0 +1,47 @@
+#include "framework/episode.hpp"
+
+#include "core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fras::framework {
+namespace {
+
+TEST(EpisodeResult, JsonRoundTrips) {
+  EpisodeResult r;
+  r.seed = 17;
+  r.scenario = ScenarioKind::ignore_aps;
+  r.visible = true;
+  r.visibility = 0.93;
+  r.replans = {{ReplanKind::regrasp, 12.5, "force limit during pull"}, {ReplanKind::lateral, 20.0, "x"}};
+  r.max_tool_force_n = 0.61;
+  r.plan_ms = {0.4, 0.2};
+  r.ticks = 900;
+  r.sim_ms_per_tick = 1.5;
+  r.wall_s = 2.0;
+  r.episode_s = 45.0;
+  r.end_reason = "ROI exposed";
+  r.force_curve = {{0.0, 0.1}, {1.0, 0.2}};
+  const EpisodeResult back = episode_from_json(to_json(r, true));
+  EXPECT_EQ(to_json(back, true), to_json(r, true));
+  EXPECT_TRUE(back.replanned(ReplanKind::regrasp));
+  EXPECT_TRUE(back.replanned(ReplanKind::lateral));
+  EXPECT_FALSE(back.replanned(ReplanKind::other));
+}
+
+TEST(EpisodeResult, MalformedJsonIsInputError) {
+  EXPECT_THROW(episode_from_json("{\"seed\": 1}"), InputError);
+  EXPECT_THROW(episode_from_json("not json"), InputError);
+}
+
+TEST(Scenario, ParseAndConfig) {
+  EXPECT_EQ(parse_scenario("nolimit"), ScenarioKind::nolimit);
+  EXPECT_THROW(parse_scenario("fast"), InputError);
+  const Config base;
+  EXPECT_TRUE(scenario_config(base, ScenarioKind::ignore_aps).reasoner.ignore_aps_first_grasp);
+  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::nolimit).force.limit_n, 0.0);
+  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::standard).force.limit_n, 0.5);
+}
+
+}  // namespace
+}  // namespace fras::framework
