@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Reproduces the paper's §IV with fras (EXPERIMENTS.md): 100 episodes each of standard,
+# ignore_aps and nolimit at N = 7, ε = 0.5 N, δ = 70% on the same seeds, Table I with
+# `fras plan-bench` for both encodings, and the figures (gnuplot PNGs) made from the JSON.
+# Usage: bash scripts/reproduce.sh [OUT_DIR]   (default out/reproduce; figures in docs/figures)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+out="${1:-out/reproduce}"
+episodes="${FRAS_EPISODES:-100}"
+runs="${FRAS_PLAN_RUNS:-25}"
+jobs="${FRAS_JOBS:-$(nproc)}"
+fras=build/release/apps/fras/fras
+mkdir -p "$out" docs/figures
+[[ -x "$fras" ]] || { bash scripts/setup.sh; cmake --preset release >/dev/null; cmake --build --preset release -j "$jobs"; }
+
+timed() {  # timed NAME COMMAND...: runs it, keeps stdout in $out/NAME.txt and the wall time in $out/NAME.time
+  local name="$1"; shift
+  local start end
+  start=$(date +%s.%N)
+  "$@" | tee "$out/$name.txt"
+  end=$(date +%s.%N)
+  python3 -c "print(f'{$end - $start:.1f}')" > "$out/$name.time"
+  echo "== $name: $(cat "$out/$name.time") s"
+}
+
+total_start=$(date +%s)
+for scenario in standard ignore_aps nolimit; do
+  timed "campaign_$scenario" "$fras" campaign --scenario "$scenario" --episodes "$episodes" --seed0 1 \
+    --jobs "$jobs" --out "$out/episodes_$scenario.jsonl" --json
+done
+for encoding in fras paper; do
+  timed "plan_bench_$encoding" "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" \
+    --encoding "$encoding" --json
+done
+echo "== total: $(( $(date +%s) - total_start )) s" | tee "$out/total.time"
+
+python3 scripts/figures/extract.py "$out"
+for plot in scripts/figures/*.gp; do
+  gnuplot -e "data='$out'; outdir='docs/figures'" "$plot"
+done
+echo "figures written to docs/figures"
