@@ -1,1 +1,1 @@
-fras_add_test(robot_test trapezoid_test.cpp psm_kinematics_test.cpp)
+fras_add_test(robot_test trapezoid_test.cpp psm_kinematics_test.cpp simulated_psm_test.cpp)
