@@ -1,0 +1,1 @@
+fras_add_test(awareness_test block_grid_test.cpp situation_awareness_test.cpp)
