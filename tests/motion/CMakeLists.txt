@@ -1,0 +1,1 @@
+fras_add_test(motion_test primitive_test.cpp)
