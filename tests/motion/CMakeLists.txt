@@ -1,1 +1,1 @@
-fras_add_test(motion_test primitive_test.cpp)
+fras_add_test(motion_test primitive_test.cpp psm_execution_test.cpp)
