@@ -35,22 +35,33 @@ TEST(PsmKinematics, ZeroPoseShaftPointsDownTheBaseZ) {
   EXPECT_NEAR(tip.linear().col(2).z(), -1.0, 1e-12);
 }
 
-TEST(PsmKinematics, ForwardInverseRoundTripOverJointSpace) {
+// Random joints over 98 % of every range, insertion ≥ 30 mm: IK of FK returns a pose equal to the
+// sampled one. Returns the number of round trips.
+int round_trips(int count) {
   const PsmKinematics k = PsmKinematics::large_needle_driver();
   std::mt19937 rng(7);
   int solved = 0;
-  for (int n = 0; n < 2000; ++n) {
+  for (int n = 0; n < count; ++n) {
     JointVector q = random_joints(k, rng, 0.98);
     q(2) = std::max(q(2), 30.0);  // keep the wrist out of the RCM
     const Eigen::Isometry3d tip = k.forward(q);
     const IkSolution ik = k.inverse(tip, q);
-    ASSERT_TRUE(ik) << ik.reason << " for q = " << q.transpose();
+    EXPECT_TRUE(ik) << ik.reason << " for q = " << q.transpose();
+    if (!ik) continue;
     const Eigen::Isometry3d back = k.forward(*ik.joints);
     EXPECT_LT((back.translation() - tip.translation()).norm(), 0.1);
     EXPECT_LT((back.linear() - tip.linear()).norm(), 1e-6);
     ++solved;
   }
-  EXPECT_EQ(solved, 2000);
+  return solved;
+}
+
+TEST(PsmKinematics, ForwardInverseRoundTripOverJointSpace) {
+  EXPECT_EQ(round_trips(300), 300);
+}
+
+TEST(PsmKinematicsSlow, ForwardInverseRoundTripOverJointSpaceDensely) {
+  EXPECT_EQ(round_trips(20000), 20000);
 }
 
 }  // namespace

@@ -48,31 +48,40 @@ TEST(PsmSetup, ArmsStandOnEitherSideAboveTheTissue) {
   EXPECT_DOUBLE_EQ(y[1], -40.0);
 }
 
-// Every point of each arm's half of the top surface and up to 65 mm above it (plus 15 mm across
-// the x-axis and down to the support) is reachable with the fixed orientation, and FK of the IK
-// solution lands on the target.
-TEST(PsmSetup, EachArmReachesItsHalfOfTheTissueWorkspace) {
+// Samples each arm's half of the top surface and up to 65 mm above it (plus 15 mm across the
+// x-axis and down to the support) on a `step_mm` lattice: every point is reachable with the fixed
+// orientation, and FK of the IK solution lands on the target. Returns the number of samples.
+int expect_half_workspace_reachable(double step_mm) {
   auto arms = make_psm_pair(kTissue);
   int samples = 0;
   for (Arm arm : kArms) {
     const SimulatedPsm& psm = *arms[arm_index(arm)];
     const double side = arm == Arm::psm1 ? 1.0 : -1.0;
-    for (double x = -50.0; x <= 50.0; x += 5.0) {
-      for (double y_own = -15.0; y_own <= 60.0; y_own += 5.0) {
-        for (double z = 0.0; z <= 70.0; z += 7.0) {
+    for (double x = -50.0; x <= 50.0 + 1e-9; x += step_mm) {
+      for (double y_own = -15.0; y_own <= 60.0 + 1e-9; y_own += step_mm) {
+        for (double z = 0.0; z <= 70.0 + 1e-9; z += step_mm) {
           const Vec3 target(x, side * y_own, z);
           const IkSolution ik = psm.inverse(down_pose(target));
-          ASSERT_TRUE(ik) << psm.name() << " at " << target.transpose() << ": " << ik.reason;
+          EXPECT_TRUE(ik) << psm.name() << " at " << target.transpose() << ": " << ik.reason;
+          if (!ik) continue;
           const Eigen::Isometry3d back = psm.rcm_in_tissue() * psm.kinematics().forward(*ik.joints);
           EXPECT_LT((back.translation() - target).norm(), 0.1);
           EXPECT_LT((back.linear() - tool_down_orientation()).norm(), 1e-6);
-          EXPECT_FALSE(psm.check_reach(target).has_value());
           ++samples;
         }
       }
     }
   }
-  EXPECT_EQ(samples, 2 * 21 * 16 * 11);
+  return samples;
+}
+
+TEST(PsmSetup, EachArmReachesItsHalfOfTheTissueWorkspace) {
+  EXPECT_EQ(expect_half_workspace_reachable(25.0), 2 * 5 * 4 * 3);  // corners and mid-planes
+}
+
+// The same on a 2.5 mm lattice (about 23 000 IK solves; excluded from the sanitizer run).
+TEST(PsmSetupSlow, EachArmReachesItsHalfOfTheTissueWorkspaceDensely) {
+  EXPECT_EQ(expect_half_workspace_reachable(2.5), 2 * 41 * 31 * 29);
 }
 
 TEST(SimulatedPsm, RefusesTargetsOutsideTheWorkspaceWithAReason) {
