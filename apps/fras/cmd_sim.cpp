@@ -1,24 +1,140 @@
-// fras sim: not built yet; its module is sim (issue 3).
+// fras sim: grasp the top surface at (X, Y) mm and lift vertically in 1 mm steps, printing the
+// tool force per step (DESIGN.md contract table; issue 3, point 7).
 
 #include "command.hpp"
+#include "core/errors.hpp"
+#include "sim/mesh.hpp"
+#include "sim/mesh_io.hpp"
+#include "sim/simulation.hpp"
+#include "sim/vtk_series.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
+#include <optional>
+#include <sstream>
 
 namespace fras::cli {
+namespace {
+
+struct SimOptions {
+  CommonOptions common;
+  std::string grasp;
+  double lift_mm = 0.0;
+  std::string mesh;
+  std::string vtk;
+  std::vector<std::string> aps;
+};
+
+std::pair<double, double> parse_xy(const std::string& text, const char* option) {
+  std::istringstream in(text);
+  double x = 0.0, y = 0.0;
+  char comma = 0;
+  if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(x) || !std::isfinite(y)) {
+    throw InputError(fmt::format("{} {}: expected X,Y in mm (e.g. 10,-20)", option, text));
+  }
+  return {x, y};
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t mid = values.size() / 2;
+  return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+}
+
+int run_sim(const SimOptions& options) {
+  Config config = options.common.load();
+  const auto [gx, gy] = parse_xy(options.grasp, "--grasp");
+  if (!(options.lift_mm > 0.0) || !std::isfinite(options.lift_mm)) {
+    throw InputError(fmt::format("--lift {}: expected a positive height in mm", options.lift_mm));
+  }
+  const std::string mesh_path = options.mesh.empty() ? config.tissue.mesh : options.mesh;
+  sim::TetMesh mesh = mesh_path.empty() ? sim::make_box_mesh(config.tissue) : sim::read_mesh(mesh_path);
+  std::vector<sim::AttachmentDisc> discs;
+  for (const auto& ap : options.aps) {
+    const auto [ax, ay] = parse_xy(ap, "--ap");
+    discs.push_back({Vec3(ax, ay, 0.0), config.attachments.patch_radius_mm});
+  }
+  const int nodes = mesh.node_count(), tets = mesh.tet_count();
+  // The tip starts on the top surface: at (X, Y) and the height of the nearest top node.
+  double tip_z = 0.0, best = 1e300;
+  for (int v : mesh.top_nodes) {
+    const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+    const double d = std::hypot(p.x() - gx, p.y() - gy);
+    if (d < best) {
+      best = d;
+      tip_z = p.z();
+    }
+  }
+  sim::TissueSimulation simulation(config, std::move(mesh), discs);
+  std::optional<sim::VtkSeriesWriter> vtk;
+  if (!options.vtk.empty()) vtk.emplace(options.vtk);
+  const Arm arm = gy >= 0.0 ? Arm::psm1 : Arm::psm2;  // PSM1 on the +y side (§III-A)
+  const Vec3 start(gx, gy, tip_z);
+  std::array<Vec3, 2> tips{start, start};
+  simulation.step(tips);  // settle under gravity on the support
+  if (vtk) vtk->write(simulation, 0.0);
+  const int captured = simulation.grasp(arm, start);
+  fmt::print("fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n", nodes,
+             tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);
+  if (captured == 0) fmt::print("fras sim: the grasp captured no node; the tool lifts nothing\n");
+  const int steps = static_cast<int>(std::ceil(options.lift_mm - 1e-9));
+  std::vector<double> heights, forces, tick_ms, max_node, max_ap;
+  std::vector<int> iterations;
+  fmt::print("{:>10} {:>14} {:>14} {:>12} {:>8} {:>9} {:>10}\n", "height_mm", "tool_force_N", "max_node_N",
+             "max_ap_N", "newton", "halvings", "tick_ms");
+  for (int k = 1; k <= steps; ++k) {
+    const double h = std::min(static_cast<double>(k), options.lift_mm);
+    tips[static_cast<std::size_t>(arm_index(arm))] = start + Vec3(0.0, 0.0, h);
+    const sim::TickResult r = simulation.step(tips);
+    heights.push_back(h);
+    forces.push_back(r.tool_force_n[static_cast<std::size_t>(arm_index(arm))]);
+    max_node.push_back(r.max_node_force_n);
+    max_ap.push_back(r.max_ap_force_n);
+    iterations.push_back(r.newton_iterations);
+    tick_ms.push_back(r.wall_ms);
+    fmt::print("{:>10.1f} {:>14.5f} {:>14.5f} {:>12.5f} {:>8d} {:>9d} {:>10.2f}\n", h, forces.back(),
+               r.max_node_force_n, r.max_ap_force_n, r.newton_iterations, r.halvings, r.wall_ms);
+    if (vtk) vtk->write(simulation, static_cast<double>(k) * config.motion.tick_s);
+  }
+  const double factor_ms = simulation.time_factorization_ms();
+  fmt::print("fras sim: median tick {:.2f} ms, one numeric factorisation {:.2f} ms\n", median(tick_ms), factor_ms);
+  if (vtk) fmt::print("fras sim: ParaView series in {}\n", vtk->pvd_path().string());
+  if (options.common.json) {
+    nlohmann::json out;
+    out["heights_mm"] = heights;
+    out["tool_force_N"] = forces;
+    out["max_node_force_N"] = max_node;
+    out["max_ap_force_N"] = max_ap;
+    out["newton_iters"] = iterations;
+    out["tick_ms"] = tick_ms;
+    out["tick_ms_median"] = median(tick_ms);
+    out["factor_ms"] = factor_ms;
+    out["nodes"] = nodes;
+    out["tets"] = tets;
+    out["captured_nodes"] = captured;
+    out["weight_N"] = simulation.weight_n();
+    fmt::print("{}\n", out.dump());
+  }
+  return kExitOk;
+}
+
+}  // namespace
 
 void add_sim_command(CLI::App& app, Handler& handler) {
-  auto options = std::make_shared<CommonOptions>();
+  auto options = std::make_shared<SimOptions>();
   CLI::App* command = app.add_subcommand("sim", "Grasp the tissue at a point and lift it (FE simulation)");
-  add_common_options(*command, *options);
-  command->allow_extras();
-  command->callback([&handler] {
-    handler = [] {
-      fmt::print(stderr, "fras sim: not available yet: module sim (issue 3) is not built\n");
-      return kExitInternal;
-    };
-  });
+  add_common_options(*command, options->common);
+  command->add_option("--grasp", options->grasp, "Grasp point X,Y on the top surface, mm")->required();
+  command->add_option("--lift", options->lift_mm, "Lift height, mm (1 mm per tick)")->required();
+  command->add_option("--mesh", options->mesh, "Tetrahedral mesh (.msh, .vtk, .vtu); default: the box of tissue.*");
+  command->add_option("--vtk", options->vtk, "Write a VTU + PVD time series for ParaView into this folder");
+  command->add_option("--ap", options->aps, "Attachment point X,Y mm (repeatable; radius attachments.patch_radius_mm)");
+  command->callback([&handler, options] { handler = [options] { return run_sim(*options); }; });
 }
 
 }  // namespace fras::cli

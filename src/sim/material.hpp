@@ -1,0 +1,115 @@
+#pragma once
+/// Hyperelastic materials for linear tetrahedra: energy density Ψ(F), first Piola–Kirchhoff
+/// stress P = ∂Ψ/∂F and its derivative, and per-element energy, gradient and (optionally
+/// PSD-projected) Hessian. SI units inside: F dimensionless, Ψ in J/m³, P in Pa, positions in m.
+
+#include "core/config.hpp"
+
+#include <Eigen/Core>
+
+#include <memory>
+
+namespace fras::sim {
+
+using Mat3 = Eigen::Matrix3d;
+/// ∂P/∂F acting on vec(F), column-major: index i + 3 j for entry (i, j).
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+/// Node positions of one tet as columns, m.
+using TetPositions = Eigen::Matrix<double, 3, 4>;
+
+/// Lamé parameters in Pa.
+struct Lame {
+  double mu_pa = 0.0;
+  double lambda_pa = 0.0;
+};
+
+/// μ = E / (2(1+ν)), λ = Eν / ((1+ν)(1−2ν)).
+/// @throws InputError unless E > 0 and −1 < ν < 0.5.
+Lame lame_from_young(double young_pa, double poisson_ratio);
+
+/// Rest geometry of a linear tet: shape-function gradients g_a (1/m, columns, Σ g_a = 0) so
+/// that F = Σ_a x_a g_aᵀ, and the rest volume (m³).
+struct TetGeometry {
+  Eigen::Matrix<double, 3, 4> grad;
+  double volume_m3 = 0.0;
+};
+
+/// @param rest rest positions (m) as columns; must be positively oriented.
+TetGeometry tet_geometry(const TetPositions& rest);
+
+/// Deformation gradient F = Σ_a x_a g_aᵀ.
+inline Mat3 deformation_gradient(const TetGeometry& geometry, const TetPositions& x) {
+  return x * geometry.grad.transpose();
+}
+
+class Material {
+ public:
+  virtual ~Material() = default;
+  /// Ψ(F), J/m³.
+  virtual double energy_density(const Mat3& F) const = 0;
+  /// P(F) = ∂Ψ/∂F, Pa.
+  virtual Mat3 stress(const Mat3& F) const = 0;
+  /// ∂P/∂F (9×9, Pa); with `project`, a positive semi-definite modification.
+  virtual Mat9 stress_derivative(const Mat3& F, bool project) const = 0;
+
+  /// Element energy V Ψ (J), gradient (N, ordering 3a + i) and Hessian (N/m); any output may
+  /// be null. With `project` the Hessian is positive semi-definite (projected Newton).
+  virtual void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
+                       Mat12* hessian, bool project) const;
+};
+
+/// St Venant–Kirchhoff: Ψ = μ E:E + λ/2 tr(E)², E = (FᵀF − I)/2, P = F S, S = 2μE + λ tr(E) I.
+/// Projection (analytic, no eigendecomposition of the 12×12): the Hessian splits into the
+/// geometric part tr(δF S δFᵀ) and the material part 2μ δE:δE + λ tr(δE)², which is PSD; the
+/// stress S in the geometric part is replaced by its PSD part S₊ (eigenvalues clamped at 0).
+/// Exact whenever S ⪰ 0, PSD always.
+class StVenantKirchhoff final : public Material {
+ public:
+  explicit StVenantKirchhoff(Lame lame) : lame_(lame) {}
+  double energy_density(const Mat3& F) const override;
+  Mat3 stress(const Mat3& F) const override;
+  Mat9 stress_derivative(const Mat3& F, bool project) const override;
+  void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient, Mat12* hessian,
+               bool project) const override;
+
+ private:
+  Lame lame_;
+};
+
+/// Stable Neo-Hookean (Smith, de Goes, Kim 2018, ACM TOG 37(2), Eq. 14 without the log term):
+/// Ψ = μ/2 (I_C − 3) + λ'/2 (J − α)², α = 1 + μ/λ', λ' = λ + μ so that the small-strain limit
+/// is linear elasticity with (μ, λ). Rest-stable, defined for inverted F. Projection: 9×9
+/// eigenvalue clamp.
+class StableNeoHookean final : public Material {
+ public:
+  explicit StableNeoHookean(Lame lame) : lame_(lame) {}
+  double energy_density(const Mat3& F) const override;
+  Mat3 stress(const Mat3& F) const override;
+  Mat9 stress_derivative(const Mat3& F, bool project) const override;
+
+ private:
+  Lame lame_;
+};
+
+/// Corotated linear elasticity (Sifakis & Barbič 2012, "FEM simulation of 3D deformable
+/// solids", §5.3): Ψ = μ |F − R|² + λ/2 tr(RᵀF − I)², F = R S the polar decomposition.
+/// ∂R follows from R ᵀδF − δFᵀR = W S + S W, W = Rᵀ δR. Projection: 9×9 eigenvalue clamp.
+class CorotatedLinear final : public Material {
+ public:
+  explicit CorotatedLinear(Lame lame) : lame_(lame) {}
+  double energy_density(const Mat3& F) const override;
+  Mat3 stress(const Mat3& F) const override;
+  Mat9 stress_derivative(const Mat3& F, bool project) const override;
+
+ private:
+  Lame lame_;
+};
+
+std::unique_ptr<Material> make_material(MaterialModel model, Lame lame);
+
+/// Clamps the negative eigenvalues of a symmetric 9×9 matrix to zero.
+Mat9 project_psd(const Mat9& matrix);
+
+}  // namespace fras::sim

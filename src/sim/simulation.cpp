@@ -1,0 +1,705 @@
+#include "sim/simulation.hpp"
+
+#include "core/errors.hpp"
+
+#include <Eigen/Geometry>
+#include "sim/material.hpp"
+#include "sim/sparse_cholesky.hpp"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+namespace fras::sim {
+namespace {
+
+constexpr double kMm = 1e-3;           // m per mm
+constexpr double kBarrierGap = 5e-6;   // d̂, m (see the header)
+constexpr double kArmijo = 1e-4;
+constexpr double kMinStep = 1e-10;
+constexpr Ordering kDefaultOrdering = Ordering::amd;
+constexpr Factorization kDefaultFactorization = Factorization::automatic;
+constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
+
+enum NodeKind : std::uint8_t { kFree = 0, kAttached = 1, kGraspPsm1 = 2, kGraspPsm2 = 3 };
+
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// IPC barrier b(d) = −(d − d̂)² ln(d/d̂) and its first two derivatives (d < d̂).
+double barrier(double d) { return -(d - kBarrierGap) * (d - kBarrierGap) * std::log(d / kBarrierGap); }
+double barrier_d1(double d) {
+  return -2.0 * (d - kBarrierGap) * std::log(d / kBarrierGap) - (d - kBarrierGap) * (d - kBarrierGap) / d;
+}
+double barrier_d2(double d) {
+  const double r = (d - kBarrierGap) / d;
+  return -2.0 * std::log(d / kBarrierGap) - 4.0 * r + r * r;
+}
+
+}  // namespace
+
+struct TissueSimulation::Impl {
+  TissueConfig tissue;
+  SolverConfig solver;
+  GraspConfig grasp_config;
+  TetMesh mesh;
+  std::vector<AttachmentDisc> discs;
+  std::unique_ptr<Material> material;
+
+  int n = 0;                          // nodes
+  std::vector<TetGeometry> geometry;  // per tet
+  Eigen::VectorXd x;                  // current positions, m, 3n
+  Eigen::VectorXd rest;               // rest positions, m
+  Eigen::VectorXd mass;               // lumped nodal mass, kg
+  double weight = 0.0;                // N
+  double gravity = 0.0;               // m/s²
+  double kappa = 0.0;                 // barrier stiffness, N/m
+  bool support = true;
+
+  std::vector<std::uint8_t> kind;
+  std::vector<int> ap_nodes;
+  std::array<std::vector<int>, 2> grasped;
+  std::array<std::vector<Eigen::Vector3d>, 2> grasp_offset;  // m
+  std::array<Eigen::Vector3d, 2> grasp_tip{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // m, last solved
+
+  // Newton system on the free dofs: upper triangle in CSC, scatter map per element.
+  bool pattern_dirty = true;
+  bool factor_valid = false;  // the factor holds a definite matrix of the current pattern
+  long factorizations = 0;
+  double gravity_scale = 1.0;  // < 1 only while a zero-increment settle is ramped
+  bool need_solve = true;
+  int pattern_version = 0;
+  std::vector<int> free_index;  // per dof, −1 if Dirichlet
+  std::vector<int> free_dofs;   // free dof → global dof
+  std::vector<int> col_ptr, row_index;
+  std::vector<int> scatter;     // 144 per tet
+  std::vector<int> diag_pos;    // per free dof
+  std::vector<double> values;
+  std::unique_ptr<SparseCholesky> cholesky = std::make_unique<SparseCholesky>(kDefaultOrdering, kDefaultFactorization);
+
+  // Threads: each has its own gradient and matrix values, summed after the element loop.
+  int threads = 1;
+  std::unique_ptr<tbb::task_arena> arena;
+  std::vector<std::vector<double>> thread_values;
+  std::vector<Eigen::VectorXd> thread_gradient;
+  std::vector<double> thread_energy;
+  std::vector<char> thread_valid;
+
+  // Predictor and dynamics.
+  Eigen::VectorXd last_dx;                // change of x over the last solved tick
+  Eigen::Matrix<double, 6, 1> last_tool_increment = Eigen::Matrix<double, 6, 1>::Zero();
+  int last_pattern_version = -1;
+  Eigen::VectorXd velocity;               // m/s (dynamic)
+  Eigen::VectorXd inertia_target;         // x̃ (dynamic)
+  double inertia_weight = 0.0;            // 1/Δt² of the current sub-step (dynamic)
+
+  Eigen::VectorXd gradient;               // 3n, ∂E/∂x at the last assembly, N
+  std::vector<Vec3> reactions;            // N
+  std::vector<Vec3> rest_mm;
+  TickResult result;
+  int tick = 0;
+
+  Impl(const TissueConfig& tissue_config, const SolverConfig& solver_config, const GraspConfig& grasp_settings,
+       TetMesh tet_mesh, std::vector<AttachmentDisc> attachment_discs)
+      : tissue(tissue_config),
+        solver(solver_config),
+        grasp_config(grasp_settings),
+        mesh(std::move(tet_mesh)),
+        discs(std::move(attachment_discs)) {
+    validate_mesh(mesh);
+    if (!(tissue.density_kg_m3 > 0.0)) throw InputError("tissue.density_kg_m3: expected > 0");
+    if (!(tissue.gravity_m_s2 >= 0.0)) throw InputError("tissue.gravity_m_s2: expected >= 0");
+    if (!(solver.tolerance > 0.0)) throw InputError("solver.tolerance: expected > 0");
+    if (solver.max_newton_iterations < 1) throw InputError("solver.max_newton_iterations: expected >= 1");
+    if (solver.max_halvings < 0) throw InputError("solver.max_halvings: expected >= 0");
+    if (solver.dynamic && !(solver.dt_s > 0.0)) throw InputError("solver.dt_s: expected > 0");
+    material = make_material(tissue.material, lame_from_young(tissue.young_modulus_kpa * 1e3, tissue.poisson_ratio));
+    n = mesh.node_count();
+    rest_mm = mesh.rest_mm;
+    rest.resize(3 * n);
+    for (int i = 0; i < n; ++i) rest.segment<3>(3 * i) = mesh.rest_mm[static_cast<std::size_t>(i)] * kMm;
+    x = rest;
+    mass = Eigen::VectorXd::Zero(n);
+    geometry.reserve(mesh.tets.size());
+    for (const auto& tet : mesh.tets) {
+      TetPositions p;
+      for (int a = 0; a < 4; ++a) p.col(a) = rest.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
+      geometry.push_back(tet_geometry(p));
+      for (int v : tet) mass(v) += 0.25 * tissue.density_kg_m3 * geometry.back().volume_m3;
+    }
+    gravity = tissue.gravity_m_s2;
+    weight = mass.sum() * gravity;
+    support = tissue.support;
+    // κ: the barrier force κ|b'(d̂/2)| carries 10× the mean bottom-node weight.
+    const double bottom = static_cast<double>(std::max<std::size_t>(1, mesh.bottom_nodes.size()));
+    const double load = std::max(weight, mass.sum() * 9.81) / bottom;
+    kappa = 10.0 * load / std::abs(barrier_d1(0.5 * kBarrierGap));
+
+    kind.assign(static_cast<std::size_t>(n), kFree);
+    for (int v : mesh.bottom_nodes) {
+      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+      for (const auto& disc : discs) {
+        if (std::hypot(p.x() - disc.centre_mm.x(), p.y() - disc.centre_mm.y()) <= disc.radius_mm * (1.0 + 1e-12)) {
+          kind[static_cast<std::size_t>(v)] = kAttached;
+          ap_nodes.push_back(v);
+          break;
+        }
+      }
+    }
+    threads = solver.threads > 0 ? solver.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::max(1, std::min(threads, static_cast<int>(mesh.tets.size() / 256) + 1));
+    if (threads > 1) arena = std::make_unique<tbb::task_arena>(threads);
+    set_blas_threads(solver.threads > 0 ? solver.threads : threads);
+    thread_values.resize(static_cast<std::size_t>(threads));
+    thread_gradient.assign(static_cast<std::size_t>(threads), Eigen::VectorXd::Zero(3 * n));
+    thread_energy.assign(static_cast<std::size_t>(threads), 0.0);
+    thread_valid.assign(static_cast<std::size_t>(threads), 1);
+    gradient = Eigen::VectorXd::Zero(3 * n);
+    last_dx = Eigen::VectorXd::Zero(3 * n);
+    velocity = Eigen::VectorXd::Zero(3 * n);
+    inertia_target = x;
+    reactions.assign(static_cast<std::size_t>(n), Vec3::Zero());
+  }
+
+  bool dirichlet(int node) const { return kind[static_cast<std::size_t>(node)] != kFree; }
+
+  void build_pattern() {
+    free_index.assign(static_cast<std::size_t>(3 * n), -1);
+    free_dofs.clear();
+    for (int i = 0; i < n; ++i) {
+      if (dirichlet(i)) continue;
+      for (int k = 0; k < 3; ++k) {
+        free_index[static_cast<std::size_t>(3 * i + k)] = static_cast<int>(free_dofs.size());
+        free_dofs.push_back(3 * i + k);
+      }
+    }
+    const int nf = static_cast<int>(free_dofs.size());
+    std::vector<std::vector<int>> columns(static_cast<std::size_t>(nf));
+    for (int p = 0; p < nf; ++p) columns[static_cast<std::size_t>(p)].push_back(p);
+    const auto local_free = [&](const std::array<int, 4>& tet, int local) {
+      return free_index[static_cast<std::size_t>(3 * tet[static_cast<std::size_t>(local / 3)] + local % 3)];
+    };
+    for (const auto& tet : mesh.tets) {
+      for (int a = 0; a < 12; ++a) {
+        const int p = local_free(tet, a);
+        if (p < 0) continue;
+        for (int b = 0; b < 12; ++b) {
+          const int q = local_free(tet, b);
+          if (q >= p) columns[static_cast<std::size_t>(q)].push_back(p);
+        }
+      }
+    }
+    col_ptr.assign(static_cast<std::size_t>(nf + 1), 0);
+    row_index.clear();
+    for (int q = 0; q < nf; ++q) {
+      auto& rows = columns[static_cast<std::size_t>(q)];
+      std::sort(rows.begin(), rows.end());
+      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+      row_index.insert(row_index.end(), rows.begin(), rows.end());
+      col_ptr[static_cast<std::size_t>(q + 1)] = static_cast<int>(row_index.size());
+    }
+    const auto position = [&](int p, int q) {
+      const auto begin = row_index.begin() + col_ptr[static_cast<std::size_t>(q)];
+      const auto end = row_index.begin() + col_ptr[static_cast<std::size_t>(q + 1)];
+      return static_cast<int>(std::lower_bound(begin, end, p) - row_index.begin());
+    };
+    scatter.assign(mesh.tets.size() * 144, -1);
+    for (std::size_t e = 0; e < mesh.tets.size(); ++e) {
+      for (int a = 0; a < 12; ++a) {
+        const int p = local_free(mesh.tets[e], a);
+        if (p < 0) continue;
+        for (int b = 0; b < 12; ++b) {
+          const int q = local_free(mesh.tets[e], b);
+          if (q >= p) scatter[e * 144 + static_cast<std::size_t>(12 * a + b)] = position(p, q);
+        }
+      }
+    }
+    diag_pos.resize(static_cast<std::size_t>(nf));
+    for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
+    values.assign(row_index.size(), 0.0);
+    for (auto& v : thread_values) v.assign(row_index.size(), 0.0);
+    if (nf > 0) cholesky->analyze(nf, col_ptr, row_index);
+    factor_valid = false;
+    pattern_dirty = false;
+    ++pattern_version;
+  }
+
+  /// Energy (J), gradient over all dofs (N) and the projected Hessian on the free dofs into
+  /// `values`. Returns false (and stops early) if an element is inverted or a free node reached
+  /// the support barrier's singularity.
+  bool assemble(const Eigen::VectorXd& at, bool want_gradient, bool want_hessian, double& energy,
+                bool project_hessian = true) {
+    const auto ntets = static_cast<std::ptrdiff_t>(mesh.tets.size());
+    const auto body = [&](int t) {
+      const std::ptrdiff_t begin = ntets * t / threads, end = ntets * (t + 1) / threads;
+      double local_energy = 0.0;
+      Eigen::VectorXd& g = t == 0 ? gradient : thread_gradient[static_cast<std::size_t>(t)];
+      std::vector<double>& h = t == 0 ? values : thread_values[static_cast<std::size_t>(t)];
+      if (want_gradient) g.setZero();
+      if (want_hessian) std::fill(h.begin(), h.end(), 0.0);
+      Vec12 element_gradient;
+      Mat12 element_hessian;
+      for (std::ptrdiff_t e = begin; e < end; ++e) {
+        const auto& tet = mesh.tets[static_cast<std::size_t>(e)];
+        TetPositions p;
+        for (int a = 0; a < 4; ++a) p.col(a) = at.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
+        const TetGeometry& geo = geometry[static_cast<std::size_t>(e)];
+        if ((p.col(1) - p.col(0)).dot((p.col(2) - p.col(0)).cross(p.col(3) - p.col(0))) <= 0.0) {
+          thread_valid[static_cast<std::size_t>(t)] = 0;
+          return;
+        }
+        double element_energy = 0.0;
+        material->element(geo, p, &element_energy, want_gradient ? &element_gradient : nullptr,
+                          want_hessian ? &element_hessian : nullptr, project_hessian);
+        local_energy += element_energy;
+        if (want_gradient) {
+          for (int a = 0; a < 4; ++a) g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
+        }
+        if (want_hessian) {
+          const int* map = scatter.data() + static_cast<std::size_t>(e) * 144;
+          const double* k = element_hessian.data();  // column-major; symmetric, so (a,b) = (b,a)
+          for (int i = 0; i < 144; ++i) {
+            if (map[i] >= 0) h[static_cast<std::size_t>(map[i])] += k[i];
+          }
+        }
+      }
+      thread_energy[static_cast<std::size_t>(t)] = local_energy;
+      thread_valid[static_cast<std::size_t>(t)] = 1;
+    };
+    if (threads == 1) {
+      body(0);
+    } else {
+      arena->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, threads, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                            for (int t = r.begin(); t < r.end(); ++t) body(t);
+                          },
+                          tbb::simple_partitioner());
+      });
+    }
+    for (int t = 0; t < threads; ++t) {
+      if (!thread_valid[static_cast<std::size_t>(t)]) return false;
+    }
+    energy = 0.0;
+    for (int t = 0; t < threads; ++t) energy += thread_energy[static_cast<std::size_t>(t)];
+    for (int t = 1; t < threads; ++t) {
+      if (want_gradient) gradient += thread_gradient[static_cast<std::size_t>(t)];
+      if (want_hessian) {
+        const auto& h = thread_values[static_cast<std::size_t>(t)];
+        for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
+      }
+    }
+    // Nodal terms: gravity m g z, the support barrier (free nodes), inertia (dynamic).
+    for (int i = 0; i < n; ++i) {
+      const double z = at(3 * i + 2);
+      energy += mass(i) * gravity * gravity_scale * z;
+      if (want_gradient) gradient(3 * i + 2) += mass(i) * gravity * gravity_scale;
+      if (dirichlet(i)) continue;
+      if (want_hessian) {
+        // Hessian-only regularisation m_i · 1 s⁻² (a pseudo-inertia of Δt = 1 s, ~1e-6 of the
+        // elastic stiffness): keeps the Newton matrix definite when the tissue can slide on the
+        // frictionless support without APs. It changes the search direction, not the
+        // equilibrium (the gradient is untouched).
+        for (int k = 0; k < 3; ++k) {
+          values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
+              mass(i) * kRegularisation;
+        }
+      }
+      if (support) {
+        const double d = z + kBarrierGap;
+        if (d <= 0.0) return false;
+        if (d < kBarrierGap) {
+          energy += kappa * barrier(d);
+          if (want_gradient) gradient(3 * i + 2) += kappa * barrier_d1(d);
+          if (want_hessian) {
+            values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])])] +=
+                kappa * barrier_d2(d);
+          }
+        }
+      }
+      if (solver.dynamic) {
+        const double w = 0.5 * mass(i) * inertia_weight;
+        const Eigen::Vector3d dx = at.segment<3>(3 * i) - inertia_target.segment<3>(3 * i);
+        energy += w * dx.squaredNorm();
+        if (want_gradient) gradient.segment<3>(3 * i) += 2.0 * w * dx;
+        if (want_hessian) {
+          for (int k = 0; k < 3; ++k) {
+            values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] += 2.0 * w;
+          }
+        }
+      }
+    }
+    return std::isfinite(energy);
+  }
+
+  double free_residual() const {
+    double sum = 0.0;
+    for (int dof : free_dofs) sum += gradient(dof) * gradient(dof);
+    return std::sqrt(sum) / std::max(weight, 1e-300);
+  }
+
+  /// Newton from the current x (Dirichlet nodes already at their targets). The factorisation
+  /// of the projected Hessian is kept between iterations and ticks while the free-node
+  /// residual falls at least 4× per step (a chord/lagged-Newton step costs one solve instead
+  /// of one factorisation); otherwise, or when a lagged step fails the line search, the
+  /// Hessian is reassembled and refactorised at the current iterate.
+  bool newton(int& iterations, double& residual) {
+    const int nf = static_cast<int>(free_dofs.size());
+    std::vector<double> rhs(static_cast<std::size_t>(nf)), step(static_cast<std::size_t>(nf));
+    Eigen::VectorXd trial(3 * n);
+    double energy = 0.0;
+    bool refactor = !factor_valid;
+    double previous_residual = std::numeric_limits<double>::infinity();
+    for (int it = 0;; ++it) {
+      if (!assemble(x, true, refactor, energy)) return false;
+      residual = free_residual();
+      if (!std::isfinite(residual)) return false;
+      if (residual <= solver.tolerance || nf == 0) return true;
+      if (it >= solver.max_newton_iterations) return false;
+      if (!refactor && residual > 0.25 * previous_residual) {
+        refactor = true;
+        if (!assemble(x, true, true, energy)) return false;
+      }
+      if (refactor) {
+        factor_valid = cholesky->factorize(values);
+        ++factorizations;
+        if (!factor_valid) return false;
+      }
+      for (int p = 0; p < nf; ++p) rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
+      cholesky->solve(rhs, step);
+      ++iterations;
+      double descent = 0.0, alpha = 1.0;
+      for (int p = 0; p < nf; ++p) {
+        const int dof = free_dofs[static_cast<std::size_t>(p)];
+        const double s = step[static_cast<std::size_t>(p)];
+        if (!std::isfinite(s)) return false;
+        descent += gradient(dof) * s;
+        // Never reach the barrier's singularity d = 0: move at most 90 % of the way there.
+        if (support && dof % 3 == 2 && s < 0.0) alpha = std::min(alpha, 0.9 * (x(dof) + kBarrierGap) / -s);
+      }
+      if (descent >= 0.0) return false;  // the factor is of a definite matrix: round-off only
+      const double slack = 1e-13 * (std::abs(energy) + weight * 1e-3);
+      const double min_step = refactor ? kMinStep : 1e-3;  // a poor lagged step: refactor instead
+      bool accepted = false;
+      while (alpha >= min_step) {
+        trial = x;
+        for (int p = 0; p < nf; ++p) trial(free_dofs[static_cast<std::size_t>(p)]) += alpha * step[static_cast<std::size_t>(p)];
+        double trial_energy = 0.0;
+        if (assemble(trial, false, false, trial_energy) && trial_energy <= energy + kArmijo * alpha * descent + slack) {
+          accepted = true;
+          break;
+        }
+        alpha *= 0.5;
+      }
+      if (!accepted) {
+        if (refactor) return false;
+        refactor = true;  // retry this iterate with a fresh Hessian
+        previous_residual = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      x.swap(trial);
+      previous_residual = residual;
+      refactor = false;
+    }
+  }
+
+  void set_dirichlet_targets(const std::array<Eigen::Vector3d, 2>& tips_m) {
+    for (int arm = 0; arm < 2; ++arm) {
+      const auto& nodes = grasped[static_cast<std::size_t>(arm)];
+      for (std::size_t k = 0; k < nodes.size(); ++k) {
+        x.segment<3>(3 * nodes[k]) = tips_m[static_cast<std::size_t>(arm)] + grasp_offset[static_cast<std::size_t>(arm)][k];
+      }
+    }
+    for (int v : ap_nodes) x.segment<3>(3 * v) = rest.segment<3>(3 * v);
+  }
+
+  bool valid_state(const Eigen::VectorXd& at) {
+    double energy = 0.0;
+    return assemble(at, false, false, energy);
+  }
+
+  void compute_reactions() {
+    // At equilibrium the free-node gradient vanishes; at a Dirichlet node the constraint must
+    // supply r = ∂E/∂x_i to balance it (r is the force on the tissue; DESIGN.md: the negated
+    // residual). Σ_i r_i = total weight when nothing else holds the tissue.
+    result.tool_force_vec_n = {Vec3::Zero(), Vec3::Zero()};
+    result.max_node_force_n = 0.0;
+    result.max_ap_force_n = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const std::uint8_t k = kind[static_cast<std::size_t>(i)];
+      Vec3& r = reactions[static_cast<std::size_t>(i)];
+      r = k == kFree ? Vec3::Zero() : Vec3(gradient.segment<3>(3 * i));
+      if (k == kFree) continue;
+      const double magnitude = r.norm();
+      result.max_node_force_n = std::max(result.max_node_force_n, magnitude);
+      if (k == kAttached) result.max_ap_force_n = std::max(result.max_ap_force_n, magnitude);
+      if (k == kGraspPsm1) result.tool_force_vec_n[0] += r;
+      if (k == kGraspPsm2) result.tool_force_vec_n[1] += r;
+    }
+    for (int arm = 0; arm < 2; ++arm) {
+      result.tool_force_n[static_cast<std::size_t>(arm)] = result.tool_force_vec_n[static_cast<std::size_t>(arm)].norm();
+    }
+  }
+};
+
+TissueSimulation::TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp,
+                                   TetMesh mesh, std::vector<AttachmentDisc> attachments)
+    : impl_(std::make_unique<Impl>(tissue, solver, grasp, std::move(mesh), std::move(attachments))) {}
+
+TissueSimulation::TissueSimulation(const Config& config, TetMesh mesh, std::vector<AttachmentDisc> attachments)
+    : TissueSimulation(config.tissue, config.solver, config.grasp, std::move(mesh), std::move(attachments)) {}
+
+TissueSimulation::~TissueSimulation() = default;
+TissueSimulation::TissueSimulation(TissueSimulation&&) noexcept = default;
+TissueSimulation& TissueSimulation::operator=(TissueSimulation&&) noexcept = default;
+
+int TissueSimulation::grasp(Arm arm, const Vec3& tip_mm) {
+  if (!tip_mm.allFinite()) throw InputError(fmt::format("grasp({}): the tool tip is not finite", arm_name(arm)));
+  release(arm);
+  auto& s = *impl_;
+  const auto a = static_cast<std::size_t>(arm_index(arm));
+  const Eigen::Vector3d tip = tip_mm * kMm;
+  // 2 % slack: on a mesh whose spacing equals the capture radius, the neighbours of the node
+  // under the tip sit at exactly the radius at rest and a few hundredths of a mm further once
+  // the tissue has settled under gravity; they count as captured.
+  const double radius = s.grasp_config.capture_radius_mm * kMm * 1.02;
+  for (int i = 0; i < s.n; ++i) {
+    if (s.kind[static_cast<std::size_t>(i)] != kFree) continue;
+    const Eigen::Vector3d offset = s.x.segment<3>(3 * i) - tip;
+    if (offset.norm() <= radius) {
+      s.grasped[a].push_back(i);
+      s.grasp_offset[a].push_back(offset);
+      s.kind[static_cast<std::size_t>(i)] = arm == Arm::psm1 ? kGraspPsm1 : kGraspPsm2;
+    }
+  }
+  s.grasp_tip[a] = tip;
+  if (!s.grasped[a].empty()) {
+    s.pattern_dirty = true;
+    s.need_solve = true;
+  }
+  return static_cast<int>(s.grasped[a].size());
+}
+
+void TissueSimulation::fix_nodes(const std::vector<int>& nodes) {
+  auto& s = *impl_;
+  for (int v : nodes) {
+    if (v < 0 || v >= s.n) throw InputError(fmt::format("fix_nodes: node {} out of range [0, {})", v, s.n));
+    if (s.kind[static_cast<std::size_t>(v)] == kAttached) continue;
+    if (s.kind[static_cast<std::size_t>(v)] != kFree) {
+      throw InputError(fmt::format("fix_nodes: node {} is held by a grasp", v));
+    }
+    s.kind[static_cast<std::size_t>(v)] = kAttached;
+    s.ap_nodes.push_back(v);
+    s.x.segment<3>(3 * v) = s.rest.segment<3>(3 * v);
+  }
+  s.pattern_dirty = true;
+  s.need_solve = true;
+}
+
+void TissueSimulation::release(Arm arm) {
+  auto& s = *impl_;
+  const auto a = static_cast<std::size_t>(arm_index(arm));
+  if (s.grasped[a].empty()) return;
+  for (int v : s.grasped[a]) s.kind[static_cast<std::size_t>(v)] = kFree;
+  s.grasped[a].clear();
+  s.grasp_offset[a].clear();
+  s.pattern_dirty = true;
+  s.need_solve = true;
+}
+
+TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
+  auto& s = *impl_;
+  const double start_ms = now_ms();
+  ++s.tick;
+  std::array<Eigen::Vector3d, 2> target{s.grasp_tip[0], s.grasp_tip[1]};
+  Eigen::Matrix<double, 6, 1> increment = Eigen::Matrix<double, 6, 1>::Zero();
+  bool moved = false;
+  for (int arm = 0; arm < 2; ++arm) {
+    const auto a = static_cast<std::size_t>(arm);
+    if (!tip_mm[a].allFinite()) throw InputError(fmt::format("tick {}: tool tip of {} is not finite", s.tick, arm_name(kArms[a])));
+    if (s.grasped[a].empty()) continue;
+    target[a] = tip_mm[a] * kMm;
+    increment.segment<3>(3 * arm) = target[a] - s.grasp_tip[a];
+    if (increment.segment<3>(3 * arm).norm() > 1e-12) moved = true;
+  }
+  if (!moved && !s.need_solve && !s.solver.dynamic) {
+    TickResult unchanged = s.result;
+    unchanged.newton_iterations = 0;
+    unchanged.halvings = 0;
+    unchanged.solved = false;
+    unchanged.wall_ms = now_ms() - start_ms;
+    s.result = unchanged;
+    return unchanged;
+  }
+  if (s.pattern_dirty) s.build_pattern();
+
+  const Eigen::VectorXd x_tick_start = s.x;
+  const std::array<Eigen::Vector3d, 2> tip_start{s.grasp_tip[0], s.grasp_tip[1]};
+  TickResult out;
+  double fraction = 0.0, h = 1.0, residual = 0.0;
+  int depth = 0;
+  while (fraction < 1.0) {
+    const double next = std::min(1.0, fraction + h);
+    std::array<Eigen::Vector3d, 2> tips;
+    for (int arm = 0; arm < 2; ++arm) {
+      const auto a = static_cast<std::size_t>(arm);
+      tips[a] = tip_start[a] + next * (target[a] - tip_start[a]);
+    }
+    const Eigen::VectorXd x_before = s.x;
+    if (s.solver.dynamic) {
+      const double dt = s.solver.dt_s * (next - fraction);
+      s.inertia_target = s.x + dt * s.velocity;
+      s.inertia_weight = 1.0 / (dt * dt);
+    }
+    // Linear predictor along the previous tick's solution change, scaled by the increments.
+    bool predicted = false;
+    if (depth == 0 && next == 1.0 && s.last_pattern_version == s.pattern_version && !s.solver.dynamic) {
+      const double denominator = s.last_tool_increment.squaredNorm();
+      if (denominator > 0.0) {
+        const double scale = increment.dot(s.last_tool_increment) / denominator;
+        if (scale > 0.0 && (increment - scale * s.last_tool_increment).norm() <= 1e-6 * increment.norm()) {
+          s.x += scale * s.last_dx;
+          predicted = true;
+        }
+      }
+    }
+    s.set_dirichlet_targets(tips);
+    // With no tool increment (settling under gravity), the halvings ramp gravity instead.
+    s.gravity_scale = moved ? 1.0 : next;
+    bool ok = true;
+    if (!s.valid_state(s.x)) {
+      if (predicted) {
+        s.x = x_before;
+        s.set_dirichlet_targets(tips);
+      }
+      ok = s.valid_state(s.x);
+    }
+    if (ok) ok = s.newton(out.newton_iterations, residual);
+    if (ok) {
+      if (s.solver.dynamic) s.velocity = (s.x - x_before) / (s.solver.dt_s * (next - fraction));
+      fraction = next;
+      continue;
+    }
+    s.x = x_before;
+    ++depth;
+    ++out.halvings;
+    h *= 0.5;
+    if (depth > s.solver.max_halvings) {
+      s.x = x_tick_start;
+      s.set_dirichlet_targets(tip_start);
+      s.gravity_scale = 1.0;
+      throw SimulationError(fmt::format(
+          "tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm; last residual {:.3g} of the "
+          "weight, tolerance {:.3g})",
+          s.tick, s.solver.max_halvings, increment.norm() / kMm, residual, s.solver.tolerance));
+    }
+  }
+  s.gravity_scale = 1.0;
+  s.last_dx = s.x - x_tick_start;
+  s.last_tool_increment = increment;
+  s.last_pattern_version = out.halvings == 0 ? s.pattern_version : -1;
+  s.grasp_tip = target;
+  s.need_solve = false;
+  s.result = out;
+  s.compute_reactions();
+  s.result.residual = residual;
+  s.result.solved = true;
+  s.result.newton_iterations = out.newton_iterations;
+  s.result.halvings = out.halvings;
+  s.result.wall_ms = now_ms() - start_ms;
+  return s.result;
+}
+
+const TickResult& TissueSimulation::last_result() const { return impl_->result; }
+
+std::vector<Vec3> TissueSimulation::positions_mm() const {
+  std::vector<Vec3> out(static_cast<std::size_t>(impl_->n));
+  for (int i = 0; i < impl_->n; ++i) out[static_cast<std::size_t>(i)] = impl_->x.segment<3>(3 * i) / kMm;
+  return out;
+}
+
+Vec3 TissueSimulation::position_mm(int node) const { return impl_->x.segment<3>(3 * node) / kMm; }
+const std::vector<Vec3>& TissueSimulation::rest_positions_mm() const { return impl_->rest_mm; }
+const TetMesh& TissueSimulation::mesh() const { return impl_->mesh; }
+const std::vector<int>& TissueSimulation::top_nodes() const { return impl_->mesh.top_nodes; }
+const std::vector<int>& TissueSimulation::attachment_nodes() const { return impl_->ap_nodes; }
+const std::vector<AttachmentDisc>& TissueSimulation::attachments() const { return impl_->discs; }
+const std::vector<int>& TissueSimulation::grasped_nodes(Arm arm) const {
+  return impl_->grasped[static_cast<std::size_t>(arm_index(arm))];
+}
+bool TissueSimulation::grasping(Arm arm) const { return !grasped_nodes(arm).empty(); }
+const std::vector<Vec3>& TissueSimulation::reaction_forces_n() const { return impl_->reactions; }
+double TissueSimulation::weight_n() const { return impl_->weight; }
+int TissueSimulation::tick() const { return impl_->tick; }
+int TissueSimulation::free_dofs() const {
+  int count = 0;
+  for (std::uint8_t k : impl_->kind) count += k == kFree ? 3 : 0;
+  return count;
+}
+
+std::vector<Vec3> TissueSimulation::support_forces_n() const {
+  const auto& s = *impl_;
+  std::vector<Vec3> out(static_cast<std::size_t>(s.n), Vec3::Zero());
+  if (!s.support) return out;
+  for (int i = 0; i < s.n; ++i) {
+    if (s.kind[static_cast<std::size_t>(i)] != kFree) continue;
+    const double d = s.x(3 * i + 2) + kBarrierGap;
+    if (d < kBarrierGap) out[static_cast<std::size_t>(i)].z() = -s.kappa * barrier_d1(d);
+  }
+  return out;
+}
+
+TissueObservation TissueSimulation::observe(const Vec3& roi_mm) const {
+  const auto& s = *impl_;
+  TissueObservation o;
+  o.tissue_points_mm = positions_mm();
+  for (int v : s.mesh.top_nodes) {
+    o.top_points_mm.push_back(o.tissue_points_mm[static_cast<std::size_t>(v)]);
+    o.rest_top_points_mm.push_back(s.rest_mm[static_cast<std::size_t>(v)]);
+  }
+  for (const auto& disc : s.discs) o.attachment_points_mm.push_back(disc.centre_mm);
+  if (!s.discs.empty()) o.attachment_radius_mm = s.discs.front().radius_mm;
+  o.roi_mm = roi_mm;
+  o.tool_force_n = s.result.tool_force_n;
+  o.max_node_force_n = s.result.max_node_force_n;
+  for (int arm = 0; arm < 2; ++arm) {
+    o.grasped_nodes[static_cast<std::size_t>(arm)] = static_cast<int>(s.grasped[static_cast<std::size_t>(arm)].size());
+  }
+  Vec3 lo = s.rest_mm.front(), hi = lo;
+  for (const auto& p : s.rest_mm) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  o.x_min_mm = lo.x();
+  o.x_max_mm = hi.x();
+  o.y_min_mm = lo.y();
+  o.y_max_mm = hi.y();
+  return o;
+}
+
+double TissueSimulation::time_factorization_ms() {
+  auto& s = *impl_;
+  if (s.pattern_dirty) s.build_pattern();
+  double energy = 0.0;
+  if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
+  const double start = now_ms();
+  if (!s.cholesky->factorize(s.values)) throw SimulationError("time_factorization_ms: matrix not positive definite");
+  return now_ms() - start;
+}
+
+void TissueSimulation::set_linear_solver(Ordering ordering, Factorization kind) {
+  impl_->cholesky = std::make_unique<SparseCholesky>(ordering, kind);
+  impl_->pattern_dirty = true;
+}
+
+double TissueSimulation::factor_nonzeros() const { return impl_->cholesky->factor_nonzeros(); }
+
+}  // namespace fras::sim

@@ -1,0 +1,123 @@
+#pragma once
+/// The FE tissue simulation of §III-B.4 (DESIGN.md §Simulation): per control tick, the tools
+/// move by one increment and the tissue's equilibrium is found by minimising the incremental
+/// potential
+///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + d̂) [+ Σ_i m_i/(2Δt²)|x_i − x̃_i|²]
+/// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions.
+/// Projected Newton with CHOLMOD, backtracking line search that never inverts an element and
+/// never lets a node reach the barrier's singularity. Positions at the API are in mm in the
+/// tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
+///
+/// Support plane (our choice, documented here): the rigid plane z = 0 is an IPC log barrier
+/// (Li et al. 2020, "Incremental Potential Contact", Eq. 6) b(d) = −(d − d̂)² ln(d/d̂) for
+/// d < d̂, zero beyond, acting on d = z + d̂ with d̂ = 5 µm. The barrier is zero in the rest
+/// state (bottom nodes at z = 0 have d = d̂), so resting tissue sinks into the top 5 µm at
+/// most and no node ever goes below z = −5 µm: the line search caps every step so that d stays
+/// positive. κ is set so that the barrier carries 10× the mean bottom-node weight at d = d̂/2.
+
+#include "core/config.hpp"
+#include "core/observation.hpp"
+#include "core/types.hpp"
+#include "sim/mesh.hpp"
+#include "sim/sparse_cholesky.hpp"
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace fras::sim {
+
+/// An attachment point: bottom-surface nodes whose x–y distance to centre_mm is at most
+/// radius_mm are fixed (DESIGN.md domain table).
+struct AttachmentDisc {
+  Vec3 centre_mm = Vec3::Zero();  ///< tissue frame, mm (z ignored)
+  double radius_mm = 5.0;
+};
+
+/// What one control tick produced.
+struct TickResult {
+  std::array<double, 2> tool_force_n{0.0, 0.0};  ///< |Σ reactions over the arm's grasped nodes|, N
+  std::array<Vec3, 2> tool_force_vec_n{Vec3::Zero(), Vec3::Zero()};  ///< the sum itself (force on the tissue), N
+  double max_node_force_n = 0.0;  ///< max over all Dirichlet nodes of |reaction| (paper's max Σ), N
+  double max_ap_force_n = 0.0;    ///< max over AP nodes of |reaction|, N
+  int newton_iterations = 0;      ///< over all sub-steps of this tick
+  int halvings = 0;               ///< tool-increment halvings needed (0 = the full increment solved)
+  double residual = 0.0;          ///< final free-node force residual / tissue weight
+  double wall_ms = 0.0;
+  bool solved = false;            ///< false when nothing changed and the previous state was returned
+};
+
+class TissueSimulation {
+ public:
+  /// @param mesh rest mesh in mm (validated here); @param attachments AP discs.
+  /// @throws InputError for invalid material parameters or mesh.
+  TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp, TetMesh mesh,
+                   std::vector<AttachmentDisc> attachments);
+  TissueSimulation(const Config& config, TetMesh mesh, std::vector<AttachmentDisc> attachments);
+  ~TissueSimulation();
+  TissueSimulation(TissueSimulation&&) noexcept;
+  TissueSimulation& operator=(TissueSimulation&&) noexcept;
+
+  /// Captures the free nodes within grasp.capture_radius_mm of tip_mm (current positions; AP
+  /// nodes and nodes held by the other arm excluded). They then follow this arm's tip rigidly,
+  /// keeping their offset at grasp time. Replaces a previous grasp of the arm.
+  /// @returns the number of captured nodes; 0 is a valid answer (nothing is held).
+  int grasp(Arm arm, const Vec3& tip_mm);
+  /// Holds extra nodes fixed at their rest positions (e.g. a clamped end); they are treated as
+  /// AP nodes (attachment_nodes(), max_ap_force_n).
+  /// @throws InputError for an index out of range or a node held by a grasp.
+  void fix_nodes(const std::vector<int>& nodes);
+  /// Frees the arm's grasped nodes (no-op when it holds none).
+  void release(Arm arm);
+
+  /// One control tick: grasped nodes move with the tips (tissue frame, mm), then the
+  /// equilibrium is solved from the previous state (warm start, linear predictor along the
+  /// previous increment). A failed solve is retried with the tool increment halved, up to
+  /// solver.max_halvings times. Quasi-static ticks in which nothing moved and no grasp changed
+  /// return at once with the previous solution (solved = false).
+  /// @throws SimulationError naming the tick when no equilibrium is found.
+  TickResult step(const std::array<Vec3, 2>& tip_mm);
+
+  const TickResult& last_result() const;
+  /// Current node positions, mm.
+  std::vector<Vec3> positions_mm() const;
+  Vec3 position_mm(int node) const;
+  const std::vector<Vec3>& rest_positions_mm() const;
+  const TetMesh& mesh() const;
+  const std::vector<int>& top_nodes() const;
+  const std::vector<int>& attachment_nodes() const;
+  const std::vector<AttachmentDisc>& attachments() const;
+  const std::vector<int>& grasped_nodes(Arm arm) const;
+  bool grasping(Arm arm) const;
+  /// Reaction force at every node (N; force the constraint exerts on the tissue): nonzero at
+  /// AP and grasped nodes only.
+  const std::vector<Vec3>& reaction_forces_n() const;
+  /// Contact force of the support on every node (N, along +z).
+  std::vector<Vec3> support_forces_n() const;
+  /// Total weight m g of the tissue, N.
+  double weight_n() const;
+  /// Ticks stepped so far.
+  int tick() const;
+  /// Unknowns of the Newton system (3 × free nodes).
+  int free_dofs() const;
+
+  /// S_E for situation awareness (Alg. 1): top-surface and all node positions, AP centres,
+  /// tool forces, max nodal force, grasped node counts and the rest x–y extent.
+  TissueObservation observe(const Vec3& roi_mm) const;
+
+  /// Wall time (ms) of one CHOLMOD numeric factorisation of the last Newton matrix, for
+  /// comparing a tick with the cost of one factorisation.
+  double time_factorization_ms();
+
+  /// Chooses CHOLMOD's fill-reducing ordering and factorisation kind (defaults chosen by
+  /// measurement, BENCHMARKS.md); redoes the symbolic analysis at the next solve.
+  void set_linear_solver(Ordering ordering, Factorization kind);
+  /// Nonzeros of the Cholesky factor of the last factorisation.
+  double factor_nonzeros() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fras::sim

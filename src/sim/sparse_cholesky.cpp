@@ -1,0 +1,107 @@
+#include "sim/sparse_cholesky.hpp"
+
+#include "core/errors.hpp"
+
+#include <cholmod.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+
+extern "C" void openblas_set_num_threads(int threads);
+
+namespace fras::sim {
+
+struct SparseCholesky::Impl {
+  cholmod_common common{};
+  cholmod_sparse* matrix = nullptr;
+  cholmod_factor* factor = nullptr;
+  cholmod_dense* rhs = nullptr;
+  cholmod_dense* solution = nullptr;
+  cholmod_dense* work_y = nullptr;
+  cholmod_dense* work_e = nullptr;
+
+  void release_matrix() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    if (matrix) cholmod_free_sparse(&matrix, &common);
+    if (rhs) cholmod_free_dense(&rhs, &common);
+    if (solution) cholmod_free_dense(&solution, &common);
+    if (work_y) cholmod_free_dense(&work_y, &common);
+    if (work_e) cholmod_free_dense(&work_e, &common);
+  }
+};
+
+SparseCholesky::SparseCholesky(Ordering ordering, Factorization kind) : impl_(std::make_unique<Impl>()) {
+  cholmod_start(&impl_->common);
+  auto& c = impl_->common;
+  c.print = 0;
+  c.nmethods = 1;
+  c.postorder = 1;
+  switch (ordering) {
+    case Ordering::amd:
+      c.method[0].ordering = CHOLMOD_AMD;
+      break;
+    case Ordering::metis:
+      c.method[0].ordering = CHOLMOD_METIS;
+      break;
+    case Ordering::nesdis:
+      c.method[0].ordering = CHOLMOD_NESDIS;
+      break;
+    case Ordering::natural:
+      c.method[0].ordering = CHOLMOD_NATURAL;
+      break;
+  }
+  c.supernodal = kind == Factorization::simplicial    ? CHOLMOD_SIMPLICIAL
+                 : kind == Factorization::supernodal ? CHOLMOD_SUPERNODAL
+                                                     : CHOLMOD_AUTO;
+  c.final_ll = 1;  // keep LLᵀ (no conversion to LDLᵀ after a supernodal factorisation)
+}
+
+SparseCholesky::~SparseCholesky() {
+  impl_->release_matrix();
+  cholmod_finish(&impl_->common);
+}
+
+void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index) {
+  auto& c = impl_->common;
+  impl_->release_matrix();
+  n_ = n;
+  const auto nnz = static_cast<std::size_t>(col_ptr.back());
+  impl_->matrix = cholmod_allocate_sparse(static_cast<std::size_t>(n), static_cast<std::size_t>(n), nnz, 1, 1, 1,
+                                          CHOLMOD_REAL, &c);
+  if (!impl_->matrix) throw SimulationError("CHOLMOD: out of memory allocating the Newton matrix");
+  std::memcpy(impl_->matrix->p, col_ptr.data(), col_ptr.size() * sizeof(int));
+  std::memcpy(impl_->matrix->i, row_index.data(), nnz * sizeof(int));
+  std::fill_n(static_cast<double*>(impl_->matrix->x), nnz, 0.0);
+  impl_->factor = cholmod_analyze(impl_->matrix, &c);
+  if (!impl_->factor || c.status < CHOLMOD_OK) throw SimulationError("CHOLMOD: symbolic analysis failed");
+  impl_->rhs = cholmod_zeros(static_cast<std::size_t>(n), 1, CHOLMOD_REAL, &c);
+}
+
+bool SparseCholesky::analyzed() const { return impl_->factor != nullptr; }
+
+bool SparseCholesky::factorize(const std::vector<double>& values) {
+  auto& c = impl_->common;
+  std::memcpy(impl_->matrix->x, values.data(), values.size() * sizeof(double));
+  c.quick_return_if_not_posdef = 1;
+  const int ok = cholmod_factorize(impl_->matrix, impl_->factor, &c);
+  return ok && c.status == CHOLMOD_OK;
+}
+
+void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x) {
+  auto& c = impl_->common;
+  std::memcpy(impl_->rhs->x, b.data(), static_cast<std::size_t>(n_) * sizeof(double));
+  // cholmod_solve2 reuses the solution and workspace buffers between calls.
+  if (!cholmod_solve2(CHOLMOD_A, impl_->factor, impl_->rhs, nullptr, &impl_->solution, nullptr, &impl_->work_y,
+                      &impl_->work_e, &c)) {
+    throw SimulationError("CHOLMOD: triangular solve failed");
+  }
+  x.resize(static_cast<std::size_t>(n_));
+  std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
+}
+
+double SparseCholesky::factor_nonzeros() const { return impl_->common.lnz; }
+
+void set_blas_threads(int threads) { openblas_set_num_threads(std::max(1, threads)); }
+
+}  // namespace fras::sim

@@ -1,0 +1,49 @@
+#pragma once
+/// A thin owner of a CHOLMOD (SuiteSparse) sparse Cholesky factorisation of a symmetric
+/// positive-definite matrix given by its upper triangle in compressed-column form. The symbolic
+/// analysis (fill-reducing ordering, elimination tree, supernodes) is done once per pattern by
+/// analyze(); factorize() redoes only the numeric part.
+
+#include <memory>
+#include <vector>
+
+namespace fras::sim {
+
+/// Fill-reducing orderings CHOLMOD offers (measured in bench/sim, BENCHMARKS.md).
+enum class Ordering { amd, metis, nesdis, natural };
+/// Simplicial (up-looking, no BLAS) or supernodal (dense BLAS blocks) factorisation.
+enum class Factorization { automatic, simplicial, supernodal };
+
+class SparseCholesky {
+ public:
+  explicit SparseCholesky(Ordering ordering = Ordering::amd, Factorization kind = Factorization::automatic);
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  /// Symbolic analysis of the n×n pattern (upper triangle, rows sorted within each column).
+  /// `col_ptr` has n + 1 entries; the arrays are copied.
+  void analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index);
+  bool analyzed() const;
+
+  /// Numeric factorisation with the values (same layout as row_index).
+  /// @returns false if the matrix is not positive definite.
+  bool factorize(const std::vector<double>& values);
+
+  /// Solves A x = b with the last factorisation.
+  void solve(const std::vector<double>& b, std::vector<double>& x);
+
+  /// Nonzeros in the factor L (after factorize).
+  double factor_nonzeros() const;
+  int size() const { return n_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int n_ = 0;
+};
+
+/// Sets the number of OpenBLAS threads (1 inside campaigns that parallelise across episodes).
+void set_blas_threads(int threads);
+
+}  // namespace fras::sim

@@ -1,0 +1,1 @@
+fras_add_test(sim_test material_test.cpp mesh_test.cpp simulation_test.cpp)

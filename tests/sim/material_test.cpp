@@ -1,0 +1,126 @@
+// Materials: energy, gradient and Hessian against central finite differences on random
+// deformations including compression (issue 3, verification 1), and the projection is PSD.
+
+#include "sim/material.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace fras::sim {
+namespace {
+
+struct Case {
+  MaterialModel model;
+  const char* name;
+};
+
+class MaterialDerivatives : public ::testing::TestWithParam<Case> {};
+
+TetPositions rest_tet() {
+  TetPositions rest;
+  rest << 0.0, 5e-3, 0.0, 0.0,  //
+      0.0, 0.0, 5e-3, 0.0,      //
+      0.0, 0.0, 0.0, 2.5e-3;
+  return rest;
+}
+
+/// Deformed positions: random rotation-free affine map with stretches in [0.6, 1.4] (so
+/// compression) plus a random perturbation of each node.
+TetPositions random_deformation(std::mt19937& rng, const TetPositions& rest) {
+  std::uniform_real_distribution<double> stretch(0.6, 1.4), shear(-0.3, 0.3), jitter(-4e-4, 4e-4);
+  Mat3 A;
+  A << stretch(rng), shear(rng), shear(rng), shear(rng), stretch(rng), shear(rng), shear(rng), shear(rng),
+      stretch(rng);
+  if (A.determinant() < 0.2) A = Mat3::Identity() * 0.8;
+  TetPositions x = A * rest;
+  for (int a = 0; a < 4; ++a) {
+    for (int i = 0; i < 3; ++i) x(i, a) += jitter(rng);
+  }
+  return x;
+}
+
+TEST_P(MaterialDerivatives, GradientAndHessianMatchCentralDifferences) {
+  const auto material = make_material(GetParam().model, lame_from_young(3e3, 0.45));
+  const TetPositions rest = rest_tet();
+  const TetGeometry geometry = tet_geometry(rest);
+  std::mt19937 rng(7);
+  int compressed = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    TetPositions x = random_deformation(rng, rest);
+    if (deformation_gradient(geometry, x).determinant() <= 0.05) continue;
+    if (deformation_gradient(geometry, x).determinant() < 1.0) ++compressed;
+    double energy = 0.0;
+    Vec12 gradient;
+    Mat12 hessian;
+    material->element(geometry, x, &energy, &gradient, &hessian, false);
+    const double h = 1e-8;  // m, against node offsets of mm
+    Vec12 fd_gradient;
+    Mat12 fd_hessian;
+    for (int k = 0; k < 12; ++k) {
+      TetPositions plus = x, minus = x;
+      plus(k % 3, k / 3) += h;
+      minus(k % 3, k / 3) -= h;
+      double ep = 0.0, em = 0.0;
+      Vec12 gp, gm;
+      material->element(geometry, plus, &ep, &gp, nullptr, false);
+      material->element(geometry, minus, &em, &gm, nullptr, false);
+      fd_gradient(k) = (ep - em) / (2 * h);
+      fd_hessian.col(k) = (gp - gm) / (2 * h);
+    }
+    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm() + 1e-12) << GetParam().name << " trial " << trial;
+    EXPECT_LE((hessian - fd_hessian).norm(), 1e-6 * hessian.norm()) << GetParam().name << " trial " << trial;
+    // The generic B^T (dP/dF) B path agrees with any specialised element routine.
+    Mat12 generic;
+    material->Material::element(geometry, x, nullptr, nullptr, &generic, false);
+    EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm()) << GetParam().name;
+  }
+  EXPECT_GT(compressed, 3) << "the random deformations must include compression";
+}
+
+TEST_P(MaterialDerivatives, ProjectedHessianIsPositiveSemiDefinite) {
+  const auto material = make_material(GetParam().model, lame_from_young(3e3, 0.45));
+  const TetPositions rest = rest_tet();
+  const TetGeometry geometry = tet_geometry(rest);
+  std::mt19937 rng(11);
+  bool some_indefinite = false;
+  for (int trial = 0; trial < 30; ++trial) {
+    const TetPositions x = random_deformation(rng, rest);
+    if (deformation_gradient(geometry, x).determinant() <= 0.05) continue;
+    Mat12 exact, projected;
+    material->element(geometry, x, nullptr, nullptr, &exact, false);
+    material->element(geometry, x, nullptr, nullptr, &projected, true);
+    const double scale = exact.norm();
+    Eigen::SelfAdjointEigenSolver<Mat12> eig_exact(exact), eig_projected(projected);
+    if (eig_exact.eigenvalues().minCoeff() < -1e-9 * scale) some_indefinite = true;
+    EXPECT_GE(eig_projected.eigenvalues().minCoeff(), -1e-10 * scale) << GetParam().name << " trial " << trial;
+  }
+  EXPECT_TRUE(some_indefinite) << "the test deformations should make some exact Hessians indefinite";
+}
+
+TEST_P(MaterialDerivatives, RestStateIsStressFree) {
+  const auto material = make_material(GetParam().model, lame_from_young(3e3, 0.45));
+  EXPECT_NEAR(material->energy_density(Mat3::Identity()), 0.0, 1e-9);
+  EXPECT_LE(material->stress(Mat3::Identity()).norm(), 1e-9);
+}
+
+TEST_P(MaterialDerivatives, SmallStrainLimitIsLinearElasticity) {
+  // Ψ(I + ε) → μ ε:ε + λ/2 tr(ε)² for a small symmetric ε.
+  const Lame lame = lame_from_young(3e3, 0.45);
+  const auto material = make_material(GetParam().model, lame);
+  Mat3 eps;
+  eps << 1.0, 0.3, -0.2, 0.3, -0.5, 0.4, -0.2, 0.4, 0.7;
+  eps *= 1e-5;
+  const double linear = lame.mu_pa * (eps.array() * eps.array()).sum() + 0.5 * lame.lambda_pa * eps.trace() * eps.trace();
+  EXPECT_NEAR(material->energy_density(Mat3::Identity() + eps), linear, 1e-4 * linear) << GetParam().name;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialDerivatives,
+                         ::testing::Values(Case{MaterialModel::stvk, "stvk"},
+                                           Case{MaterialModel::neo_hookean, "neo_hookean"},
+                                           Case{MaterialModel::corotated, "corotated"}),
+                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
+
+}  // namespace
+}  // namespace fras::sim

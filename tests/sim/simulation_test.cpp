@@ -1,0 +1,340 @@
+// The FE tissue simulation: patch test, small-strain cantilever, static balance, grasp forces
+// near and far from APs, support contact, robustness and outputs (issue 3, verification).
+
+#include "core/errors.hpp"
+#include "sim/material.hpp"
+#include "sim/mesh.hpp"
+#include "sim/mesh_io.hpp"
+#include "sim/simulation.hpp"
+#include "sim/vtk_series.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace fras::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kSupportTolerance_mm = 0.01;  // issue 3: no node below z = 0 by more than this
+
+Config small_config(double x_mm = 40.0, double y_mm = 40.0) {
+  Config c;
+  c.tissue.size_mm = {x_mm, y_mm, 5.0};
+  c.solver.threads = 1;
+  return c;
+}
+
+double lowest_z_mm(const TissueSimulation& s) {
+  double low = 1e300;
+  for (const auto& p : s.positions_mm()) low = std::min(low, p.z());
+  return low;
+}
+
+/// Lifts `arm` from `tip` by `height_mm` in 1 mm ticks; returns the last tick.
+TickResult lift(TissueSimulation& s, Arm arm, const Vec3& tip, double height_mm) {
+  std::array<Vec3, 2> tips{tip, tip};
+  TickResult r;
+  for (int k = 1; k <= static_cast<int>(height_mm); ++k) {
+    tips[static_cast<std::size_t>(arm_index(arm))] = tip + Vec3(0, 0, k);
+    r = s.step(tips);
+    EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm) << "tick " << s.tick();
+  }
+  return r;
+}
+
+TEST(PatchTest, AffineDeformationGivesUniformStressAndZeroInteriorResidual) {
+  TissueConfig t;
+  t.size_mm = {20.0, 20.0, 10.0};
+  t.layers = 2;
+  const TetMesh mesh = make_box_mesh(t);
+  Mat3 A;
+  A << 1.10, 0.05, -0.02, 0.03, 0.95, 0.04, -0.01, 0.02, 1.05;
+  const auto material = make_material(MaterialModel::stvk, lame_from_young(3e3, 0.45));
+  std::vector<Eigen::Vector3d> force(mesh.rest_mm.size(), Eigen::Vector3d::Zero());
+  const Mat3 expected = material->stress(A);
+  for (const auto& tet : mesh.tets) {
+    TetPositions rest, x;
+    for (int a = 0; a < 4; ++a) {
+      rest.col(a) = mesh.rest_mm[tet[a]] * 1e-3;
+      x.col(a) = A * rest.col(a);
+    }
+    const TetGeometry g = tet_geometry(rest);
+    EXPECT_LE((material->stress(deformation_gradient(g, x)) - expected).norm(), 1e-9 * expected.norm());
+    Vec12 gradient;
+    material->element(g, x, nullptr, &gradient, nullptr, false);
+    for (int a = 0; a < 4; ++a) force[tet[a]] += gradient.segment<3>(3 * a);
+  }
+  double boundary_max = 0.0;
+  for (std::size_t i = 0; i < mesh.rest_mm.size(); ++i) {
+    const Vec3& p = mesh.rest_mm[i];
+    const bool interior = std::abs(p.x()) < 10 - 1e-9 && std::abs(p.y()) < 10 - 1e-9 && p.z() > 1e-9 && p.z() < 10 - 1e-9;
+    if (interior) {
+      EXPECT_LE(force[i].norm(), 1e-12) << "interior node " << i;
+    } else {
+      boundary_max = std::max(boundary_max, force[i].norm());
+    }
+  }
+  EXPECT_GT(boundary_max, 1e-6);  // the boundary carries the traction
+}
+
+TEST(StaticBalance, SupportAndApReactionsSumToTheWeight) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-10, -10, 0), 5.0}, {Vec3(12, 8, 0), 5.0}});
+  ASSERT_FALSE(s.attachment_nodes().empty());
+  const TickResult r = s.step({Vec3::Zero(), Vec3::Zero()});
+  ASSERT_TRUE(r.solved);
+  double support = 0.0, aps = 0.0;
+  for (const auto& f : s.support_forces_n()) support += f.z();
+  for (int v : s.attachment_nodes()) aps += s.reaction_forces_n()[v].z();
+  const double weight = 1000.0 * 9.81 * 40e-3 * 40e-3 * 5e-3;
+  EXPECT_NEAR(s.weight_n(), weight, 1e-12);
+  EXPECT_NEAR(support + aps, weight, 0.005 * weight) << "support " << support << " N, APs " << aps << " N";
+  EXPECT_GT(support, 0.5 * weight);  // most of it rests on the support
+  EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm);
+}
+
+TEST(StaticBalance, HangingFromOneGraspToolForceEqualsTheWeight) {
+  Config c = small_config(20.0, 20.0);
+  c.tissue.support = false;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {});
+  ASSERT_GT(s.grasp(Arm::psm2, Vec3(0, 0, 5)), 0);
+  const TickResult r = s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+  ASSERT_TRUE(r.solved);
+  const double weight = s.weight_n();
+  EXPECT_NEAR(r.tool_force_n[1], weight, 0.005 * weight);
+  EXPECT_NEAR(r.tool_force_vec_n[1].z(), weight, 0.005 * weight);  // pulls up
+  EXPECT_EQ(r.tool_force_n[0], 0.0);
+  EXPECT_LT(lowest_z_mm(s), -0.3);  // the unsupported 3 kPa sheet hangs (0.8 mm at its corners)
+}
+
+TEST(Grasp, CapturesNodesWithinTheRadiusAndFollowsTheTip) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  const int captured = s.grasp(Arm::psm1, Vec3(0, 0, 5));
+  EXPECT_EQ(captured, 7);  // the node under the tip, its 4 top neighbours, 1 below, 1 at the bottom
+  const std::vector<Vec3> before = s.positions_mm();
+  const TickResult r = s.step({Vec3(1, 2, 8), Vec3::Zero()});
+  ASSERT_TRUE(r.solved);
+  for (int v : s.grasped_nodes(Arm::psm1)) {
+    EXPECT_LE((s.position_mm(v) - before[v] - Vec3(1, 2, 3)).norm(), 1e-9);
+  }
+  EXPECT_GT(r.tool_force_n[0], 0.0);
+  EXPECT_GT(r.tool_force_vec_n[0].z(), 0.0);
+}
+
+TEST(Grasp, CapturingNoNodeIsReportedNotAnError) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  EXPECT_EQ(s.grasp(Arm::psm2, Vec3(0, 0, 40)), 0);
+  EXPECT_FALSE(s.grasping(Arm::psm2));
+  const TickResult r = s.step({Vec3::Zero(), Vec3(0, 0, 45)});
+  EXPECT_EQ(r.tool_force_n[1], 0.0);
+}
+
+TEST(Grasp, ReleaseLetsTheTissueFallBack) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(5, 5, 5)), 0);
+  lift(s, Arm::psm1, Vec3(5, 5, 5), 5);
+  double high = 0.0;
+  for (const auto& p : s.positions_mm()) high = std::max(high, p.z());
+  EXPECT_GT(high, 9.0);
+  s.release(Arm::psm1);
+  const TickResult r = s.step({Vec3(5, 5, 10), Vec3::Zero()});
+  EXPECT_TRUE(r.solved);
+  EXPECT_EQ(r.tool_force_n[0], 0.0);
+  high = 0.0;
+  for (const auto& p : s.positions_mm()) high = std::max(high, p.z());
+  EXPECT_LT(high, 5.1);
+  EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm);
+}
+
+TEST(Step, UnchangedTickReturnsThePreviousSolutionAtOnce) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  s.grasp(Arm::psm1, Vec3(0, 0, 5));
+  const TickResult moved = s.step({Vec3(0, 0, 7), Vec3::Zero()});
+  const TickResult still = s.step({Vec3(0, 0, 7), Vec3(3, 3, 3)});  // psm2 holds nothing
+  EXPECT_TRUE(moved.solved);
+  EXPECT_FALSE(still.solved);
+  EXPECT_EQ(still.newton_iterations, 0);
+  EXPECT_EQ(still.tool_force_n[0], moved.tool_force_n[0]);
+  EXPECT_FALSE(s.last_result().solved);
+}
+
+TEST(Step, LargeIncrementIsHalvedOrFailsNamingTheTick) {
+  // A 12 mm sideways jump of the grasp in one tick (elements are 5 mm) inverts the elements
+  // next to the grasped nodes unless the increment is split.
+  Config c = small_config();
+  c.solver.max_halvings = 0;
+  TissueSimulation strict(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  strict.step({Vec3::Zero(), Vec3::Zero()});
+  strict.grasp(Arm::psm1, Vec3(5, 5, 5));
+  try {
+    strict.step({Vec3(17, 5, 5), Vec3::Zero()});
+    FAIL() << "a 12 mm jump without halving should fail";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("tick 2"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(strict.positions_mm()[0].allFinite());  // the state is restored, not NaN
+  c.solver.max_halvings = 8;
+  TissueSimulation halving(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+  halving.step({Vec3::Zero(), Vec3::Zero()});
+  halving.grasp(Arm::psm1, Vec3(5, 5, 5));
+  const TickResult r = halving.step({Vec3(17, 5, 5), Vec3::Zero()});
+  EXPECT_TRUE(r.solved);
+  EXPECT_GT(r.halvings, 0);
+  EXPECT_TRUE(std::isfinite(r.tool_force_n[0]));
+  EXPECT_GE(lowest_z_mm(halving), -kSupportTolerance_mm);
+}
+
+TEST(Step, MshAndVtuMeshesGiveTheSameResult) {
+  const Config c = small_config();
+  const TetMesh box = make_box_mesh(c.tissue);
+  const fs::path dir = fs::temp_directory_path() / "fras_sim_test";
+  fs::create_directories(dir);
+  write_msh(box, dir / "tissue.msh", true);
+  write_vtu(box, dir / "tissue.vtu");
+  std::array<double, 2> force{};
+  std::array<std::vector<Vec3>, 2> positions;
+  int k = 0;
+  for (const char* file : {"tissue.msh", "tissue.vtu"}) {
+    TissueSimulation s(c, read_mesh(dir / file), {{Vec3(-15, -15, 0), 5.0}});
+    s.step({Vec3::Zero(), Vec3::Zero()});
+    s.grasp(Arm::psm1, Vec3(5, 0, 5));
+    force[k] = lift(s, Arm::psm1, Vec3(5, 0, 5), 4).tool_force_n[0];
+    positions[k++] = s.positions_mm();
+  }
+  EXPECT_GT(force[0], 0.0);
+  EXPECT_NEAR(force[0], force[1], 1e-9 * force[0]);
+  for (std::size_t i = 0; i < positions[0].size(); ++i) EXPECT_LE((positions[0][i] - positions[1][i]).norm(), 1e-9);
+}
+
+TEST(Step, ThreadedAssemblyMatchesSingleThreaded) {
+  Config c = small_config();
+  std::array<double, 2> force{};
+  for (int threads : {1, 2}) {
+    c.solver.threads = threads;
+    TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
+    s.step({Vec3::Zero(), Vec3::Zero()});
+    s.grasp(Arm::psm1, Vec3(5, 0, 5));
+    force[static_cast<std::size_t>(threads - 1)] = lift(s, Arm::psm1, Vec3(5, 0, 5), 3).tool_force_n[0];
+  }
+  EXPECT_NEAR(force[0], force[1], 1e-6 * force[0]);
+}
+
+TEST(Observe, FillsTheTissueObservation) {
+  const Config c = small_config();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 4.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  s.grasp(Arm::psm2, Vec3(0, 0, 5));
+  const TickResult r = s.step({Vec3::Zero(), Vec3(0, 0, 7)});
+  const TissueObservation o = s.observe(Vec3(10, 10, 0));
+  EXPECT_EQ(o.top_points_mm.size(), s.top_nodes().size());
+  EXPECT_EQ(o.rest_top_points_mm.size(), s.top_nodes().size());
+  EXPECT_EQ(o.tissue_points_mm.size(), s.rest_positions_mm().size());
+  ASSERT_EQ(o.attachment_points_mm.size(), 1u);
+  EXPECT_EQ(o.attachment_radius_mm, 4.0);
+  EXPECT_EQ(o.roi_mm, Vec3(10, 10, 0));
+  EXPECT_EQ(o.tool_force_n[1], r.tool_force_n[1]);
+  EXPECT_EQ(o.max_node_force_n, r.max_node_force_n);
+  EXPECT_EQ(o.grasped_nodes[1], static_cast<int>(s.grasped_nodes(Arm::psm2).size()));
+  EXPECT_DOUBLE_EQ(o.x_min_mm, -20.0);
+  EXPECT_DOUBLE_EQ(o.y_max_mm, 20.0);
+}
+
+TEST(VtkSeries, WritesOneVtuPerTickAndAPvdListingThem) {
+  const Config c = small_config(20.0, 20.0);
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-5, -5, 0), 5.0}});
+  const fs::path dir = fs::temp_directory_path() / "fras_sim_vtk_test";
+  fs::remove_all(dir);
+  VtkSeriesWriter writer(dir);
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  writer.write(s, 0.0);
+  s.grasp(Arm::psm1, Vec3(5, 5, 5));
+  s.step({Vec3(5, 5, 6), Vec3::Zero()});
+  const fs::path second = writer.write(s, 0.05);
+  EXPECT_TRUE(fs::exists(dir / "tissue_00000.vtu"));
+  EXPECT_TRUE(fs::exists(second));
+  std::ifstream pvd(writer.pvd_path());
+  const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("tissue_00001.vtu"), std::string::npos);
+  std::ifstream vtu(second);
+  const std::string body((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+  for (const char* field : {"displacement_mm", "reaction_force_N", "support_force_N", "node_kind"}) {
+    EXPECT_NE(body.find(field), std::string::npos) << field;
+  }
+  // The series is itself a readable tetrahedral mesh.
+  EXPECT_EQ(read_mesh(second).tet_count(), s.mesh().tet_count());
+}
+
+// ---- heavy physics (skipped under ASan) ------------------------------------------------------
+
+TEST(GraspForceSlow, NearAnApIsMuchLargerThanFarFromEveryAp) {
+  // Default tissue and mesh. One AP disc at (−30, −40); the near grasp is 10 mm from the disc
+  // edge (15 mm from its centre), the far grasp 60 mm or more from every disc.
+  Config c;
+  c.solver.threads = 1;
+  const std::vector<AttachmentDisc> discs{{Vec3(-30, -40, 0), 5.0}, {Vec3(40, 50, 0), 5.0}};
+  std::array<double, 2> force{};
+  const std::array<Vec3, 2> grasps{Vec3(-15, -40, 5), Vec3(15, 10, 5)};
+  for (std::size_t k = 0; k < 2; ++k) {
+    for (const auto& d : discs) {
+      const double gap = std::hypot(grasps[k].x() - d.centre_mm.x(), grasps[k].y() - d.centre_mm.y()) - d.radius_mm;
+      EXPECT_GE(gap, k == 0 ? 10.0 - 1e-9 : 60.0);
+    }
+    TissueSimulation s(c, make_box_mesh(c.tissue), discs);
+    s.step({Vec3::Zero(), Vec3::Zero()});
+    ASSERT_GT(s.grasp(Arm::psm1, grasps[k]), 0);
+    force[k] = lift(s, Arm::psm1, grasps[k], 20).tool_force_n[0];
+  }
+  std::printf("[ figures  ] tool force at 20 mm lift: %.4f N near an AP, %.4f N far from APs (weight 0.5886 N)\n",
+              force[0], force[1]);
+  EXPECT_GT(force[0], 2.0 * force[1]);
+}
+
+TEST(CantileverSlow, GravitySagMatchesEulerBernoulliWithinFivePercent) {
+  // Strip L × b × h = 100 × 5 × 5 mm, E = 1 MPa (small strain: tip sag ≈ 0.06 % of L), ν = 0.3,
+  // clamped at x = −50 mm, no support. Mesh: 1 mm cells (100 × 5 × 5), 6 Kuhn tets each =
+  // 15 000 tets, 3 276 nodes. Euler–Bernoulli: δ = q L⁴ / (8 E I), q = ρ g b h, I = b h³ / 12.
+  Config c;
+  c.solver.threads = 1;
+  c.tissue.size_mm = {100.0, 5.0, 5.0};
+  c.tissue.element_mm = 1.0;
+  c.tissue.layers = 5;
+  c.tissue.young_modulus_kpa = 1000.0;
+  c.tissue.poisson_ratio = 0.3;
+  c.tissue.support = false;
+  c.solver.tolerance = 1e-9;
+  const TetMesh mesh = make_box_mesh(c.tissue);
+  std::vector<int> clamped, tip;
+  for (int i = 0; i < mesh.node_count(); ++i) {
+    if (mesh.rest_mm[i].x() < -50.0 + 1e-9) clamped.push_back(i);
+    if (mesh.rest_mm[i].x() > 50.0 - 1e-9) tip.push_back(i);
+  }
+  TissueSimulation s(c, mesh, {});
+  s.fix_nodes(clamped);
+  ASSERT_TRUE(s.step({Vec3::Zero(), Vec3::Zero()}).solved);
+  double sag_mm = 0.0;
+  for (int v : tip) sag_mm -= (s.position_mm(v) - mesh.rest_mm[v]).z() / static_cast<double>(tip.size());
+  const double L = 0.1, b = 5e-3, h = 5e-3, E = 1e6;
+  const double expected_mm = 1e3 * (1000.0 * 9.81 * b * h) * std::pow(L, 4) / (8.0 * E * b * h * h * h / 12.0);
+  std::printf("[ figures  ] cantilever tip sag %.5f mm, Euler-Bernoulli %.5f mm (ratio %.4f)\n", sag_mm, expected_mm,
+              sag_mm / expected_mm);
+  EXPECT_NEAR(sag_mm, expected_mm, 0.05 * expected_mm);
+  // The clamp carries the whole weight.
+  double clamp = 0.0;
+  for (int v : clamped) clamp += s.reaction_forces_n()[v].z();
+  EXPECT_NEAR(clamp, s.weight_n(), 1e-6 * s.weight_n());
+}
+
+}  // namespace
+}  // namespace fras::sim
