@@ -33,7 +33,8 @@ std::pair<double, double> parse_xy(const std::string& text, const char* option) 
   std::istringstream in(text);
   double x = 0.0, y = 0.0;
   char comma = 0;
-  if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(x) || !std::isfinite(y)) {
+  if (!(in >> x >> comma >> y) || comma != ',' || !(in >> std::ws).eof() || !std::isfinite(x) ||
+      !std::isfinite(y)) {
     throw InputError(fmt::format("{} {}: expected X,Y in mm (e.g. 10,-20)", option, text));
   }
   return {x, y};
@@ -79,8 +80,9 @@ int run_sim(const SimOptions& options) {
   simulation.step(tips);  // settle under gravity on the support
   if (vtk) vtk->write(simulation, 0.0);
   const int captured = simulation.grasp(arm, start);
-  fmt::print("fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n", nodes,
-             tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);
+  fmt::print(
+      "fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n",
+      nodes, tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);
   if (captured == 0) fmt::print("fras sim: the grasp captured no node; the tool lifts nothing\n");
   const int steps = static_cast<int>(std::ceil(options.lift_mm - 1e-9));
   std::vector<double> heights, forces, tick_ms, max_node, max_ap;
@@ -102,7 +104,8 @@ int run_sim(const SimOptions& options) {
     if (vtk) vtk->write(simulation, static_cast<double>(k) * config.motion.tick_s);
   }
   const double factor_ms = simulation.time_factorization_ms();
-  fmt::print("fras sim: median tick {:.2f} ms, one numeric factorisation {:.2f} ms\n", median(tick_ms), factor_ms);
+  fmt::print("fras sim: median tick {:.2f} ms, one numeric factorisation {:.2f} ms\n", median(tick_ms),
+             factor_ms);
   if (vtk) fmt::print("fras sim: ParaView series in {}\n", vtk->pvd_path().string());
   if (options.common.json) {
     nlohmann::json out;
@@ -131,9 +134,11 @@ void add_sim_command(CLI::App& app, Handler& handler) {
   add_common_options(*command, options->common);
   command->add_option("--grasp", options->grasp, "Grasp point X,Y on the top surface, mm")->required();
   command->add_option("--lift", options->lift_mm, "Lift height, mm (1 mm per tick)")->required();
-  command->add_option("--mesh", options->mesh, "Tetrahedral mesh (.msh, .vtk, .vtu); default: the box of tissue.*");
+  command->add_option("--mesh", options->mesh,
+                      "Tetrahedral mesh (.msh, .vtk, .vtu); default: the box of tissue.*");
   command->add_option("--vtk", options->vtk, "Write a VTU + PVD time series for ParaView into this folder");
-  command->add_option("--ap", options->aps, "Attachment point X,Y mm (repeatable; radius attachments.patch_radius_mm)");
+  command->add_option("--ap", options->aps,
+                      "Attachment point X,Y mm (repeatable; radius attachments.patch_radius_mm)");
   command->callback([&handler, options] { handler = [options] { return run_sim(*options); }; });
 }
 

@@ -2,8 +2,8 @@
 
 #include "core/errors.hpp"
 
-#include <Eigen/Dense>
 #include <fmt/format.h>
+#include <Eigen/Dense>
 
 #include <cmath>
 
@@ -16,7 +16,9 @@ Mat3 cross_matrix(const Eigen::Vector3d& v) {
   return m;
 }
 
-Eigen::Vector3d axial(const Mat3& skew) { return {skew(2, 1), skew(0, 2), skew(1, 0)}; }
+Eigen::Vector3d axial(const Mat3& skew) {
+  return {skew(2, 1), skew(0, 2), skew(1, 0)};
+}
 
 /// Polar decomposition F = R S with det R = +1 (through the SVD, reflection moved into S).
 void polar(const Mat3& F, Mat3& R, Mat3& S) {
@@ -32,12 +34,15 @@ void polar(const Mat3& F, Mat3& R, Mat3& S) {
   S = V * sigma.asDiagonal() * V.transpose();
 }
 
-Eigen::Matrix<double, 9, 1> vec(const Mat3& m) { return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m.data()); }
+Eigen::Matrix<double, 9, 1> vec(const Mat3& m) {
+  return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m.data());
+}
 
 }  // namespace
 
 Lame lame_from_young(double young_pa, double poisson_ratio) {
-  if (!(young_pa > 0.0)) throw InputError(fmt::format("tissue.young_modulus_kpa: expected > 0, got {}", young_pa / 1e3));
+  if (!(young_pa > 0.0))
+    throw InputError(fmt::format("tissue.young_modulus_kpa: expected > 0, got {}", young_pa / 1e3));
   if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5)) {
     throw InputError(fmt::format("tissue.poisson_ratio: expected in (-1, 0.5), got {}", poisson_ratio));
   }
@@ -113,8 +118,8 @@ Mat9 StVenantKirchhoff::stress_derivative(const Mat3& F, bool project) const {
   return project ? project_psd(C) : C;
 }
 
-void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
-                                Mat12* hessian, bool project) const {
+void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions& x, double* energy,
+                                Vec12* gradient, Mat12* hessian, bool project) const {
   const double mu = lame_.mu_pa, lambda = lame_.lambda_pa, v = geometry.volume_m3;
   const Mat3 F = deformation_gradient(geometry, x);
   const Mat3 C = F.transpose() * F;
@@ -135,7 +140,8 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
     Eigen::SelfAdjointEigenSolver<Mat3> eig;
     eig.computeDirect(S);
     if (eig.eigenvalues().minCoeff() < 0.0) {
-      S_geo = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+      S_geo =
+          eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
     }
   }
   // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
@@ -145,7 +151,8 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
   const Eigen::Matrix<double, 4, 4> gg = geometry.grad.transpose() * geometry.grad;
   for (int a = 0; a < 4; ++a) {
     for (int b = a; b < 4; ++b) {
-      Mat3 block = lambda * h.col(a) * h.col(b).transpose() + mu * (gg(a, b) * FFt + h.col(b) * h.col(a).transpose());
+      Mat3 block =
+          lambda * h.col(a) * h.col(b).transpose() + mu * (gg(a, b) * FFt + h.col(b) * h.col(a).transpose());
       block.diagonal().array() += gSg(a, b);
       block *= v;
       hessian->block<3, 3>(3 * a, 3 * b) = block;
@@ -170,7 +177,8 @@ double StableNeoHookean::energy_density(const Mat3& F) const {
   const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
   const double J = F.determinant();
   // The constant λ'/2 (1 − α)² makes Ψ(I) = 0; it does not change P.
-  return 0.5 * lame_.mu_pa * (F.squaredNorm() - 3.0) + 0.5 * lambda * ((J - alpha) * (J - alpha) - (1.0 - alpha) * (1.0 - alpha));
+  return 0.5 * lame_.mu_pa * (F.squaredNorm() - 3.0) +
+         0.5 * lambda * ((J - alpha) * (J - alpha) - (1.0 - alpha) * (1.0 - alpha));
 }
 
 Mat3 StableNeoHookean::stress(const Mat3& F) const {
@@ -191,7 +199,8 @@ Mat9 StableNeoHookean::stress_derivative(const Mat3& F, bool project) const {
   HJ.block<3, 3>(3, 0) = cross_matrix(c2);
   HJ.block<3, 3>(6, 0) = -cross_matrix(c1);
   HJ.block<3, 3>(6, 3) = cross_matrix(c0);
-  const Mat9 C = lame_.mu_pa * Mat9::Identity() + lambda * g * g.transpose() + lambda * (F.determinant() - alpha) * HJ;
+  const Mat9 C =
+      lame_.mu_pa * Mat9::Identity() + lambda * g * g.transpose() + lambda * (F.determinant() - alpha) * HJ;
   return project ? project_psd(C) : C;
 }
 
@@ -235,12 +244,9 @@ Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
 
 std::unique_ptr<Material> make_material(MaterialModel model, Lame lame) {
   switch (model) {
-    case MaterialModel::stvk:
-      return std::make_unique<StVenantKirchhoff>(lame);
-    case MaterialModel::neo_hookean:
-      return std::make_unique<StableNeoHookean>(lame);
-    case MaterialModel::corotated:
-      return std::make_unique<CorotatedLinear>(lame);
+    case MaterialModel::stvk: return std::make_unique<StVenantKirchhoff>(lame);
+    case MaterialModel::neo_hookean: return std::make_unique<StableNeoHookean>(lame);
+    case MaterialModel::corotated: return std::make_unique<CorotatedLinear>(lame);
   }
   throw InputError("tissue.material: unknown material model");
 }

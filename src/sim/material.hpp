@@ -71,8 +71,8 @@ class StVenantKirchhoff final : public Material {
   double energy_density(const Mat3& F) const override;
   Mat3 stress(const Mat3& F) const override;
   Mat9 stress_derivative(const Mat3& F, bool project) const override;
-  void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient, Mat12* hessian,
-               bool project) const override;
+  void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
+               Mat12* hessian, bool project) const override;
 
  private:
   Lame lame_;

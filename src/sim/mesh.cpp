@@ -19,8 +19,8 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 TetMesh make_box_mesh(const TissueConfig& tissue) {
   for (int axis = 0; axis < 3; ++axis) {
     if (!(tissue.size_mm[axis] > 0.0)) {
-      throw InputError(fmt::format("tissue.size_mm[{}]: expected a positive size, got {}", axis,
-                                   tissue.size_mm[axis]));
+      throw InputError(
+          fmt::format("tissue.size_mm[{}]: expected a positive size, got {}", axis, tissue.size_mm[axis]));
     }
   }
   if (!(tissue.element_mm > 0.0)) {
@@ -61,7 +61,9 @@ TetMesh make_box_mesh(const TissueConfig& tissue) {
           const int c1 = 1 << order[0];
           const int c2 = c1 | (1 << order[1]);
           std::array<int, 4> tet{corner(0), corner(c1), corner(c2), corner(7)};
-          const auto p = [&](int a) { return mesh.rest_mm[static_cast<std::size_t>(tet[static_cast<std::size_t>(a)])]; };
+          const auto p = [&](int a) {
+            return mesh.rest_mm[static_cast<std::size_t>(tet[static_cast<std::size_t>(a)])];
+          };
           if (signed_volume(p(0), p(1), p(2), p(3)) < 0.0) std::swap(tet[2], tet[3]);
           mesh.tets.push_back(tet);
         }
@@ -87,23 +89,26 @@ void validate_mesh(const TetMesh& mesh) {
     const auto& tet = mesh.tets[e];
     for (int v : tet) {
       if (v < 0 || v >= n) {
-        throw InputError(fmt::format("{}: element {}: node index {} out of range [0, {})", mesh.source, e, v, n));
+        throw InputError(
+            fmt::format("{}: element {}: node index {} out of range [0, {})", mesh.source, e, v, n));
       }
       referenced[static_cast<std::size_t>(v)] = 1;
     }
-    const auto p = [&](int a) { return mesh.rest_mm[static_cast<std::size_t>(tet[static_cast<std::size_t>(a)])]; };
+    const auto p = [&](int a) {
+      return mesh.rest_mm[static_cast<std::size_t>(tet[static_cast<std::size_t>(a)])];
+    };
     volumes[e] = signed_volume(p(0), p(1), p(2), p(3));
     total += std::abs(volumes[e]);
   }
   const double mean = total / static_cast<double>(mesh.tets.size());
   for (std::size_t e = 0; e < mesh.tets.size(); ++e) {
     if (std::abs(volumes[e]) <= 1e-9 * mean) {
-      throw InputError(fmt::format("{}: element {}: degenerate tetrahedron (volume {:.3g} mm^3)", mesh.source, e,
-                                   volumes[e]));
+      throw InputError(fmt::format("{}: element {}: degenerate tetrahedron (volume {:.3g} mm^3)", mesh.source,
+                                   e, volumes[e]));
     }
     if (volumes[e] < 0.0) {
-      throw InputError(fmt::format("{}: element {}: inverted tetrahedron (volume {:.3g} mm^3)", mesh.source, e,
-                                   volumes[e]));
+      throw InputError(fmt::format("{}: element {}: inverted tetrahedron (volume {:.3g} mm^3)", mesh.source,
+                                   e, volumes[e]));
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -139,7 +144,8 @@ void assign_surfaces_by_normals(TetMesh& mesh) {
     if (value.first != 1) continue;
     const auto& f = value.second;
     const Vec3& a = mesh.rest_mm[static_cast<std::size_t>(f[0])];
-    const Vec3 normal = (mesh.rest_mm[static_cast<std::size_t>(f[1])] - a).cross(mesh.rest_mm[static_cast<std::size_t>(f[2])] - a);
+    const Vec3 normal = (mesh.rest_mm[static_cast<std::size_t>(f[1])] - a)
+                            .cross(mesh.rest_mm[static_cast<std::size_t>(f[2])] - a);
     const double length = normal.norm();
     if (length <= 0.0) continue;
     const double nz = normal.z() / length;

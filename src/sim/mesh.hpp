@@ -13,11 +13,11 @@ namespace fras::sim {
 
 /// A linear tetrahedral mesh with its top and bottom surface node sets.
 struct TetMesh {
-  std::vector<Vec3> rest_mm;               ///< rest node positions, mm, tissue frame
-  std::vector<std::array<int, 4>> tets;    ///< node indices (0-based), positive orientation
-  std::vector<int> top_nodes;              ///< nodes on the upward-facing surface (sorted)
-  std::vector<int> bottom_nodes;           ///< nodes on the downward-facing surface (sorted)
-  std::string source = "box";              ///< file name or "box", for error messages
+  std::vector<Vec3> rest_mm;             ///< rest node positions, mm, tissue frame
+  std::vector<std::array<int, 4>> tets;  ///< node indices (0-based), positive orientation
+  std::vector<int> top_nodes;            ///< nodes on the upward-facing surface (sorted)
+  std::vector<int> bottom_nodes;         ///< nodes on the downward-facing surface (sorted)
+  std::string source = "box";            ///< file name or "box", for error messages
 
   int node_count() const { return static_cast<int>(rest_mm.size()); }
   int tet_count() const { return static_cast<int>(tets.size()); }

@@ -34,7 +34,9 @@ class Cursor {
     throw InputError(fmt::format("{}: line {}: {}", name_, line_at(pos_), what));
   }
   int line_at(std::size_t pos) const {
-    return 1 + static_cast<int>(std::count(data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(std::min(pos, data_.size())), '\n'));
+    return 1 + static_cast<int>(std::count(
+                   data_.begin(), data_.begin() + static_cast<std::ptrdiff_t>(std::min(pos, data_.size())),
+                   '\n'));
   }
   bool at_end() {
     skip_space();
@@ -122,10 +124,10 @@ class Cursor {
 };
 
 int msh_nodes_per_element(int type) {
-  static const std::map<int, int> kNodes{{1, 2},   {2, 3},   {3, 4},   {4, 4},   {5, 8},   {6, 6},
-                                         {7, 5},   {8, 3},   {9, 6},   {10, 9},  {11, 10}, {12, 27},
-                                         {13, 18}, {14, 14}, {15, 1},  {16, 8},  {17, 20}, {18, 15},
-                                         {19, 13}, {20, 9},  {21, 10}, {26, 4},  {29, 20}, {36, 16}};
+  static const std::map<int, int> kNodes{{1, 2},   {2, 3},   {3, 4},   {4, 4},  {5, 8},   {6, 6},
+                                         {7, 5},   {8, 3},   {9, 6},   {10, 9}, {11, 10}, {12, 27},
+                                         {13, 18}, {14, 14}, {15, 1},  {16, 8}, {17, 20}, {18, 15},
+                                         {19, 13}, {20, 9},  {21, 10}, {26, 4}, {29, 20}, {36, 16}};
   const auto it = kNodes.find(type);
   return it == kNodes.end() ? -1 : it->second;
 }
@@ -143,11 +145,13 @@ TetMesh read_msh(const std::filesystem::path& path) {
 
   while (!in.at_end()) {
     const std::string section = in.token("a section like $Nodes");
-    if (section.empty() || section[0] != '$') in.fail(fmt::format("expected a section header, got '{}'", section));
+    if (section.empty() || section[0] != '$')
+      in.fail(fmt::format("expected a section header, got '{}'", section));
     const std::string name = section.substr(1);
     if (name == "MeshFormat") {
       const std::string version = in.token("the format version");
-      if (version.rfind("4.1", 0) != 0) in.fail(fmt::format("MSH version {} not supported, expected 4.1", version));
+      if (version.rfind("4.1", 0) != 0)
+        in.fail(fmt::format("MSH version {} not supported, expected 4.1", version));
       binary = in.integer("the file type") == 1;
       if (in.integer("the data size") != 8) in.fail("expected data size 8");
       if (binary) {
@@ -194,7 +198,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
             const int tag = static_cast<int>(in.integer("an entity tag"));
             for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) in.real("an entity bound");
             const long long nphys = in.integer("the number of physical tags");
-            for (long long k = 0; k < nphys; ++k) phys.push_back(static_cast<int>(in.integer("a physical tag")));
+            for (long long k = 0; k < nphys; ++k)
+              phys.push_back(static_cast<int>(in.integer("a physical tag")));
             if (dim > 0) {
               const long long nbound = in.integer("the number of bounding entities");
               for (long long k = 0; k < nbound; ++k) in.integer("a bounding entity");
@@ -282,7 +287,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
         if (type == 2 && dim == 2) {
           for (int phys : entity_physicals[{dim, entity}]) {
             const auto it = physical_names.find({2, phys});
-            if (it != physical_names.end() && (it->second == "top" || it->second == "bottom")) surface = it->second;
+            if (it != physical_names.end() && (it->second == "top" || it->second == "bottom"))
+              surface = it->second;
           }
         }
         for (std::uint64_t e = 0; e < count; ++e) {
@@ -293,7 +299,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
           }
           std::array<int, 4> tet{};
           for (int k = 0; k < nodes; ++k) {
-            const long long tag = binary ? static_cast<long long>(in.binary<std::uint64_t>()) : in.integer("a node tag");
+            const long long tag =
+                binary ? static_cast<long long>(in.binary<std::uint64_t>()) : in.integer("a node tag");
             const auto it = node_index.find(tag);
             if (it == node_index.end()) in.fail(fmt::format("element refers to unknown node tag {}", tag));
             if (k < 4) tet[static_cast<std::size_t>(k)] = it->second;
@@ -310,7 +317,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
   }
   if (!have_format) in.fail("missing $MeshFormat");
   if (!have_nodes || !have_elements) in.fail("missing $Nodes or $Elements section");
-  if (mesh.tets.empty()) throw InputError(fmt::format("{}: no 4-node tetrahedra (element type 4) in the mesh", mesh.source));
+  if (mesh.tets.empty())
+    throw InputError(fmt::format("{}: no 4-node tetrahedra (element type 4) in the mesh", mesh.source));
   if (!top.empty() && !bottom.empty()) {
     mesh.top_nodes.assign(top.begin(), top.end());
     mesh.bottom_nodes.assign(bottom.begin(), bottom.end());
@@ -326,7 +334,8 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
   if (header.rfind("# vtk DataFile", 0) != 0) in.fail("expected '# vtk DataFile Version ...'");
   in.rest_of_line();  // title
   const std::string encoding = in.token("ASCII or BINARY");
-  if (encoding != "ASCII" && encoding != "BINARY") in.fail(fmt::format("expected ASCII or BINARY, got '{}'", encoding));
+  if (encoding != "ASCII" && encoding != "BINARY")
+    in.fail(fmt::format("expected ASCII or BINARY, got '{}'", encoding));
   const bool binary = encoding == "BINARY";
   in.expect("DATASET");
   const std::string dataset = in.token("UNSTRUCTURED_GRID");
@@ -388,7 +397,8 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
         for (long long cell = 0; cell < a; ++cell) {
           if (k >= flat.size()) in.fail("CELLS list shorter than the number of cells");
           const long long count = flat[k++];
-          if (count < 0 || k + static_cast<std::size_t>(count) > flat.size()) in.fail("CELLS list shorter than its declared size");
+          if (count < 0 || k + static_cast<std::size_t>(count) > flat.size())
+            in.fail("CELLS list shorter than its declared size");
           for (long long j = 0; j < count; ++j) connectivity.push_back(flat[k++]);
           offsets.push_back(static_cast<long long>(connectivity.size()));
         }
@@ -414,10 +424,12 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}: cell {}: a tetra (type 10) needs 4 nodes", mesh.source, c));
     }
     std::array<int, 4> tet{};
-    for (int k = 0; k < 4; ++k) tet[static_cast<std::size_t>(k)] = static_cast<int>(connectivity[static_cast<std::size_t>(begin + k)]);
+    for (int k = 0; k < 4; ++k)
+      tet[static_cast<std::size_t>(k)] = static_cast<int>(connectivity[static_cast<std::size_t>(begin + k)]);
     mesh.tets.push_back(tet);
   }
-  if (mesh.tets.empty()) throw InputError(fmt::format("{}: no tetrahedra (VTK cell type 10) in the mesh", mesh.source));
+  if (mesh.tets.empty())
+    throw InputError(fmt::format("{}: no tetrahedra (VTK cell type 10) in the mesh", mesh.source));
   assign_surfaces_by_normals(mesh);
   return mesh;
 }
@@ -428,13 +440,20 @@ std::vector<unsigned char> base64_decode(const std::string& text, const std::str
   int bits = 0;
   for (char ch : text) {
     int d = -1;
-    if (ch >= 'A' && ch <= 'Z') d = ch - 'A';
-    else if (ch >= 'a' && ch <= 'z') d = ch - 'a' + 26;
-    else if (ch >= '0' && ch <= '9') d = ch - '0' + 52;
-    else if (ch == '+') d = 62;
-    else if (ch == '/') d = 63;
-    else if (ch == '=' || std::isspace(static_cast<unsigned char>(ch))) continue;
-    else throw InputError(fmt::format("{}: invalid base64 character", where));
+    if (ch >= 'A' && ch <= 'Z')
+      d = ch - 'A';
+    else if (ch >= 'a' && ch <= 'z')
+      d = ch - 'a' + 26;
+    else if (ch >= '0' && ch <= '9')
+      d = ch - '0' + 52;
+    else if (ch == '+')
+      d = 62;
+    else if (ch == '/')
+      d = 63;
+    else if (ch == '=' || std::isspace(static_cast<unsigned char>(ch)))
+      continue;
+    else
+      throw InputError(fmt::format("{}: invalid base64 character", where));
     value = (value << 6) | static_cast<unsigned>(d);
     bits += 6;
     if (bits >= 8) {
@@ -456,7 +475,10 @@ std::string xml_attribute(const std::string& tag, const std::string& key) {
 TetMesh read_vtu(const std::filesystem::path& path) {
   const std::string data = read_file(path);
   const std::string name = path.string();
-  const auto line_of = [&](std::size_t pos) { return 1 + std::count(data.begin(), data.begin() + static_cast<std::ptrdiff_t>(std::min(pos, data.size())), '\n'); };
+  const auto line_of = [&](std::size_t pos) {
+    return 1 + std::count(data.begin(),
+                          data.begin() + static_cast<std::ptrdiff_t>(std::min(pos, data.size())), '\n');
+  };
   const auto fail = [&](std::size_t pos, const std::string& what) -> void {
     throw InputError(fmt::format("{}: line {}: {}", name, line_of(pos), what));
   };
@@ -512,14 +534,22 @@ TetMesh read_vtu(const std::filesystem::path& path) {
             values.push_back(static_cast<double>(v));
           }
         };
-        if (type == "Float64") emit(double{});
-        else if (type == "Float32") emit(float{});
-        else if (type == "Int64") emit(std::int64_t{});
-        else if (type == "Int32") emit(std::int32_t{});
-        else if (type == "UInt8") emit(std::uint8_t{});
-        else if (type == "UInt32") emit(std::uint32_t{});
-        else if (type == "UInt64") emit(std::uint64_t{});
-        else fail(tag_end, fmt::format("DataArray type '{}' not supported", type));
+        if (type == "Float64")
+          emit(double{});
+        else if (type == "Float32")
+          emit(float{});
+        else if (type == "Int64")
+          emit(std::int64_t{});
+        else if (type == "Int32")
+          emit(std::int32_t{});
+        else if (type == "UInt8")
+          emit(std::uint8_t{});
+        else if (type == "UInt32")
+          emit(std::uint32_t{});
+        else if (type == "UInt64")
+          emit(std::uint64_t{});
+        else
+          fail(tag_end, fmt::format("DataArray type '{}' not supported", type));
       } else {
         fail(tag_end, fmt::format("DataArray format '{}' not supported (expected ascii or binary)", format));
       }
@@ -545,7 +575,9 @@ TetMesh read_vtu(const std::filesystem::path& path) {
   mesh.source = name;
   mesh.rest_mm.resize(static_cast<std::size_t>(npoints));
   for (long long i = 0; i < npoints; ++i) {
-    mesh.rest_mm[static_cast<std::size_t>(i)] = Vec3(points[static_cast<std::size_t>(3 * i)], points[static_cast<std::size_t>(3 * i + 1)], points[static_cast<std::size_t>(3 * i + 2)]);
+    mesh.rest_mm[static_cast<std::size_t>(i)] =
+        Vec3(points[static_cast<std::size_t>(3 * i)], points[static_cast<std::size_t>(3 * i + 1)],
+             points[static_cast<std::size_t>(3 * i + 2)]);
   }
   for (long long c = 0; c < ncells; ++c) {
     const auto end = static_cast<long long>(offsets[static_cast<std::size_t>(c)]);
@@ -555,10 +587,12 @@ TetMesh read_vtu(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}: cell {}: a tetra (type 10) needs 4 nodes", name, c));
     }
     std::array<int, 4> tet{};
-    for (int k = 0; k < 4; ++k) tet[static_cast<std::size_t>(k)] = static_cast<int>(connectivity[static_cast<std::size_t>(begin + k)]);
+    for (int k = 0; k < 4; ++k)
+      tet[static_cast<std::size_t>(k)] = static_cast<int>(connectivity[static_cast<std::size_t>(begin + k)]);
     mesh.tets.push_back(tet);
   }
-  if (mesh.tets.empty()) throw InputError(fmt::format("{}: no tetrahedra (VTK cell type 10) in the mesh", name));
+  if (mesh.tets.empty())
+    throw InputError(fmt::format("{}: no tetrahedra (VTK cell type 10) in the mesh", name));
   assign_surfaces_by_normals(mesh);
   return mesh;
 }
@@ -571,7 +605,8 @@ std::vector<std::array<int, 3>> surface_triangles(const TetMesh& mesh, const std
   std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;
   for (const auto& tet : mesh.tets) {
     for (const auto& f : kFaces) {
-      std::array<int, 3> oriented{tet[static_cast<std::size_t>(f[0])], tet[static_cast<std::size_t>(f[1])], tet[static_cast<std::size_t>(f[2])]};
+      std::array<int, 3> oriented{tet[static_cast<std::size_t>(f[0])], tet[static_cast<std::size_t>(f[1])],
+                                  tet[static_cast<std::size_t>(f[2])]};
       auto key = oriented;
       std::sort(key.begin(), key.end());
       ++faces.try_emplace(key, 0, oriented).first->second.first;
@@ -579,7 +614,8 @@ std::vector<std::array<int, 3>> surface_triangles(const TetMesh& mesh, const std
   }
   std::vector<std::array<int, 3>> out;
   for (const auto& [key, value] : faces) {
-    if (value.first == 1 && in_set[static_cast<std::size_t>(key[0])] && in_set[static_cast<std::size_t>(key[1])] && in_set[static_cast<std::size_t>(key[2])]) {
+    if (value.first == 1 && in_set[static_cast<std::size_t>(key[0])] &&
+        in_set[static_cast<std::size_t>(key[1])] && in_set[static_cast<std::size_t>(key[2])]) {
       out.push_back(value.second);
     }
   }
@@ -614,7 +650,8 @@ TetMesh read_mesh(const std::filesystem::path& path) {
   } else if (ext == ".vtu") {
     mesh = read_vtu(path);
   } else {
-    throw InputError(fmt::format("{}: unknown mesh format '{}', expected .msh, .vtk or .vtu", path.string(), ext));
+    throw InputError(
+        fmt::format("{}: unknown mesh format '{}', expected .msh, .vtk or .vtu", path.string(), ext));
   }
   validate_mesh(mesh);
   return mesh;
@@ -631,7 +668,8 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path, bool bina
     put<int>(out, 1);
     out << "\n";
   }
-  out << "$EndMeshFormat\n$PhysicalNames\n3\n2 2 \"top\"\n2 3 \"bottom\"\n3 1 \"tissue\"\n$EndPhysicalNames\n";
+  out << "$EndMeshFormat\n$PhysicalNames\n3\n2 2 \"top\"\n2 3 \"bottom\"\n3 1 "
+         "\"tissue\"\n$EndPhysicalNames\n";
   Vec3 lo = mesh.rest_mm.front(), hi = lo;
   for (const auto& p : mesh.rest_mm) {
     lo = lo.cwiseMin(p);
@@ -713,11 +751,14 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path, bool bina
 
 void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
   auto out = open_for_writing(path);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n"
       << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << mesh.rest_mm.size() << "\" NumberOfCells=\""
-      << mesh.tets.size() << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+      << mesh.tets.size()
+      << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& p : mesh.rest_mm) out << p.x() << " " << p.y() << " " << p.z() << "\n";
-  out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   for (const auto& t : mesh.tets) out << t[0] << " " << t[1] << " " << t[2] << " " << t[3] << "\n";
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
   for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << 4 * (e + 1) << "\n";
@@ -745,7 +786,8 @@ void write_vtk(const TetMesh& mesh, const std::filesystem::path& path, bool bina
     for (int k = 0; k < 3; ++k) put<double>(out, p[k], true);
   }
   out << "\nCELLS " << mesh.tets.size() + 1 << " " << 4 * mesh.tets.size() << "\nOFFSETS vtktypeint64\n";
-  for (std::size_t e = 0; e <= mesh.tets.size(); ++e) put<std::int64_t>(out, static_cast<std::int64_t>(4 * e), true);
+  for (std::size_t e = 0; e <= mesh.tets.size(); ++e)
+    put<std::int64_t>(out, static_cast<std::int64_t>(4 * e), true);
   out << "\nCONNECTIVITY vtktypeint64\n";
   for (const auto& t : mesh.tets) {
     for (int v : t) put<std::int64_t>(out, v, true);

@@ -20,8 +20,8 @@
 namespace fras::sim {
 namespace {
 
-constexpr double kMm = 1e-3;           // m per mm
-constexpr double kBarrierGap = 5e-6;   // d̂, m (see the header)
+constexpr double kMm = 1e-3;          // m per mm
+constexpr double kBarrierGap = 5e-6;  // d̂, m (see the header)
 constexpr double kArmijo = 1e-4;
 constexpr double kMinStep = 1e-10;
 constexpr Ordering kDefaultOrdering = Ordering::amd;
@@ -31,11 +31,14 @@ constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
 enum NodeKind : std::uint8_t { kFree = 0, kAttached = 1, kGraspPsm1 = 2, kGraspPsm2 = 3 };
 
 double now_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 // IPC barrier b(d) = −(d − d̂)² ln(d/d̂) and its first two derivatives (d < d̂).
-double barrier(double d) { return -(d - kBarrierGap) * (d - kBarrierGap) * std::log(d / kBarrierGap); }
+double barrier(double d) {
+  return -(d - kBarrierGap) * (d - kBarrierGap) * std::log(d / kBarrierGap);
+}
 double barrier_d1(double d) {
   return -2.0 * (d - kBarrierGap) * std::log(d / kBarrierGap) - (d - kBarrierGap) * (d - kBarrierGap) / d;
 }
@@ -68,7 +71,8 @@ struct TissueSimulation::Impl {
   std::vector<int> ap_nodes;
   std::array<std::vector<int>, 2> grasped;
   std::array<std::vector<Eigen::Vector3d>, 2> grasp_offset;  // m
-  std::array<Eigen::Vector3d, 2> grasp_tip{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};  // m, last solved
+  std::array<Eigen::Vector3d, 2> grasp_tip{Eigen::Vector3d::Zero(),
+                                           Eigen::Vector3d::Zero()};  // m, last solved
 
   // Newton system on the free dofs: upper triangle in CSC, scatter map per element.
   bool pattern_dirty = true;
@@ -80,10 +84,11 @@ struct TissueSimulation::Impl {
   std::vector<int> free_index;  // per dof, −1 if Dirichlet
   std::vector<int> free_dofs;   // free dof → global dof
   std::vector<int> col_ptr, row_index;
-  std::vector<int> scatter;     // 144 per tet
-  std::vector<int> diag_pos;    // per free dof
+  std::vector<int> scatter;   // 144 per tet
+  std::vector<int> diag_pos;  // per free dof
   std::vector<double> values;
-  std::unique_ptr<SparseCholesky> cholesky = std::make_unique<SparseCholesky>(kDefaultOrdering, kDefaultFactorization);
+  std::unique_ptr<SparseCholesky> cholesky =
+      std::make_unique<SparseCholesky>(kDefaultOrdering, kDefaultFactorization);
 
   // Threads: each has its own gradient and matrix values, summed after the element loop.
   int threads = 1;
@@ -94,21 +99,21 @@ struct TissueSimulation::Impl {
   std::vector<char> thread_valid;
 
   // Predictor and dynamics.
-  Eigen::VectorXd last_dx;                // change of x over the last solved tick
+  Eigen::VectorXd last_dx;  // change of x over the last solved tick
   Eigen::Matrix<double, 6, 1> last_tool_increment = Eigen::Matrix<double, 6, 1>::Zero();
   int last_pattern_version = -1;
-  Eigen::VectorXd velocity;               // m/s (dynamic)
-  Eigen::VectorXd inertia_target;         // x̃ (dynamic)
-  double inertia_weight = 0.0;            // 1/Δt² of the current sub-step (dynamic)
+  Eigen::VectorXd velocity;        // m/s (dynamic)
+  Eigen::VectorXd inertia_target;  // x̃ (dynamic)
+  double inertia_weight = 0.0;     // 1/Δt² of the current sub-step (dynamic)
 
-  Eigen::VectorXd gradient;               // 3n, ∂E/∂x at the last assembly, N
-  std::vector<Vec3> reactions;            // N
+  Eigen::VectorXd gradient;     // 3n, ∂E/∂x at the last assembly, N
+  std::vector<Vec3> reactions;  // N
   std::vector<Vec3> rest_mm;
   TickResult result;
   int tick = 0;
 
-  Impl(const TissueConfig& tissue_config, const SolverConfig& solver_config, const GraspConfig& grasp_settings,
-       TetMesh tet_mesh, std::vector<AttachmentDisc> attachment_discs)
+  Impl(const TissueConfig& tissue_config, const SolverConfig& solver_config,
+       const GraspConfig& grasp_settings, TetMesh tet_mesh, std::vector<AttachmentDisc> attachment_discs)
       : tissue(tissue_config),
         solver(solver_config),
         grasp_config(grasp_settings),
@@ -121,7 +126,8 @@ struct TissueSimulation::Impl {
     if (solver.max_newton_iterations < 1) throw InputError("solver.max_newton_iterations: expected >= 1");
     if (solver.max_halvings < 0) throw InputError("solver.max_halvings: expected >= 0");
     if (solver.dynamic && !(solver.dt_s > 0.0)) throw InputError("solver.dt_s: expected > 0");
-    material = make_material(tissue.material, lame_from_young(tissue.young_modulus_kpa * 1e3, tissue.poisson_ratio));
+    material =
+        make_material(tissue.material, lame_from_young(tissue.young_modulus_kpa * 1e3, tissue.poisson_ratio));
     n = mesh.node_count();
     rest_mm = mesh.rest_mm;
     rest.resize(3 * n);
@@ -147,14 +153,16 @@ struct TissueSimulation::Impl {
     for (int v : mesh.bottom_nodes) {
       const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
       for (const auto& disc : discs) {
-        if (std::hypot(p.x() - disc.centre_mm.x(), p.y() - disc.centre_mm.y()) <= disc.radius_mm * (1.0 + 1e-12)) {
+        if (std::hypot(p.x() - disc.centre_mm.x(), p.y() - disc.centre_mm.y()) <=
+            disc.radius_mm * (1.0 + 1e-12)) {
           kind[static_cast<std::size_t>(v)] = kAttached;
           ap_nodes.push_back(v);
           break;
         }
       }
     }
-    threads = solver.threads > 0 ? solver.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = solver.threads > 0 ? solver.threads
+                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::max(1, std::min(threads, static_cast<int>(mesh.tets.size() / 256) + 1));
     if (threads > 1) arena = std::make_unique<tbb::task_arena>(threads);
     set_blas_threads(solver.threads > 0 ? solver.threads : threads);
@@ -261,7 +269,8 @@ struct TissueSimulation::Impl {
                           want_hessian ? &element_hessian : nullptr, project_hessian);
         local_energy += element_energy;
         if (want_gradient) {
-          for (int a = 0; a < 4; ++a) g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
+          for (int a = 0; a < 4; ++a)
+            g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
         }
         if (want_hessian) {
           const int* map = scatter.data() + static_cast<std::size_t>(e) * 144;
@@ -278,11 +287,12 @@ struct TissueSimulation::Impl {
       body(0);
     } else {
       arena->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, threads, 1),
-                          [&](const tbb::blocked_range<int>& r) {
-                            for (int t = r.begin(); t < r.end(); ++t) body(t);
-                          },
-                          tbb::simple_partitioner());
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, threads, 1),
+            [&](const tbb::blocked_range<int>& r) {
+              for (int t = r.begin(); t < r.end(); ++t) body(t);
+            },
+            tbb::simple_partitioner());
       });
     }
     for (int t = 0; t < threads; ++t) {
@@ -309,7 +319,8 @@ struct TissueSimulation::Impl {
         // frictionless support without APs. It changes the search direction, not the
         // equilibrium (the gradient is untouched).
         for (int k = 0; k < 3; ++k) {
-          values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
+          values[static_cast<std::size_t>(
+              diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
               mass(i) * kRegularisation;
         }
       }
@@ -320,7 +331,8 @@ struct TissueSimulation::Impl {
           energy += kappa * barrier(d);
           if (want_gradient) gradient(3 * i + 2) += kappa * barrier_d1(d);
           if (want_hessian) {
-            values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])])] +=
+            values[static_cast<std::size_t>(
+                diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])])] +=
                 kappa * barrier_d2(d);
           }
         }
@@ -332,7 +344,9 @@ struct TissueSimulation::Impl {
         if (want_gradient) gradient.segment<3>(3 * i) += 2.0 * w * dx;
         if (want_hessian) {
           for (int k = 0; k < 3; ++k) {
-            values[static_cast<std::size_t>(diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] += 2.0 * w;
+            values[static_cast<std::size_t>(
+                diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
+                2.0 * w;
           }
         }
       }
@@ -357,23 +371,34 @@ struct TissueSimulation::Impl {
     Eigen::VectorXd trial(3 * n);
     double energy = 0.0;
     bool refactor = !factor_valid;
+    // The exact Hessian is tried first: where it is definite (Cholesky succeeds) Newton keeps
+    // its quadratic convergence even in compressed regions, where the S₊ projection is a poor
+    // model; once it fails, the projected (always PSD) Hessian is used for the rest of the solve.
+    bool exact = true;
     double previous_residual = std::numeric_limits<double>::infinity();
     for (int it = 0;; ++it) {
-      if (!assemble(x, true, refactor, energy)) return false;
+      if (!assemble(x, true, refactor, energy, !exact)) return false;
       residual = free_residual();
       if (!std::isfinite(residual)) return false;
       if (residual <= solver.tolerance || nf == 0) return true;
       if (it >= solver.max_newton_iterations) return false;
       if (!refactor && residual > 0.25 * previous_residual) {
         refactor = true;
-        if (!assemble(x, true, true, energy)) return false;
+        if (!assemble(x, true, true, energy, !exact)) return false;
       }
       if (refactor) {
         factor_valid = cholesky->factorize(values);
         ++factorizations;
+        if (!factor_valid && exact) {
+          exact = false;
+          if (!assemble(x, true, true, energy, true)) return false;
+          factor_valid = cholesky->factorize(values);
+          ++factorizations;
+        }
         if (!factor_valid) return false;
       }
-      for (int p = 0; p < nf; ++p) rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
+      for (int p = 0; p < nf; ++p)
+        rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
       cholesky->solve(rhs, step);
       ++iterations;
       double descent = 0.0, alpha = 1.0;
@@ -391,9 +416,18 @@ struct TissueSimulation::Impl {
       bool accepted = false;
       while (alpha >= min_step) {
         trial = x;
-        for (int p = 0; p < nf; ++p) trial(free_dofs[static_cast<std::size_t>(p)]) += alpha * step[static_cast<std::size_t>(p)];
+        for (int p = 0; p < nf; ++p)
+          trial(free_dofs[static_cast<std::size_t>(p)]) += alpha * step[static_cast<std::size_t>(p)];
         double trial_energy = 0.0;
-        if (assemble(trial, false, false, trial_energy) && trial_energy <= energy + kArmijo * alpha * descent + slack) {
+        if (assemble(trial, false, false, trial_energy) &&
+            trial_energy <= energy + kArmijo * alpha * descent + slack) {
+          accepted = true;
+          break;
+        }
+        // Near convergence the energy decrease drowns in round-off; then a step that lowers the
+        // free-node residual is accepted instead (the gradient is recomputed at the top).
+        if (-alpha * descent < 1e-10 * (std::abs(energy) + weight * 1e-3) &&
+            assemble(trial, true, false, trial_energy) && free_residual() < residual) {
           accepted = true;
           break;
         }
@@ -415,7 +449,8 @@ struct TissueSimulation::Impl {
     for (int arm = 0; arm < 2; ++arm) {
       const auto& nodes = grasped[static_cast<std::size_t>(arm)];
       for (std::size_t k = 0; k < nodes.size(); ++k) {
-        x.segment<3>(3 * nodes[k]) = tips_m[static_cast<std::size_t>(arm)] + grasp_offset[static_cast<std::size_t>(arm)][k];
+        x.segment<3>(3 * nodes[k]) =
+            tips_m[static_cast<std::size_t>(arm)] + grasp_offset[static_cast<std::size_t>(arm)][k];
       }
     }
     for (int v : ap_nodes) x.segment<3>(3 * v) = rest.segment<3>(3 * v);
@@ -445,16 +480,19 @@ struct TissueSimulation::Impl {
       if (k == kGraspPsm2) result.tool_force_vec_n[1] += r;
     }
     for (int arm = 0; arm < 2; ++arm) {
-      result.tool_force_n[static_cast<std::size_t>(arm)] = result.tool_force_vec_n[static_cast<std::size_t>(arm)].norm();
+      result.tool_force_n[static_cast<std::size_t>(arm)] =
+          result.tool_force_vec_n[static_cast<std::size_t>(arm)].norm();
     }
   }
 };
 
-TissueSimulation::TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp,
-                                   TetMesh mesh, std::vector<AttachmentDisc> attachments)
+TissueSimulation::TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver,
+                                   const GraspConfig& grasp, TetMesh mesh,
+                                   std::vector<AttachmentDisc> attachments)
     : impl_(std::make_unique<Impl>(tissue, solver, grasp, std::move(mesh), std::move(attachments))) {}
 
-TissueSimulation::TissueSimulation(const Config& config, TetMesh mesh, std::vector<AttachmentDisc> attachments)
+TissueSimulation::TissueSimulation(const Config& config, TetMesh mesh,
+                                   std::vector<AttachmentDisc> attachments)
     : TissueSimulation(config.tissue, config.solver, config.grasp, std::move(mesh), std::move(attachments)) {}
 
 TissueSimulation::~TissueSimulation() = default;
@@ -462,7 +500,8 @@ TissueSimulation::TissueSimulation(TissueSimulation&&) noexcept = default;
 TissueSimulation& TissueSimulation::operator=(TissueSimulation&&) noexcept = default;
 
 int TissueSimulation::grasp(Arm arm, const Vec3& tip_mm) {
-  if (!tip_mm.allFinite()) throw InputError(fmt::format("grasp({}): the tool tip is not finite", arm_name(arm)));
+  if (!tip_mm.allFinite())
+    throw InputError(fmt::format("grasp({}): the tool tip is not finite", arm_name(arm)));
   release(arm);
   auto& s = *impl_;
   const auto a = static_cast<std::size_t>(arm_index(arm));
@@ -524,7 +563,8 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   bool moved = false;
   for (int arm = 0; arm < 2; ++arm) {
     const auto a = static_cast<std::size_t>(arm);
-    if (!tip_mm[a].allFinite()) throw InputError(fmt::format("tick {}: tool tip of {} is not finite", s.tick, arm_name(kArms[a])));
+    if (!tip_mm[a].allFinite())
+      throw InputError(fmt::format("tick {}: tool tip of {} is not finite", s.tick, arm_name(kArms[a])));
     if (s.grasped[a].empty()) continue;
     target[a] = tip_mm[a] * kMm;
     increment.segment<3>(3 * arm) = target[a] - s.grasp_tip[a];
@@ -596,10 +636,11 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
       s.x = x_tick_start;
       s.set_dirichlet_targets(tip_start);
       s.gravity_scale = 1.0;
-      throw SimulationError(fmt::format(
-          "tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm; last residual {:.3g} of the "
-          "weight, tolerance {:.3g})",
-          s.tick, s.solver.max_halvings, increment.norm() / kMm, residual, s.solver.tolerance));
+      throw SimulationError(
+          fmt::format("tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm; last "
+                      "residual {:.3g} of the "
+                      "weight, tolerance {:.3g})",
+                      s.tick, s.solver.max_halvings, increment.norm() / kMm, residual, s.solver.tolerance));
     }
   }
   s.gravity_scale = 1.0;
@@ -618,7 +659,9 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   return s.result;
 }
 
-const TickResult& TissueSimulation::last_result() const { return impl_->result; }
+const TickResult& TissueSimulation::last_result() const {
+  return impl_->result;
+}
 
 std::vector<Vec3> TissueSimulation::positions_mm() const {
   std::vector<Vec3> out(static_cast<std::size_t>(impl_->n));
@@ -626,19 +669,39 @@ std::vector<Vec3> TissueSimulation::positions_mm() const {
   return out;
 }
 
-Vec3 TissueSimulation::position_mm(int node) const { return impl_->x.segment<3>(3 * node) / kMm; }
-const std::vector<Vec3>& TissueSimulation::rest_positions_mm() const { return impl_->rest_mm; }
-const TetMesh& TissueSimulation::mesh() const { return impl_->mesh; }
-const std::vector<int>& TissueSimulation::top_nodes() const { return impl_->mesh.top_nodes; }
-const std::vector<int>& TissueSimulation::attachment_nodes() const { return impl_->ap_nodes; }
-const std::vector<AttachmentDisc>& TissueSimulation::attachments() const { return impl_->discs; }
+Vec3 TissueSimulation::position_mm(int node) const {
+  return impl_->x.segment<3>(3 * node) / kMm;
+}
+const std::vector<Vec3>& TissueSimulation::rest_positions_mm() const {
+  return impl_->rest_mm;
+}
+const TetMesh& TissueSimulation::mesh() const {
+  return impl_->mesh;
+}
+const std::vector<int>& TissueSimulation::top_nodes() const {
+  return impl_->mesh.top_nodes;
+}
+const std::vector<int>& TissueSimulation::attachment_nodes() const {
+  return impl_->ap_nodes;
+}
+const std::vector<AttachmentDisc>& TissueSimulation::attachments() const {
+  return impl_->discs;
+}
 const std::vector<int>& TissueSimulation::grasped_nodes(Arm arm) const {
   return impl_->grasped[static_cast<std::size_t>(arm_index(arm))];
 }
-bool TissueSimulation::grasping(Arm arm) const { return !grasped_nodes(arm).empty(); }
-const std::vector<Vec3>& TissueSimulation::reaction_forces_n() const { return impl_->reactions; }
-double TissueSimulation::weight_n() const { return impl_->weight; }
-int TissueSimulation::tick() const { return impl_->tick; }
+bool TissueSimulation::grasping(Arm arm) const {
+  return !grasped_nodes(arm).empty();
+}
+const std::vector<Vec3>& TissueSimulation::reaction_forces_n() const {
+  return impl_->reactions;
+}
+double TissueSimulation::weight_n() const {
+  return impl_->weight;
+}
+int TissueSimulation::tick() const {
+  return impl_->tick;
+}
 int TissueSimulation::free_dofs() const {
   int count = 0;
   for (std::uint8_t k : impl_->kind) count += k == kFree ? 3 : 0;
@@ -671,7 +734,8 @@ TissueObservation TissueSimulation::observe(const Vec3& roi_mm) const {
   o.tool_force_n = s.result.tool_force_n;
   o.max_node_force_n = s.result.max_node_force_n;
   for (int arm = 0; arm < 2; ++arm) {
-    o.grasped_nodes[static_cast<std::size_t>(arm)] = static_cast<int>(s.grasped[static_cast<std::size_t>(arm)].size());
+    o.grasped_nodes[static_cast<std::size_t>(arm)] =
+        static_cast<int>(s.grasped[static_cast<std::size_t>(arm)].size());
   }
   Vec3 lo = s.rest_mm.front(), hi = lo;
   for (const auto& p : s.rest_mm) {
@@ -691,7 +755,8 @@ double TissueSimulation::time_factorization_ms() {
   double energy = 0.0;
   if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
   const double start = now_ms();
-  if (!s.cholesky->factorize(s.values)) throw SimulationError("time_factorization_ms: matrix not positive definite");
+  if (!s.cholesky->factorize(s.values))
+    throw SimulationError("time_factorization_ms: matrix not positive definite");
   return now_ms() - start;
 }
 
@@ -700,6 +765,8 @@ void TissueSimulation::set_linear_solver(Ordering ordering, Factorization kind) 
   impl_->pattern_dirty = true;
 }
 
-double TissueSimulation::factor_nonzeros() const { return impl_->cholesky->factor_nonzeros(); }
+double TissueSimulation::factor_nonzeros() const {
+  return impl_->cholesky->factor_nonzeros();
+}
 
 }  // namespace fras::sim

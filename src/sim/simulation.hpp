@@ -37,22 +37,23 @@ struct AttachmentDisc {
 /// What one control tick produced.
 struct TickResult {
   std::array<double, 2> tool_force_n{0.0, 0.0};  ///< |Σ reactions over the arm's grasped nodes|, N
-  std::array<Vec3, 2> tool_force_vec_n{Vec3::Zero(), Vec3::Zero()};  ///< the sum itself (force on the tissue), N
+  std::array<Vec3, 2> tool_force_vec_n{Vec3::Zero(),
+                                       Vec3::Zero()};  ///< the sum itself (force on the tissue), N
   double max_node_force_n = 0.0;  ///< max over all Dirichlet nodes of |reaction| (paper's max Σ), N
   double max_ap_force_n = 0.0;    ///< max over AP nodes of |reaction|, N
   int newton_iterations = 0;      ///< over all sub-steps of this tick
   int halvings = 0;               ///< tool-increment halvings needed (0 = the full increment solved)
   double residual = 0.0;          ///< final free-node force residual / tissue weight
   double wall_ms = 0.0;
-  bool solved = false;            ///< false when nothing changed and the previous state was returned
+  bool solved = false;  ///< false when nothing changed and the previous state was returned
 };
 
 class TissueSimulation {
  public:
   /// @param mesh rest mesh in mm (validated here); @param attachments AP discs.
   /// @throws InputError for invalid material parameters or mesh.
-  TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp, TetMesh mesh,
-                   std::vector<AttachmentDisc> attachments);
+  TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp,
+                   TetMesh mesh, std::vector<AttachmentDisc> attachments);
   TissueSimulation(const Config& config, TetMesh mesh, std::vector<AttachmentDisc> attachments);
   ~TissueSimulation();
   TissueSimulation(TissueSimulation&&) noexcept;

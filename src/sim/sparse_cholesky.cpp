@@ -38,20 +38,12 @@ SparseCholesky::SparseCholesky(Ordering ordering, Factorization kind) : impl_(st
   c.nmethods = 1;
   c.postorder = 1;
   switch (ordering) {
-    case Ordering::amd:
-      c.method[0].ordering = CHOLMOD_AMD;
-      break;
-    case Ordering::metis:
-      c.method[0].ordering = CHOLMOD_METIS;
-      break;
-    case Ordering::nesdis:
-      c.method[0].ordering = CHOLMOD_NESDIS;
-      break;
-    case Ordering::natural:
-      c.method[0].ordering = CHOLMOD_NATURAL;
-      break;
+    case Ordering::amd: c.method[0].ordering = CHOLMOD_AMD; break;
+    case Ordering::metis: c.method[0].ordering = CHOLMOD_METIS; break;
+    case Ordering::nesdis: c.method[0].ordering = CHOLMOD_NESDIS; break;
+    case Ordering::natural: c.method[0].ordering = CHOLMOD_NATURAL; break;
   }
-  c.supernodal = kind == Factorization::simplicial    ? CHOLMOD_SIMPLICIAL
+  c.supernodal = kind == Factorization::simplicial   ? CHOLMOD_SIMPLICIAL
                  : kind == Factorization::supernodal ? CHOLMOD_SUPERNODAL
                                                      : CHOLMOD_AUTO;
   c.final_ll = 1;  // keep LLᵀ (no conversion to LDLᵀ after a supernodal factorisation)
@@ -67,8 +59,8 @@ void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::
   impl_->release_matrix();
   n_ = n;
   const auto nnz = static_cast<std::size_t>(col_ptr.back());
-  impl_->matrix = cholmod_allocate_sparse(static_cast<std::size_t>(n), static_cast<std::size_t>(n), nnz, 1, 1, 1,
-                                          CHOLMOD_REAL, &c);
+  impl_->matrix = cholmod_allocate_sparse(static_cast<std::size_t>(n), static_cast<std::size_t>(n), nnz, 1, 1,
+                                          1, CHOLMOD_REAL, &c);
   if (!impl_->matrix) throw SimulationError("CHOLMOD: out of memory allocating the Newton matrix");
   std::memcpy(impl_->matrix->p, col_ptr.data(), col_ptr.size() * sizeof(int));
   std::memcpy(impl_->matrix->i, row_index.data(), nnz * sizeof(int));
@@ -78,7 +70,9 @@ void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::
   impl_->rhs = cholmod_zeros(static_cast<std::size_t>(n), 1, CHOLMOD_REAL, &c);
 }
 
-bool SparseCholesky::analyzed() const { return impl_->factor != nullptr; }
+bool SparseCholesky::analyzed() const {
+  return impl_->factor != nullptr;
+}
 
 bool SparseCholesky::factorize(const std::vector<double>& values) {
   auto& c = impl_->common;
@@ -92,16 +86,20 @@ void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x)
   auto& c = impl_->common;
   std::memcpy(impl_->rhs->x, b.data(), static_cast<std::size_t>(n_) * sizeof(double));
   // cholmod_solve2 reuses the solution and workspace buffers between calls.
-  if (!cholmod_solve2(CHOLMOD_A, impl_->factor, impl_->rhs, nullptr, &impl_->solution, nullptr, &impl_->work_y,
-                      &impl_->work_e, &c)) {
+  if (!cholmod_solve2(CHOLMOD_A, impl_->factor, impl_->rhs, nullptr, &impl_->solution, nullptr,
+                      &impl_->work_y, &impl_->work_e, &c)) {
     throw SimulationError("CHOLMOD: triangular solve failed");
   }
   x.resize(static_cast<std::size_t>(n_));
   std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
 }
 
-double SparseCholesky::factor_nonzeros() const { return impl_->common.lnz; }
+double SparseCholesky::factor_nonzeros() const {
+  return impl_->common.lnz;
+}
 
-void set_blas_threads(int threads) { openblas_set_num_threads(std::max(1, threads)); }
+void set_blas_threads(int threads) {
+  openblas_set_num_threads(std::max(1, threads));
+}
 
 }  // namespace fras::sim

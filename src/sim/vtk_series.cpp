@@ -13,7 +13,8 @@ VtkSeriesWriter::VtkSeriesWriter(std::filesystem::path directory, std::string st
   std::error_code error;
   std::filesystem::create_directories(directory_, error);
   if (error || !std::filesystem::is_directory(directory_)) {
-    throw InputError(fmt::format("--vtk {}: cannot create the folder ({})", directory_.string(), error.message()));
+    throw InputError(
+        fmt::format("--vtk {}: cannot create the folder ({})", directory_.string(), error.message()));
   }
   pvd_ = directory_ / (stem_ + ".pvd");
 }
@@ -34,16 +35,18 @@ std::filesystem::path VtkSeriesWriter::write(const TissueSimulation& simulation,
     for (int v : simulation.grasped_nodes(arm)) kind[static_cast<std::size_t>(v)] = 2 + arm_index(arm);
   }
   const auto vectors = [&](const char* label, const auto& value) {
-    out << "<DataArray type=\"Float64\" Name=\"" << label << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    out << "<DataArray type=\"Float64\" Name=\"" << label
+        << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
     for (std::size_t i = 0; i < positions.size(); ++i) {
       const Vec3 v = value(i);
       out << fmt::format("{:.9g} {:.9g} {:.9g}\n", v.x(), v.y(), v.z());
     }
     out << "</DataArray>\n";
   };
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
-      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << positions.size() << "\" NumberOfCells=\"" << mesh.tets.size()
-      << "\">\n<PointData Vectors=\"displacement_mm\">\n";
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\">\n"
+      << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << positions.size() << "\" NumberOfCells=\""
+      << mesh.tets.size() << "\">\n<PointData Vectors=\"displacement_mm\">\n";
   vectors("displacement_mm", [&](std::size_t i) { return Vec3(positions[i] - rest[i]); });
   vectors("reaction_force_N", [&](std::size_t i) { return reactions[i]; });
   vectors("support_force_N", [&](std::size_t i) { return support[i]; });
@@ -64,7 +67,8 @@ std::filesystem::path VtkSeriesWriter::write(const TissueSimulation& simulation,
   entries_.emplace_back(time_s, name);
   std::ofstream pvd(pvd_);
   if (!pvd) throw InputError(fmt::format("{}: cannot open for writing", pvd_.string()));
-  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+  pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+         "byte_order=\"LittleEndian\">\n"
       << "<Collection>\n";
   for (const auto& [t, file] : entries_) {
     pvd << fmt::format("<DataSet timestep=\"{:.6g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);

@@ -3,8 +3,8 @@
 
 #include "sim/material.hpp"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <random>
 
@@ -69,7 +69,8 @@ TEST_P(MaterialDerivatives, GradientAndHessianMatchCentralDifferences) {
       fd_gradient(k) = (ep - em) / (2 * h);
       fd_hessian.col(k) = (gp - gm) / (2 * h);
     }
-    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm() + 1e-12) << GetParam().name << " trial " << trial;
+    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm() + 1e-12)
+        << GetParam().name << " trial " << trial;
     EXPECT_LE((hessian - fd_hessian).norm(), 1e-6 * hessian.norm()) << GetParam().name << " trial " << trial;
     // The generic B^T (dP/dF) B path agrees with any specialised element routine.
     Mat12 generic;
@@ -94,7 +95,8 @@ TEST_P(MaterialDerivatives, ProjectedHessianIsPositiveSemiDefinite) {
     const double scale = exact.norm();
     Eigen::SelfAdjointEigenSolver<Mat12> eig_exact(exact), eig_projected(projected);
     if (eig_exact.eigenvalues().minCoeff() < -1e-9 * scale) some_indefinite = true;
-    EXPECT_GE(eig_projected.eigenvalues().minCoeff(), -1e-10 * scale) << GetParam().name << " trial " << trial;
+    EXPECT_GE(eig_projected.eigenvalues().minCoeff(), -1e-10 * scale)
+        << GetParam().name << " trial " << trial;
   }
   EXPECT_TRUE(some_indefinite) << "the test deformations should make some exact Hessians indefinite";
 }
@@ -112,7 +114,8 @@ TEST_P(MaterialDerivatives, SmallStrainLimitIsLinearElasticity) {
   Mat3 eps;
   eps << 1.0, 0.3, -0.2, 0.3, -0.5, 0.4, -0.2, 0.4, 0.7;
   eps *= 1e-5;
-  const double linear = lame.mu_pa * (eps.array() * eps.array()).sum() + 0.5 * lame.lambda_pa * eps.trace() * eps.trace();
+  const double linear =
+      lame.mu_pa * (eps.array() * eps.array()).sum() + 0.5 * lame.lambda_pa * eps.trace() * eps.trace();
   EXPECT_NEAR(material->energy_density(Mat3::Identity() + eps), linear, 1e-4 * linear) << GetParam().name;
 }
 

@@ -1,12 +1,12 @@
 // Meshes: the structured box, MSH/VTK/VTU round trips and the invalid-mesh errors of issue 3,
 // point 1.
 
-#include "core/errors.hpp"
 #include "sim/mesh.hpp"
+#include "core/errors.hpp"
 #include "sim/mesh_io.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <filesystem>
 #include <fstream>
@@ -67,7 +67,8 @@ TEST(BoxMesh, DefaultHasExpectedCountsVolumeAndFrame) {
     hi = hi.cwiseMax(p);
   }
   for (const auto& t : mesh.tets) {
-    const double v = signed_volume(mesh.rest_mm[t[0]], mesh.rest_mm[t[1]], mesh.rest_mm[t[2]], mesh.rest_mm[t[3]]);
+    const double v =
+        signed_volume(mesh.rest_mm[t[0]], mesh.rest_mm[t[1]], mesh.rest_mm[t[2]], mesh.rest_mm[t[3]]);
     EXPECT_GT(v, 0.0);
     volume += v;
   }
@@ -101,7 +102,9 @@ TEST(BoxMesh, IsConformingEveryInteriorFaceSharedByTwoTets) {
   for (const auto& [f, count] : faces) {
     ASSERT_LE(count, 2);
     if (count == 1) {
-      boundary_area += 0.5 * (mesh.rest_mm[f[1]] - mesh.rest_mm[f[0]]).cross(mesh.rest_mm[f[2]] - mesh.rest_mm[f[0]]).norm();
+      boundary_area +=
+          0.5 *
+          (mesh.rest_mm[f[1]] - mesh.rest_mm[f[0]]).cross(mesh.rest_mm[f[2]] - mesh.rest_mm[f[0]]).norm();
     }
   }
   // A non-conforming mesh would leave hanging faces inside and more boundary area.
@@ -152,8 +155,10 @@ TEST_P(MeshRoundTrip, ReadsBackTheSameMesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, MeshRoundTrip,
-                         ::testing::Values(Format{"msh_ascii", "box_ascii.msh", 0}, Format{"msh_binary", "box_binary.msh", 1},
-                                           Format{"vtu", "box.vtu", 2}, Format{"vtk_ascii", "box_ascii.vtk", 3},
+                         ::testing::Values(Format{"msh_ascii", "box_ascii.msh", 0},
+                                           Format{"msh_binary", "box_binary.msh", 1},
+                                           Format{"vtu", "box.vtu", 2},
+                                           Format{"vtk_ascii", "box_ascii.vtk", 3},
                                            Format{"vtk_binary", "box_binary.vtk", 4}),
                          [](const ::testing::TestParamInfo<Format>& p) { return std::string(p.param.name); });
 
@@ -208,9 +213,10 @@ TEST(MeshRead, OnlyNonTetCellsIsAnError) {
 
 TEST(MeshRead, DegenerateTetNamesTheElement) {
   const fs::path path = scratch("degenerate.vtk");
-  write_text(path, std::string(kTwoTetsHeader) +
-                       "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 0\nCELLS 2 10\n4 0 1 2 3\n4 0 1 4 1\n"
-                       "CELL_TYPES 2\n10\n10\n");
+  write_text(path,
+             std::string(kTwoTetsHeader) +
+                 "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 0\nCELLS 2 10\n4 0 1 2 3\n4 0 1 4 1\n"
+                 "CELL_TYPES 2\n10\n10\n");
   expect_mesh_error(path, "element 1: degenerate");
 }
 
@@ -224,8 +230,10 @@ TEST(MeshRead, InvertedTetNamesTheElement) {
 
 TEST(MeshRead, UnreferencedNodeIsNamed) {
   const fs::path path = scratch("unreferenced.vtk");
-  write_text(path, std::string(kTwoTetsHeader) +
-                       "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n7 7 7\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+  write_text(
+      path,
+      std::string(kTwoTetsHeader) +
+          "POINTS 5 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n7 7 7\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
   expect_mesh_error(path, "node 4: not referenced");
 }
 
@@ -248,7 +256,9 @@ TEST(MeshRead, MshUnknownNodeTagNamesTheLine) {
   expect_mesh_error(bad, "line ");
 }
 
-TEST(MeshRead, UnknownExtensionIsAnError) { expect_mesh_error(scratch("mesh.stl"), "unknown mesh format"); }
+TEST(MeshRead, UnknownExtensionIsAnError) {
+  expect_mesh_error(scratch("mesh.stl"), "unknown mesh format");
+}
 
 }  // namespace
 }  // namespace fras::sim

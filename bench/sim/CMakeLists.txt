@@ -1,0 +1,1 @@
+fras_add_bench(sim_bench sim_bench.cpp)

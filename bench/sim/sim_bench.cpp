@@ -1,0 +1,66 @@
+// Quasi-static tick cost (1 mm lift increment, warm start, mid-lift) beside one CHOLMOD numeric
+// factorisation of the same Newton matrix, on the default mesh (5 mm, 2 layers) and a fine mesh
+// (2.5 mm, 2 layers, 23 040 tets); issue 3, benchmark. Single-threaded (solver.threads = 1).
+// Run: build/<dir>/bench/sim/sim_bench --benchmark_counters_tabular=true
+
+#include "sim/mesh.hpp"
+#include "sim/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+
+namespace {
+
+using namespace fras;
+
+constexpr double kMidLift_mm = 5.0;  // ticks measured from 6 to 10 mm lift
+
+sim::TissueSimulation lifted(double element_mm, sim::Ordering ordering, sim::Factorization kind) {
+  Config c;
+  c.tissue.element_mm = element_mm;
+  c.solver.threads = 1;
+  // APs well away from the grasp (the campaign's typical far-from-AP pull).
+  sim::TissueSimulation s(c, sim::make_box_mesh(c.tissue),
+                          {{Vec3(-35, -45, 0), 5}, {Vec3(35, 45, 0), 5}, {Vec3(-35, 45, 0), 5}});
+  s.set_linear_solver(ordering, kind);
+  s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+  s.grasp(Arm::psm1, Vec3(0, 0, 5));
+  for (int h = 1; h <= static_cast<int>(kMidLift_mm); ++h) s.step({Vec3(0, 0, 5 + h), Vec3(0, 0, 5)});
+  return s;
+}
+
+void BM_Tick(benchmark::State& state) {
+  const double element_mm = static_cast<double>(state.range(0)) / 10.0;
+  auto s = lifted(element_mm, static_cast<sim::Ordering>(state.range(1)),
+                  static_cast<sim::Factorization>(state.range(2)));
+  double height = 5 + kMidLift_mm;
+  long iterations = 0;
+  for (auto _ : state) {
+    height += 1.0;
+    const sim::TickResult r = s.step({Vec3(0, 0, height), Vec3(0, 0, 5)});
+    iterations += r.newton_iterations;
+    benchmark::DoNotOptimize(r.tool_force_n[0]);
+  }
+  double factor_ms = 1e300;
+  for (int k = 0; k < 5; ++k) factor_ms = std::min(factor_ms, s.time_factorization_ms());
+  state.counters["newton_per_tick"] =
+      static_cast<double>(iterations) / static_cast<double>(state.iterations());
+  state.counters["factor_ms"] = factor_ms;
+  state.counters["tets"] = s.mesh().tet_count();
+  state.counters["dofs"] = s.free_dofs();
+  state.counters["L_nnz"] = s.factor_nonzeros();
+}
+
+// Arguments: element size in 0.1 mm, ordering (0 amd, 1 metis, 2 nesdis), kind (1 simplicial, 2 supernodal).
+BENCHMARK(BM_Tick)
+    ->Args({50, 0, 2})
+    ->Args({50, 1, 2})
+    ->Args({50, 2, 2})
+    ->Args({50, 0, 1})
+    ->Args({25, 0, 2})
+    ->Args({25, 1, 2})
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
