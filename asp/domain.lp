@@ -1,0 +1,64 @@
+% fras task knowledge (§III-B.1 of the paper): domain, observed context and initial state.
+% The observation vocabulary is the one core/context.cpp renders (no time argument: it is the
+% current step, t = 0); the fluents below carry the time step t.
+
+#program base.
+
+% Which grasp-point preference to use: clearance (default) or paper (DESIGN.md).
+#const objective = clearance.
+
+% --- Statics -----------------------------------------------------------------------------------
+% arm(A): the two patient-side manipulators; psm1 stands on the +y side, psm2 on the -y side.
+arm(psm1). arm(psm2).
+% block(B): a candidate grasp point b(I,J) of the N x N grid; given by situation awareness.
+
+% The numbers the grasp preference weighs (whole mm), from the context: clearance(B,X), the
+% distance from B to the nearest fixed block, capped; roi_distance(B,X), the distance from B to the
+% block above the ROI; ap_distance_sum(B,X), the paper's objective, the sum of the distinct
+% distances from B to the fixed blocks (written by the reasoner beside the context). A long-lived
+% solver sets them bit by bit instead (observed_in_bits, part "reuse" below).
+
+% --- Initial state: the fluents at t = 0 are the observation ------------------------------------
+closed_gripper(A,0) :- closed_gripper(A), arm(A).
+at(A,B,0) :- at(A,B), arm(A), block(B).
+in_hand(A,B,0) :- in_hand(A,B), arm(A), block(B).
+max_height(A,0) :- max_height(A), arm(A).
+visible_roi(0) :- visible_roi.
+
+% --- Admissible grasp points ---------------------------------------------------------------------
+% A grasp that the force limit stopped (max_height with the tissue in hand) is released by the
+% recovery rules; that block is not grasped again in this plan (the episode marks it failed/1).
+stopped_grasp(B) :- in_hand(A,B), max_height(A), arm(A), block(B).
+% Admissible (§III-A): reachable by the arm and not close to APs, never a failed block.
+admissible(A,B) :- reachable(A,B), arm(A), block(B), not fixed(B), not failed(B), not stopped_grasp(B).
+% Scenario C (§IV-A): the first grasp selection ignores the APs, so fixed blocks are admissible.
+admissible(A,B) :- reachable(A,B), arm(A), block(B), fixed(B), ignore_aps, not failed(B),
+                   not stopped_grasp(B).
+
+% --- The grasp point of the plan -----------------------------------------------------------------
+% At most one admissible block is the plan's grasp point; the plan reaches and grasps it, and the
+% grasp preference (goal.lp) weighs it once, whatever the step of the reach.
+{ target(A,B) : admissible(A,B) } 1.
+target_arm(A) :- target(A,B).
+
+% --- Observed context: external atoms for the current step --------------------------------------
+% Situation awareness (Alg. 2) sets them on the long-lived solver of an episode (C++ driver, re-plan
+% mode reuse). From a context file (clingo CLI, re-plan mode fresh) they are plain facts instead, and
+% this part is not ground: declared over every block they would make every fluent possible
+% everywhere and multiply the ground program.
+#program reuse.
+#external reachable(A,B) : arm(A), block(B).  % the arm nearest in |y| can reach the block point
+#external fixed(B) : block(B).                 % B is close to attachment points (APs)
+#external above_roi(B) : block(B).             % the ROI lies under B
+#external failed(B) : block(B).                % a grasp at B failed before: never chosen again
+#external closed_gripper(A) : arm(A).          % the jaw is closed
+#external at(A,B) : arm(A), block(B).          % the tool tip is at B's point
+#external in_hand(A,B) : arm(A), block(B).     % the arm holds the tissue at B
+#external max_height(A) : arm(A).              % pulling with A is no longer possible (force limit)
+#external visible_roi.                         % the ROI is exposed
+#external ignore_aps.                          % Scenario C: this grasp selection ignores the APs
+% the numbers the grasp preference weighs, bit by bit (see above)
+observed_in_bits.
+#external clearance_bit(B,K) : block(B), K = 0..7.
+#external roi_distance_bit(B,K) : block(B), K = 0..8.
+#external ap_distance_sum_bit(B,K) : block(B), K = 0..15.

@@ -1,0 +1,40 @@
+% fras task knowledge: what may be done in the state at t, including the failure recovery of
+% §IV-A as rules. check(t) is grounded for every state t = 0, 1, ... (with base for t = 0).
+
+#program check(t).
+
+% --- Reach, grasp, pull (Scenario A) -------------------------------------------------------------
+% Reach the grasp point with its arm while no arm holds tissue (and the tool is not there yet).
+at_target(A,t) :- at(A,B,t), target(A,B).
+reach_ok(A,t) :- target_arm(A), not at_target(A,t), not closed_gripper(A2,t) : arm(A2).
+% Grasp at the grasp point once the tool is there and the jaw is open.
+grasp_ok(A,B,t) :- at(A,B,t), target(A,B), not closed_gripper(A,t).
+% Pull the grasped tissue up while the force limit has not stopped the arm.
+pull_ok(A,B,t) :- in_hand(A,B,t), not max_height(A,t), not visible_roi(t).
+
+% --- Recovery (B): lateral move ------------------------------------------------------------------
+% The pull stopped at the force limit (max_height), the grasp is away from the APs and the ROI is
+% still hidden: move laterally at the current height over the block above the ROI - unless the
+% tool is already there (the move was done, or the grasp itself is over the ROI).
+lateral_grasp(A,t) :- in_hand(A,B,t), max_height(A,t), not fixed(B), not visible_roi(t).
+lateral(A,R,t) :- lateral_grasp(A,t), above_roi(R), not in_hand(A,R,t), not at(A,R,t).
+lateral_possible(A,t) :- lateral(A,R,t).
+
+% --- Recovery (C) and the other cases: release and grasp elsewhere -------------------------------
+% The force limit stopped the arm and no lateral move is left (the grasp is near an AP, or the
+% move was already done): release; the new grasp point is then chosen with the full objective,
+% never a failed block nor the one just released (admissible/2).
+regrasp(A,t) :- in_hand(A,B,t), max_height(A,t), not lateral_possible(A,t), not visible_roi(t).
+release_ok(A,t) :- regrasp(A,t).
+% A jaw closed on nothing is opened before grasping anew.
+holding(A,t) :- in_hand(A,B,t).
+release_ok(A,t) :- closed_gripper(A,t), not holding(A,t), not visible_roi(t).
+
+% --- No admissible plan --------------------------------------------------------------------------
+% Decided on the observed state: the ROI is hidden, the current grasp can neither be pulled nor
+% moved, and no admissible grasp point is left. Then the plan is empty and says why.
+progress_possible :- t = 0, visible_roi(0).
+progress_possible :- t = 0, pull_ok(A,B,0).
+progress_possible :- t = 0, lateral(A,R,0).
+progress_possible :- t = 0, admissible(A,B).
+no_plan(no_admissible_grasp) :- t = 0, not progress_possible.

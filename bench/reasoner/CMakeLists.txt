@@ -1,0 +1,1 @@
+fras_add_bench(reasoner_bench reasoner_bench.cpp)

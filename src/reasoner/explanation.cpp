@@ -1,0 +1,237 @@
+#include "reasoner/explanation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <set>
+#include <tuple>
+
+namespace fras::reasoner {
+namespace {
+
+int rounded_distance_mm(const BlockView& a, const BlockView& b) {
+  const double dx = a.x_mm - b.x_mm, dy = a.y_mm - b.y_mm, dz = a.z_mm - b.z_mm;
+  return static_cast<int>(std::lround(std::sqrt(dx * dx + dy * dy + dz * dz)));
+}
+
+std::string list_blocks(const std::vector<BlockId>& ids) {
+  constexpr std::size_t kShown = 12;
+  std::string out;
+  for (std::size_t k = 0; k < ids.size() && k < kShown; ++k) {
+    if (k > 0) out += ' ';
+    out += block_label(ids[k]);
+  }
+  if (ids.size() > kShown) out += fmt::format(" … (+{})", ids.size() - kShown);
+  return out;
+}
+
+std::string ap_words(const BlockView& b) {
+  if (b.nearest_ap_mm < 0) return "no attachment point on the tissue";
+  return fmt::format("{} mm from the nearest attachment point", b.nearest_ap_mm);
+}
+
+/// The ranking key of the grasp preference in asp/goal.lp (smaller is better).
+std::tuple<int, int, int> preference_key(const ContextView& view, const BlockView& b, Objective objective) {
+  const int ordinal = (b.id.j - 1) * view.grid + b.id.i;
+  int first = 0;
+  if (!view.ignore_aps) first = objective == Objective::paper ? -b.ap_distance_sum_mm : -b.clearance_mm;
+  return {first, b.roi_distance_mm, ordinal};
+}
+
+std::string reach_reason(const ContextView& view, const BlockView& chosen, Objective objective, Arm arm) {
+  const BlockView* runner_up = nullptr;
+  for (const BlockView& b : view.blocks) {
+    if (b.id == chosen.id || !view.admissible(b)) continue;
+    if (!runner_up || preference_key(view, b, objective) < preference_key(view, *runner_up, objective)) {
+      runner_up = &b;
+    }
+  }
+  auto numbers = [&](const BlockView& b, bool short_form) {
+    std::string roi = b.roi_distance_mm >= 0 ? fmt::format("{} mm", b.roi_distance_mm) : "?";
+    if (view.ignore_aps) return short_form ? roi : fmt::format("{} from the ROI", roi);
+    std::string ap = objective == Objective::paper
+                         ? fmt::format("sum of distances to the APs {} mm", b.ap_distance_sum_mm)
+                         : (short_form ? (b.nearest_ap_mm < 0 ? std::string("no AP")
+                                                              : fmt::format("{} mm", b.nearest_ap_mm))
+                                       : ap_words(b));
+    return short_form ? fmt::format("{}, {}", ap, roi) : fmt::format("{}, {} from the ROI", ap, roi);
+  };
+  std::string out = fmt::format("{} reach block {}: ", arm_name(arm), block_label(chosen.id));
+  if (view.ignore_aps) out += "attachment points ignored for this grasp (Scenario C); ";
+  out += numbers(chosen, false);
+  if (runner_up) {
+    out += fmt::format(" (runner-up {}: {})", block_label(runner_up->id), numbers(*runner_up, true));
+  } else {
+    out += " (the only admissible block)";
+  }
+  return out;
+}
+
+}  // namespace
+
+const BlockView* ContextView::find(BlockId id) const {
+  if (id.i < 1 || id.j < 1 || id.i > grid || id.j > grid) return nullptr;
+  const std::size_t k = static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1));
+  return k < blocks.size() && blocks[k].id == id ? &blocks[k] : nullptr;
+}
+
+std::optional<BlockId> ContextView::roi_block() const {
+  for (const BlockView& b : blocks) {
+    if (b.above_roi) return b.id;
+  }
+  return std::nullopt;
+}
+
+bool ContextView::admissible(const BlockView& block) const {
+  if (!block.reachable_by || block.failed) return false;
+  if (block.fixed && !ignore_aps) return false;
+  for (const ArmView& arm : arms) {
+    if (arm.max_height && arm.in_hand == block.id) return false;
+  }
+  return true;
+}
+
+int ap_distance_sum_mm(const ContextView& view, const BlockView& block) {
+  std::set<int> distinct;
+  for (const BlockView& other : view.blocks) {
+    if (other.fixed) distinct.insert(rounded_distance_mm(block, other));
+  }
+  int sum = 0;
+  for (int d : distinct) sum += d;
+  return sum;
+}
+
+ContextView view_of(const Context& context, int clearance_cap_mm) {
+  ContextView view;
+  view.grid = context.grid;
+  view.visible_roi = context.visible_roi;
+  view.ignore_aps = context.ignore_aps;
+  const std::optional<BlockId> roi = fras::roi_block(context);
+  bool any_fixed = false;
+  for (const BlockFacts& b : context.blocks) any_fixed = any_fixed || b.fixed;
+  view.blocks.reserve(context.blocks.size());
+  for (const BlockFacts& b : context.blocks) {
+    BlockView v;
+    v.id = b.id;
+    v.x_mm = static_cast<int>(std::lround(b.point_mm.x()));
+    v.y_mm = static_cast<int>(std::lround(b.point_mm.y()));
+    v.z_mm = static_cast<int>(std::lround(b.point_mm.z()));
+    v.fixed = b.fixed;
+    v.above_roi = b.above_roi;
+    v.failed = b.failed;
+    v.reachable_by = b.reachable_by;
+    v.clearance_mm = clearance_mm(context, b.id, clearance_cap_mm);
+    v.roi_distance_mm = roi ? block_distance_mm(context, b.id, *roi) : -1;
+    v.nearest_ap_mm = any_fixed ? clearance_mm(context, b.id, INT_MAX) : -1;
+    view.blocks.push_back(v);
+  }
+  for (BlockView& v : view.blocks) v.ap_distance_sum_mm = ap_distance_sum_mm(view, v);
+  for (Arm arm : kArms) {
+    const ArmFacts& a = context.arms[arm_index(arm)];
+    ArmView& v = view.arms[arm_index(arm)];
+    v.closed_gripper = a.closed_gripper;
+    v.max_height = a.max_height;
+    v.at = a.at;
+    v.in_hand = a.in_hand;
+  }
+  return view;
+}
+
+std::vector<std::string> describe_context(const ContextView& view) {
+  std::vector<std::string> lines;
+  std::vector<BlockId> fixed, failed;
+  int reachable = 0;
+  for (const BlockView& b : view.blocks) {
+    if (b.fixed) fixed.push_back(b.id);
+    if (b.failed) failed.push_back(b.id);
+    if (b.reachable_by) ++reachable;
+  }
+  const std::optional<BlockId> roi = view.roi_block();
+  lines.push_back(fmt::format("Context: grid {}×{} ({} blocks, {} reachable); ROI {} — {}", view.grid,
+                              view.grid, view.blocks.size(), reachable,
+                              roi ? fmt::format("under block {}", block_label(*roi)) : "not under the grid",
+                              view.visible_roi ? "visible" : "hidden"));
+  lines.push_back(fixed.empty() ? std::string("Attachment points: none")
+                                : fmt::format("Attachment points: {} blocks close to APs: {}", fixed.size(),
+                                              list_blocks(fixed)));
+  if (!failed.empty())
+    lines.push_back(fmt::format("Failed grasps, never chosen again: {}", list_blocks(failed)));
+  for (Arm arm : kArms) {
+    const ArmView& a = view.arms[arm_index(arm)];
+    std::string line = fmt::format("{}: jaw {}", arm_name(arm), a.closed_gripper ? "closed" : "open");
+    line += a.at ? fmt::format(", tool at block {}", block_label(*a.at))
+                 : std::string(", tool off the grid points");
+    if (a.in_hand) line += fmt::format(", holding the tissue at {}", block_label(*a.in_hand));
+    if (a.max_height) line += ", stopped by the force limit (max height)";
+    lines.push_back(line);
+  }
+  if (view.ignore_aps) lines.push_back("Scenario C: this grasp selection ignores the attachment points");
+  return lines;
+}
+
+void explain(const ContextView& view, Objective objective, Plan& plan) {
+  plan.explanation = describe_context(view);
+  switch (plan.status) {
+    case PlanStatus::goal_reached:
+      plan.explanation.push_back("Plan: none needed, the ROI is already visible");
+      return;
+    case PlanStatus::no_plan: plan.explanation.push_back(fmt::format("Plan: none — {}", plan.reason)); return;
+    case PlanStatus::found: break;
+  }
+  plan.explanation.push_back(fmt::format("Plan: {} action{}, objective {} ({}){}", plan.actions.size(),
+                                         plan.actions.size() == 1 ? "" : "s", to_string(objective),
+                                         fmt::join(plan.objective, ", "),
+                                         plan.optimal ? ", proven optimal" : ", best found by the deadline"));
+  for (Action& action : plan.actions) {
+    const ArmView& arm = view.arms[arm_index(action.arm)];
+    const BlockView* block = action.block ? view.find(*action.block) : nullptr;
+    const BlockView* held = arm.in_hand ? view.find(*arm.in_hand) : nullptr;
+    const std::string label = action.block ? block_label(*action.block) : std::string();
+    switch (action.kind) {
+      case ActionKind::reach:
+        action.reason = block ? reach_reason(view, *block, objective, action.arm)
+                              : fmt::format("{} reach block {}", arm_name(action.arm), label);
+        break;
+      case ActionKind::grasp:
+        action.reason = fmt::format(
+            "{} grasp block {}: close the jaw on the tissue there (expected: jaw closed, "
+            "tissue in hand)",
+            arm_name(action.arm), label);
+        break;
+      case ActionKind::pull:
+        action.reason =
+            fmt::format("{} pull block {}: lift the tissue to expose the ROI (expected: ROI visible)",
+                        arm_name(action.arm), label);
+        break;
+      case ActionKind::move:
+        action.reason = fmt::format(
+            "{} move to block {} at the current height: the force limit stopped the pull with the grasp {} "
+            "(away from the APs), so a lateral move over the ROI exposes it (recovery B; expected: ROI "
+            "visible)",
+            arm_name(action.arm), label,
+            held ? fmt::format("at {}, {}", block_label(held->id), ap_words(*held))
+                 : std::string("away from the APs"));
+        break;
+      case ActionKind::release:
+        if (held && arm.max_height && held->fixed) {
+          action.reason = fmt::format(
+              "{} release: the force limit tripped with the grasp at {} close to an attachment point "
+              "(recovery C); let go and grasp a new point chosen with the full objective",
+              arm_name(action.arm), block_label(held->id));
+        } else if (held && arm.max_height) {
+          action.reason = fmt::format(
+              "{} release: the force limit stopped the arm at {} and no lateral move is left (the tool is "
+              "already over the ROI); let go and grasp elsewhere",
+              arm_name(action.arm), block_label(held->id));
+        } else {
+          action.reason = fmt::format("{} release: open the jaw before grasping", arm_name(action.arm));
+        }
+        break;
+    }
+    plan.explanation.push_back(fmt::format("  {}. {}", action.step, action.reason));
+  }
+}
+
+}  // namespace fras::reasoner

@@ -1,0 +1,68 @@
+#pragma once
+/// What the reasoner read, in a form that both a fras::Context and an exported context file give,
+/// and the words that make a plan readable for the supervising surgeon (issue 4, point 4).
+
+#include "core/config.hpp"
+#include "core/context.hpp"
+#include "core/plan.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fras::reasoner {
+
+/// One block as the knowledge base sees it; distances in whole mm.
+struct BlockView {
+  BlockId id;
+  int x_mm = 0, y_mm = 0, z_mm = 0;  ///< block point, whole mm (block_point/4)
+  bool fixed = false;
+  bool above_roi = false;
+  bool failed = false;
+  std::optional<Arm> reachable_by;
+  int clearance_mm = -1;       ///< clearance/2, capped; -1 when absent
+  int roi_distance_mm = -1;    ///< roi_distance/2; -1 when absent
+  int ap_distance_sum_mm = 0;  ///< ap_distance_sum/2: the paper's objective value
+  int nearest_ap_mm = -1;      ///< uncapped distance to the nearest fixed block; -1 without APs
+};
+
+struct ArmView {
+  bool closed_gripper = false;
+  bool max_height = false;
+  std::optional<BlockId> at;
+  std::optional<BlockId> in_hand;
+};
+
+/// The observation (current step) of one planning call.
+struct ContextView {
+  int grid = 0;
+  std::vector<BlockView> blocks;  ///< index (j-1)*N + (i-1)
+  std::array<ArmView, 2> arms;
+  bool visible_roi = false;
+  bool ignore_aps = false;
+
+  const BlockView* find(BlockId id) const;
+  std::optional<BlockId> roi_block() const;
+  /// admissible/2 of asp/domain.lp: reachable, not failed, not the grasp the force limit stopped,
+  /// and not fixed unless the APs are ignored.
+  bool admissible(const BlockView& block) const;
+};
+
+/// The view of a Context, with the same numbers context_to_asp renders (clearance capped at
+/// `clearance_cap_mm`); ap_distance_sum from the whole-mm block points, as the paper's encoding
+/// computes it.
+ContextView view_of(const Context& context, int clearance_cap_mm);
+
+/// Sum of the distinct rounded distances from `block` to the fixed blocks over the whole-mm block
+/// points: the value of the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t), fixed(B2,t)}.
+int ap_distance_sum_mm(const ContextView& view, const BlockView& block);
+
+/// Fills `plan.explanation` (context in words, then one line per action) and each action's
+/// `reason`, e.g. "psm1 reach block (3,5): 42 mm from the nearest attachment point, 11 mm from the
+/// ROI (runner-up (4,5): 38 mm, 9 mm)".
+void explain(const ContextView& view, Objective objective, Plan& plan);
+
+/// The context alone in words (the first lines of an explanation).
+std::vector<std::string> describe_context(const ContextView& view);
+
+}  // namespace fras::reasoner

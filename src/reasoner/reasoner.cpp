@@ -1,0 +1,568 @@
+#include "reasoner/reasoner.hpp"
+
+#include "core/errors.hpp"
+#include "reasoner/explanation.hpp"
+
+#include <fmt/format.h>
+#include <clingo.hh>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unordered_set>
+
+namespace fras::reasoner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr int kMaxHorizon = 64;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI.
+std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding) {
+  if (encoding == Encoding::paper) return {dir / "baseline" / "paper.lp"};
+  return {dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp", dir / "goal.lp"};
+}
+
+/// The program text, without `#include <incmode>.` (the driver runs the incremental loop itself).
+std::string read_kb(const std::vector<std::filesystem::path>& files) {
+  std::string text;
+  for (const auto& file : files) {
+    std::ifstream in(file);
+    if (!in) throw InputError(fmt::format("{}: cannot read the knowledge base file", file.string()));
+    std::string line;
+    text += "#program base.\n";
+    while (std::getline(in, line)) {
+      if (line.find("#include <incmode>") != std::string::npos) continue;
+      text += line;
+      text += '\n';
+    }
+  }
+  return text;
+}
+
+Clingo::Symbol arm_symbol(Arm arm) {
+  return Clingo::Function(arm_name(arm), {});
+}
+Clingo::Symbol block_symbol(BlockId b) {
+  return Clingo::Function("b", {Clingo::Number(b.i), Clingo::Number(b.j)});
+}
+
+std::optional<BlockId> block_of(Clingo::Symbol s) {
+  if (s.type() != Clingo::SymbolType::Function || std::string_view(s.name()) != "b" ||
+      s.arguments().size() != 2) {
+    return std::nullopt;
+  }
+  const auto args = s.arguments();
+  if (args[0].type() != Clingo::SymbolType::Number || args[1].type() != Clingo::SymbolType::Number)
+    return std::nullopt;
+  return BlockId{args[0].number(), args[1].number()};
+}
+std::optional<Arm> arm_of(Clingo::Symbol s) {
+  if (s.type() != Clingo::SymbolType::Function || !s.arguments().empty()) return std::nullopt;
+  const std::string_view name = s.name();
+  if (name == "psm1") return Arm::psm1;
+  if (name == "psm2") return Arm::psm2;
+  return std::nullopt;
+}
+
+/// The exported facts read back into a view (for the explanation and the externals).
+ContextView view_of_facts(const std::string& facts) {
+  std::vector<std::string> messages;
+  Clingo::Control ctl({"--warn=none"},
+                      [&messages](Clingo::WarningCode, char const* m) { messages.emplace_back(m); });
+  try {
+    ctl.add("base", {}, facts.c_str());
+    ctl.ground({{"base", {}}});
+  } catch (const std::exception& e) {
+    throw InputError(
+        fmt::format("context facts do not parse: {}", messages.empty() ? e.what() : messages.front()));
+  }
+  ContextView view;
+  for (auto it = ctl.symbolic_atoms().begin(); it != ctl.symbolic_atoms().end(); ++it) {
+    const Clingo::Symbol s = it->symbol();
+    if (s.type() != Clingo::SymbolType::Function) continue;
+    const std::string_view name = s.name();
+    const auto args = s.arguments();
+    if (name == "grid" && args.size() == 1) view.grid = args[0].number();
+    if (name == "visible_roi" && args.empty()) view.visible_roi = true;
+    if (name == "ignore_aps" && args.empty()) view.ignore_aps = true;
+  }
+  if (view.grid < 1) throw InputError("context facts: expected grid(N) with N >= 1");
+  view.blocks.resize(static_cast<std::size_t>(view.grid * view.grid));
+  std::vector<bool> present(view.blocks.size(), false);
+  auto block_at = [&view, &present](Clingo::Symbol term) -> BlockView* {
+    const std::optional<BlockId> id = block_of(term);
+    if (!id || id->i < 1 || id->j < 1 || id->i > view.grid || id->j > view.grid) return nullptr;
+    const std::size_t k = static_cast<std::size_t>((id->j - 1) * view.grid + (id->i - 1));
+    present[k] = true;
+    view.blocks[k].id = *id;
+    return &view.blocks[k];
+  };
+  bool has_ap_sum = false;
+  for (auto it = ctl.symbolic_atoms().begin(); it != ctl.symbolic_atoms().end(); ++it) {
+    const Clingo::Symbol s = it->symbol();
+    if (s.type() != Clingo::SymbolType::Function) continue;
+    const std::string_view name = s.name();
+    const auto args = s.arguments();
+    auto number = [&args](std::size_t k) {
+      return args[k].type() == Clingo::SymbolType::Number ? args[k].number() : -1;
+    };
+    if (name == "block" && args.size() == 1) {
+      block_at(args[0]);
+    } else if (name == "block_point" && args.size() == 4) {
+      if (BlockView* b = block_at(args[0])) {
+        b->x_mm = number(1), b->y_mm = number(2), b->z_mm = number(3);
+      }
+    } else if (name == "fixed" && args.size() == 1) {
+      if (BlockView* b = block_at(args[0])) b->fixed = true;
+    } else if (name == "above_roi" && args.size() == 1) {
+      if (BlockView* b = block_at(args[0])) b->above_roi = true;
+    } else if (name == "failed" && args.size() == 1) {
+      if (BlockView* b = block_at(args[0])) b->failed = true;
+    } else if (name == "reachable" && args.size() == 2) {
+      if (BlockView* b = block_at(args[1])) b->reachable_by = arm_of(args[0]);
+    } else if (name == "clearance" && args.size() == 2) {
+      if (BlockView* b = block_at(args[0])) b->clearance_mm = number(1);
+    } else if (name == "roi_distance" && args.size() == 2) {
+      if (BlockView* b = block_at(args[0])) b->roi_distance_mm = number(1);
+    } else if (name == "ap_distance_sum" && args.size() == 2) {
+      if (BlockView* b = block_at(args[0])) b->ap_distance_sum_mm = number(1), has_ap_sum = true;
+    } else if ((name == "at" || name == "in_hand") && args.size() == 2) {
+      const std::optional<Arm> arm = arm_of(args[0]);
+      const std::optional<BlockId> id = block_of(args[1]);
+      if (arm && id) (name == "at" ? view.arms[arm_index(*arm)].at : view.arms[arm_index(*arm)].in_hand) = id;
+    } else if ((name == "closed_gripper" || name == "max_height") && args.size() == 1) {
+      if (const std::optional<Arm> arm = arm_of(args[0])) {
+        (name == "closed_gripper" ? view.arms[arm_index(*arm)].closed_gripper
+                                  : view.arms[arm_index(*arm)].max_height) = true;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < present.size(); ++k) {
+    if (!present[k]) {
+      throw InputError(fmt::format("context facts: grid({}) but block b({},{}) is missing", view.grid,
+                                   k % static_cast<std::size_t>(view.grid) + 1,
+                                   k / static_cast<std::size_t>(view.grid) + 1));
+    }
+  }
+  bool any_fixed = false;
+  for (const BlockView& b : view.blocks) any_fixed = any_fixed || b.fixed;
+  for (BlockView& b : view.blocks) {
+    if (!has_ap_sum) b.ap_distance_sum_mm = ap_distance_sum_mm(view, b);
+    if (!any_fixed) continue;
+    b.nearest_ap_mm = INT32_MAX;
+    for (const BlockView& o : view.blocks) {
+      if (!o.fixed) continue;
+      const double dx = b.x_mm - o.x_mm, dy = b.y_mm - o.y_mm, dz = b.z_mm - o.z_mm;
+      b.nearest_ap_mm =
+          std::min(b.nearest_ap_mm, static_cast<int>(std::lround(std::sqrt(dx * dx + dy * dy + dz * dz))));
+    }
+  }
+  return view;
+}
+
+/// ap_distance_sum/2 lines for a view.
+std::string ap_sum_facts(const ContextView& view) {
+  std::string out;
+  for (const BlockView& b : view.blocks) {
+    out += fmt::format("ap_distance_sum({},{}).\n", block_term(b.id), b.ap_distance_sum_mm);
+  }
+  return out;
+}
+
+/// Collects the models of one solve call; clingo calls on_model from its solving thread.
+class ModelCollector : public Clingo::SolveEventHandler {
+ public:
+  bool on_model(Clingo::Model& model) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    symbols_ = model.symbols(Clingo::ShowType::Shown);
+    cost_ = model.cost();
+    ++models_;
+    return true;
+  }
+  int models() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return models_;
+  }
+  std::vector<Clingo::Symbol> symbols() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return symbols_;
+  }
+  std::vector<int64_t> cost() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cost_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Clingo::Symbol> symbols_;
+  std::vector<int64_t> cost_;
+  int models_ = 0;
+};
+
+std::optional<Action> action_of(Clingo::Symbol s) {
+  if (s.type() != Clingo::SymbolType::Function) return std::nullopt;
+  const std::string_view name = s.name();
+  const auto args = s.arguments();
+  Action a;
+  if (name == "release" && args.size() == 2) {
+    a.kind = ActionKind::release;
+  } else if (args.size() == 3 && (name == "reach" || name == "grasp" || name == "pull" || name == "move")) {
+    a.kind = name == "reach"   ? ActionKind::reach
+             : name == "grasp" ? ActionKind::grasp
+             : name == "pull"  ? ActionKind::pull
+                               : ActionKind::move;
+    a.block = block_of(args[1]);
+  } else {
+    return std::nullopt;
+  }
+  const std::optional<Arm> arm = arm_of(args[0]);
+  if (!arm || args.back().type() != Clingo::SymbolType::Number) return std::nullopt;
+  a.arm = *arm;
+  a.step = args.back().number();
+  return a;
+}
+
+}  // namespace
+
+const char* to_string(Encoding encoding) {
+  return encoding == Encoding::fras ? "fras" : "paper";
+}
+const char* to_string(ReplanMode mode) {
+  return mode == ReplanMode::fresh ? "fresh" : "reuse";
+}
+
+Encoding encoding_from_string(const std::string& name) {
+  if (name == "fras") return Encoding::fras;
+  if (name == "paper") return Encoding::paper;
+  throw InputError(fmt::format("--encoding: expected fras or paper, got '{}'", name));
+}
+ReplanMode replan_mode_from_string(const std::string& name) {
+  if (name == "fresh") return ReplanMode::fresh;
+  if (name == "reuse") return ReplanMode::reuse;
+  throw InputError(fmt::format("--replan: expected fresh or reuse, got '{}'", name));
+}
+
+std::filesystem::path default_asp_dir() {
+  if (const char* env = std::getenv("FRAS_ASP_DIR"); env && *env) return env;
+  if (std::filesystem::exists(std::filesystem::path(FRAS_ASP_BUILD_DIR) / "domain.lp"))
+    return FRAS_ASP_BUILD_DIR;
+  return FRAS_ASP_INSTALL_DIR;
+}
+
+std::string context_facts(const Context& context, const ReasonerConfig& config) {
+  const int cap = static_cast<int>(std::lround(config.clearance_cap_mm));
+  return context_to_asp(context, cap) + ap_sum_facts(view_of(context, cap));
+}
+
+void write_context_file(const std::filesystem::path& path, const Context& context,
+                        const ReasonerConfig& config) {
+  std::ofstream out(path);
+  if (!out) throw InputError(fmt::format("{}: cannot write the context file", path.string()));
+  out << "% fras context (current step), for: fras plan --context " << path.filename().string()
+      << "  or  clingo asp/*.lp " << path.filename().string() << "\n% clearance capped at "
+      << std::lround(config.clearance_cap_mm) << " mm; distances in whole mm\n";
+  for (const std::string& line :
+       describe_context(view_of(context, static_cast<int>(std::lround(config.clearance_cap_mm))))) {
+    out << "% " << line << '\n';
+  }
+  out << context_facts(context, config);
+  if (!out) throw InputError(fmt::format("{}: writing the context file failed", path.string()));
+}
+
+struct Reasoner::Impl {
+  ReasonerConfig config;
+  Encoding encoding;
+  ReplanMode mode;
+  std::string kb_text;
+  std::vector<std::string> control_args;
+
+  // reuse mode: the long-lived Control of the episode and what it holds
+  std::unique_ptr<Clingo::Control> control;
+  int control_grid = 0;
+  int grounded_horizon = -1;
+  std::vector<Clingo::Symbol> true_externals;  ///< set true by the previous call
+
+  std::unique_ptr<Clingo::Control> make_control() const {
+    std::vector<const char*> args;
+    for (const std::string& a : control_args) args.push_back(a.c_str());
+    return std::make_unique<Clingo::Control>(Clingo::StringSpan{args.data(), args.size()},
+                                             [](Clingo::WarningCode, char const*) {});
+  }
+
+  /// Steps ground in the first ground call: fras's encoding grounds the 4 steps of the longest
+  /// recovery (release, reach, grasp, pull) at once, since each ground call has a fixed cost; the
+  /// paper's encoding grows one step at a time as clingo's incremental mode does.
+  int first_horizon() const { return encoding == Encoding::fras ? std::min(4, config.max_horizon) : 0; }
+  static void add_steps(std::vector<Clingo::Part>& parts, int from, int to) {
+    for (int t = from; t <= to; ++t) {
+      parts.emplace_back("step", Clingo::SymbolSpan{&step_number(t), 1});
+      parts.emplace_back("check", Clingo::SymbolSpan{&step_number(t), 1});
+    }
+  }
+  /// Clingo::Part keeps a pointer to its parameters: they live here.
+  static const Clingo::Symbol& step_number(int t) {
+    static const std::array<Clingo::Symbol, kMaxHorizon + 1> numbers = [] {
+      std::array<Clingo::Symbol, kMaxHorizon + 1> n;
+      for (int k = 0; k <= kMaxHorizon; ++k) n[static_cast<std::size_t>(k)] = Clingo::Number(k);
+      return n;
+    }();
+    return numbers.at(static_cast<std::size_t>(t));
+  }
+
+  /// Observation atoms for the externals of asp/domain.lp (reuse mode).
+  static std::vector<Clingo::Symbol> observation_atoms(const ContextView& view) {
+    using Clingo::Function;
+    using Clingo::Number;
+    std::vector<Clingo::Symbol> atoms;
+    atoms.reserve(view.blocks.size() * 12);
+    auto bits = [&atoms](const char* name, Clingo::Symbol block, int value, int nbits) {
+      for (int k = 0; k < nbits; ++k) {
+        if ((value >> k) & 1) atoms.push_back(Function(name, {block, Number(k)}));
+      }
+    };
+    for (const BlockView& b : view.blocks) {
+      const Clingo::Symbol bs = block_symbol(b.id);
+      if (b.reachable_by) atoms.push_back(Function("reachable", {arm_symbol(*b.reachable_by), bs}));
+      if (b.fixed) atoms.push_back(Function("fixed", {bs}));
+      if (b.above_roi) atoms.push_back(Function("above_roi", {bs}));
+      if (b.failed) atoms.push_back(Function("failed", {bs}));
+      if (b.clearance_mm > 0) bits("clearance_bit", bs, b.clearance_mm, 8);
+      if (b.roi_distance_mm > 0) bits("roi_distance_bit", bs, b.roi_distance_mm, 9);
+      if (b.ap_distance_sum_mm > 0) bits("ap_distance_sum_bit", bs, b.ap_distance_sum_mm, 16);
+    }
+    for (Arm arm : kArms) {
+      const ArmView& a = view.arms[arm_index(arm)];
+      if (a.closed_gripper) atoms.push_back(Function("closed_gripper", {arm_symbol(arm)}));
+      if (a.max_height) atoms.push_back(Function("max_height", {arm_symbol(arm)}));
+      if (a.at) atoms.push_back(Function("at", {arm_symbol(arm), block_symbol(*a.at)}));
+      if (a.in_hand) atoms.push_back(Function("in_hand", {arm_symbol(arm), block_symbol(*a.in_hand)}));
+    }
+    if (view.visible_roi) atoms.push_back(Function("visible_roi", {}));
+    if (view.ignore_aps) atoms.push_back(Function("ignore_aps", {}));
+    return atoms;
+  }
+
+  void check_view(const ContextView& view) const {
+    for (const BlockView& b : view.blocks) {
+      if (b.roi_distance_mm > 511 || b.ap_distance_sum_mm > 65535 || b.clearance_mm > 255) {
+        throw InputError(
+            fmt::format("context: block {} has distances beyond the knowledge base's range "
+                        "(roi_distance <= 511 mm, ap_distance_sum <= 65535 mm, clearance <= 255 mm)",
+                        block_label(b.id)));
+      }
+    }
+  }
+
+  /// One solve; the watchdog of run() interrupts it at the deadline. Returns whether it ended by
+  /// itself (not interrupted).
+  bool solve(Clingo::Control& ctl, ModelCollector& collector, Plan& plan, bool& exhausted) {
+    const auto start = Clock::now();
+    auto handle = ctl.solve(Clingo::SymbolicLiteralSpan{}, &collector, false, false);
+    const Clingo::SolveResult result = handle.get();
+    exhausted = !result.is_interrupted() && result.is_exhausted();
+    plan.solve_ms += ms_since(start);
+    return !result.is_interrupted();
+  }
+
+  Plan run(const ContextView& view, const std::string* facts) {
+    const auto start = Clock::now();
+    check_view(view);
+    Plan plan;
+    const bool reuse = mode == ReplanMode::reuse && encoding == Encoding::fras;
+    std::unique_ptr<Clingo::Control> fresh;
+    Clingo::Control* ctl = nullptr;
+    if (reuse) {
+      if (!control || control_grid != view.grid) {
+        control = make_control();
+        control_grid = view.grid;
+        std::string domain = fmt::format("grid({}).\n", view.grid);
+        for (const BlockView& b : view.blocks) domain += fmt::format("block({}).\n", block_term(b.id));
+        const auto g0 = Clock::now();
+        control->add("base", {}, kb_text.c_str());
+        control->add("base", {}, domain.c_str());
+        std::vector<Clingo::Part> parts{{"base", {}}, {"reuse", {}}, {"check", {&step_number(0), 1}}};
+        add_steps(parts, 1, first_horizon());
+        control->ground(parts);
+        plan.ground_ms += ms_since(g0);
+        grounded_horizon = first_horizon();
+        true_externals.clear();
+      }
+      ctl = control.get();
+      const std::vector<Clingo::Symbol> atoms = observation_atoms(view);
+      const std::unordered_set<Clingo::Symbol> now(atoms.begin(), atoms.end());
+      for (const Clingo::Symbol& s : true_externals) {
+        if (!now.count(s)) ctl->assign_external(s, Clingo::TruthValue::False);
+      }
+      for (const Clingo::Symbol& s : atoms) ctl->assign_external(s, Clingo::TruthValue::True);
+      true_externals = atoms;
+    } else {
+      fresh = make_control();
+      ctl = fresh.get();
+      const auto g0 = Clock::now();
+      ctl->add("base", {}, kb_text.c_str());
+      ctl->add("base", {}, facts ? facts->c_str() : "");
+      if (facts && encoding == Encoding::fras && facts->find("ap_distance_sum(") == std::string::npos) {
+        ctl->add("base", {}, ap_sum_facts(view).c_str());
+      }
+      std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
+      add_steps(parts, 1, first_horizon());
+      ctl->ground(parts);
+      plan.ground_ms += ms_since(g0);
+      grounded_horizon = first_horizon();
+    }
+
+    // The deadline: a watchdog interrupts the solve running at that moment (or the next one at
+    // its start); grounding is not interruptible.
+    const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double, std::milli>(config.deadline_ms));
+    std::mutex watchdog_mutex;
+    std::condition_variable watchdog_cv;
+    bool planning_done = false;
+    std::thread watchdog([&] {
+      std::unique_lock<std::mutex> lock(watchdog_mutex);
+      if (!watchdog_cv.wait_until(lock, deadline, [&] { return planning_done; })) ctl->interrupt();
+    });
+    struct StopWatchdog {
+      std::mutex& mutex;
+      std::condition_variable& cv;
+      bool& done;
+      std::thread& thread;
+      ~StopWatchdog() {
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          done = true;
+        }
+        cv.notify_all();
+        thread.join();
+      }
+    } stop_watchdog{watchdog_mutex, watchdog_cv, planning_done, watchdog};
+
+    ModelCollector collector;
+    bool exhausted = false;
+    bool timed_out = false;
+    int horizon = 0;
+    for (horizon = 0; horizon <= config.max_horizon; ++horizon) {
+      if (horizon > grounded_horizon) {
+        const auto g0 = Clock::now();
+        std::vector<Clingo::Part> parts;
+        add_steps(parts, horizon, horizon);
+        ctl->ground(parts);
+        plan.ground_ms += ms_since(g0);
+        grounded_horizon = horizon;
+      }
+      for (int t = 0; t <= grounded_horizon; ++t) {
+        ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}),
+                             t == horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
+        if (t >= 1 && encoding == Encoding::fras) {
+          ctl->assign_external(Clingo::Function("blocked", {Clingo::Number(t)}),
+                               t > horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
+        }
+      }
+      const bool finished = Clock::now() < deadline && solve(*ctl, collector, plan, exhausted);
+      if (collector.models() > 0) {
+        timed_out = !finished;
+        break;
+      }
+      if (!finished) {
+        timed_out = true;
+        break;
+      }
+    }
+    plan.horizon = std::min(horizon, config.max_horizon);
+    if (collector.models() == 0) {
+      plan.status = PlanStatus::no_plan;
+      plan.reason =
+          timed_out ? fmt::format("deadline of {} ms reached before any plan was found", config.deadline_ms)
+                    : fmt::format("no plan reaches a visible ROI within {} steps", config.max_horizon);
+    } else {
+      const auto symbols = collector.symbols();
+      for (const Clingo::Symbol& s : symbols) {
+        plan.atoms.push_back(s.to_string());
+        if (std::optional<Action> a = action_of(s)) plan.actions.push_back(*a);
+        if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "no_plan") {
+          plan.status = PlanStatus::no_plan;
+          plan.reason =
+              "no admissible grasp point: every reachable block is fixed (close to an AP), failed or "
+              "just released, and the current grasp can neither be pulled nor moved";
+        }
+      }
+      std::sort(plan.atoms.begin(), plan.atoms.end());
+      std::sort(plan.actions.begin(), plan.actions.end(),
+                [](const Action& a, const Action& b) { return a.step < b.step; });
+      for (int64_t c : collector.cost()) plan.objective.push_back(c);
+      // A plan without a preference to weigh (e.g. a lateral move) is optimal as soon as found.
+      plan.optimal = exhausted || (!timed_out && plan.objective.empty());
+      if (plan.reason.empty())
+        plan.status = plan.actions.empty() ? PlanStatus::goal_reached : PlanStatus::found;
+    }
+    plan.total_ms = ms_since(start);
+    explain(view, config.objective, plan);
+    return plan;
+  }
+};
+
+Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesystem::path asp_dir,
+                   ReplanMode mode)
+    : impl_(std::make_unique<Impl>()) {
+  if (!(config.clearance_cap_mm >= 0.0 && config.clearance_cap_mm <= 255.0)) {
+    throw InputError(
+        fmt::format("reasoner.clearance_cap_mm: expected 0..255, got {}", config.clearance_cap_mm));
+  }
+  if (!(config.deadline_ms > 0.0)) {
+    throw InputError(fmt::format("reasoner.deadline_ms: expected > 0, got {}", config.deadline_ms));
+  }
+  if (config.max_horizon < 1 || config.max_horizon > kMaxHorizon) {
+    throw InputError(
+        fmt::format("reasoner.max_horizon: expected 1..{}, got {}", kMaxHorizon, config.max_horizon));
+  }
+  impl_->config = config;
+  impl_->encoding = encoding;
+  impl_->mode = encoding == Encoding::paper ? ReplanMode::fresh : mode;
+  impl_->kb_text = read_kb(kb_files(asp_dir, encoding));
+  // One solver thread: the same context always gives the same plan. --opt-mode=opt: optimise,
+  // reporting every better model, so an interrupted solve still has the best plan found.
+  impl_->control_args = {"--warn=none", "--opt-mode=opt", "-c",
+                         fmt::format("objective={}", to_string(config.objective))};
+}
+
+Reasoner::~Reasoner() = default;
+Reasoner::Reasoner(Reasoner&&) noexcept = default;
+Reasoner& Reasoner::operator=(Reasoner&&) noexcept = default;
+
+Encoding Reasoner::encoding() const {
+  return impl_->encoding;
+}
+ReplanMode Reasoner::mode() const {
+  return impl_->mode;
+}
+
+Plan Reasoner::plan(const Context& context) {
+  if (context.grid < 1 || context.blocks.size() != static_cast<std::size_t>(context.grid * context.grid)) {
+    throw InputError(fmt::format("context: expected {}×{} blocks, got {}", context.grid, context.grid,
+                                 context.blocks.size()));
+  }
+  const int cap = static_cast<int>(std::lround(impl_->config.clearance_cap_mm));
+  const ContextView view = view_of(context, cap);
+  if (impl_->mode == ReplanMode::reuse) return impl_->run(view, nullptr);
+  const std::string facts = context_to_asp(context, cap) + ap_sum_facts(view);
+  return impl_->run(view, &facts);
+}
+
+Plan Reasoner::plan_asp(const std::string& facts) {
+  const ContextView view = view_of_facts(facts);
+  return impl_->run(view, &facts);
+}
+
+}  // namespace fras::reasoner

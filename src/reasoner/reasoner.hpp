@@ -1,0 +1,76 @@
+#pragma once
+/// The ASP task reasoner (§III-B.1): a driver of clingo's C++ API over the knowledge base in asp/.
+/// One Reasoner lives for a whole episode and is called for the initial plan and every re-plan.
+
+#include "core/config.hpp"
+#include "core/context.hpp"
+#include "core/plan.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace fras::reasoner {
+
+/// Which knowledge base: fras's (asp/*.lp) or the paper's encoding as a baseline
+/// (asp/baseline/paper.lp, issue 4 point 6).
+enum class Encoding { fras, paper };
+
+/// How re-plans are solved (issue 4, point 3):
+/// fresh — a new clingo Control per call, the context added as facts, the horizon grown from 0;
+/// reuse — one Control per episode (per grid size): base ground once, step(t) parts kept, the
+///   context set by assigning externals, steps beyond the horizon switched off by blocked(t).
+/// Both give the same plan; the default is the faster one measured (BENCHMARKS.md). The paper's
+/// encoding always runs fresh (its block positions are not externals).
+enum class ReplanMode { fresh, reuse };
+inline constexpr ReplanMode kDefaultReplanMode = ReplanMode::reuse;
+
+const char* to_string(Encoding encoding);
+const char* to_string(ReplanMode mode);
+/// @throws InputError for a name other than fras|paper or fresh|reuse.
+Encoding encoding_from_string(const std::string& name);
+ReplanMode replan_mode_from_string(const std::string& name);
+
+/// asp/ of the source tree (FRAS_ASP_BUILD_DIR) or the installed copy (FRAS_ASP_INSTALL_DIR);
+/// the environment variable FRAS_ASP_DIR overrides both.
+std::filesystem::path default_asp_dir();
+
+/// The facts the knowledge base reads for `context`: context_to_asp(context, cap) plus
+/// ap_distance_sum/2 (the paper's objective value per block).
+std::string context_facts(const Context& context, const ReasonerConfig& config);
+
+/// Writes context_facts to `path` with a comment header, so that `fras plan --context path` and
+/// `clingo asp/*.lp path` plan for it. @throws InputError when the file cannot be written.
+void write_context_file(const std::filesystem::path& path, const Context& context,
+                        const ReasonerConfig& config);
+
+class Reasoner {
+ public:
+  /// Loads the knowledge base once. @throws InputError when asp_dir lacks the .lp files or the
+  /// config is out of range (clearance_cap_mm in [0, 255], deadline_ms > 0, max_horizon in [1, 64]).
+  explicit Reasoner(const ReasonerConfig& config, Encoding encoding = Encoding::fras,
+                    std::filesystem::path asp_dir = default_asp_dir(), ReplanMode mode = kDefaultReplanMode);
+  ~Reasoner();
+  Reasoner(Reasoner&&) noexcept;
+  Reasoner& operator=(Reasoner&&) noexcept;
+
+  /// Plans from the observed context: the shortest plan to a visible ROI (horizon grown one step
+  /// at a time up to max_horizon), optimal for the grasp preference at that horizon, or the best
+  /// found when deadline_ms runs out (optimal = false). Never throws for an unsolvable context:
+  /// status no_plan with the reason.
+  /// @throws InputError for a context without blocks or with a grid that does not match N×N.
+  Plan plan(const Context& context);
+
+  /// Plans for the facts of an exported context file, verbatim (fras plan --context).
+  /// @throws InputError when the facts do not parse or lack grid/1 and block/1.
+  Plan plan_asp(const std::string& facts);
+
+  Encoding encoding() const;
+  ReplanMode mode() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fras::reasoner

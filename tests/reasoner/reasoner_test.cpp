@@ -1,0 +1,213 @@
+// The clingo driver: deadline, unsat, externals reset, determinism, re-plan modes, explanations.
+
+#include "reasoner/reasoner.hpp"
+#include "core/errors.hpp"
+#include "core/rng.hpp"
+#include "experiments/plan_bench.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fras::reasoner {
+namespace {
+
+using experiments::random_planning_context;
+using experiments::stopped_grasp_context;
+using testing::action_atoms;
+using testing::asp_dir;
+
+Context random_context(int grid, double f, std::uint64_t seed) {
+  Rng rng(seed);
+  return random_planning_context(grid, f, rng);
+}
+
+TEST(Reasoner, InitialPlanIsReachGraspPullAtAnAdmissibleBlock) {
+  const Context c = random_context(7, 0.3, 11);
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  const Plan plan = reasoner.plan(c);
+  ASSERT_EQ(plan.status, PlanStatus::found);
+  ASSERT_EQ(plan.actions.size(), 3u);
+  EXPECT_EQ(plan.actions[0].kind, ActionKind::reach);
+  EXPECT_EQ(plan.actions[1].kind, ActionKind::grasp);
+  EXPECT_EQ(plan.actions[2].kind, ActionKind::pull);
+  const BlockFacts& chosen = c.block(*plan.actions[0].block);
+  EXPECT_FALSE(chosen.fixed);
+  EXPECT_EQ(chosen.reachable_by, plan.actions[0].arm);
+  EXPECT_TRUE(plan.optimal);
+  EXPECT_EQ(plan.horizon, 3);
+  EXPECT_GT(plan.total_ms, 0.0);
+}
+
+TEST(Reasoner, ChosenBlockIsOptimalForTheClearanceObjective) {
+  // Brute force over the blocks: max min(clearance, cap), then min ROI distance.
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Context c = random_context(6, 0.5, seed);
+    Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+    const Plan plan = reasoner.plan(c);
+    ASSERT_EQ(plan.status, PlanStatus::found);
+    const BlockId roi = *roi_block(c);
+    std::pair<int, int> best{-1, 0};
+    for (const BlockFacts& b : c.blocks) {
+      if (b.fixed || !b.reachable_by) continue;
+      const std::pair<int, int> key{clearance_mm(c, b.id, 30), -block_distance_mm(c, b.id, roi)};
+      best = std::max(best, key);
+    }
+    const BlockId chosen = *plan.actions.front().block;
+    EXPECT_EQ(clearance_mm(c, chosen, 30), best.first) << seed;
+    EXPECT_EQ(-block_distance_mm(c, chosen, roi), best.second) << seed;
+    ASSERT_EQ(plan.objective.size(), 3u);
+    EXPECT_EQ(plan.objective[0], 255 - best.first);  // cost 255 - clearance (asp/goal.lp)
+    EXPECT_EQ(plan.objective[1], -best.second);
+  }
+}
+
+TEST(Reasoner, GoalReachedGivesTheEmptyPlan) {
+  Context c = random_context(5, 0.3, 3);
+  c.visible_roi = true;
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  const Plan plan = reasoner.plan(c);
+  EXPECT_EQ(plan.status, PlanStatus::goal_reached);
+  EXPECT_TRUE(plan.actions.empty());
+  EXPECT_EQ(plan.horizon, 0);
+}
+
+TEST(Reasoner, UnsatisfiableContextIsReportedNotHung) {
+  Context c = random_context(5, 0.3, 4);
+  for (BlockFacts& b : c.blocks) b.reachable_by.reset();
+  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
+    Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir(), mode);
+    const Plan plan = reasoner.plan(c);
+    EXPECT_EQ(plan.status, PlanStatus::no_plan);
+    EXPECT_NE(plan.reason.find("no admissible grasp"), std::string::npos) << plan.reason;
+    EXPECT_TRUE(plan.actions.empty());
+    EXPECT_NE(plan.explanation.back().find("none"), std::string::npos);
+  }
+}
+
+TEST(Reasoner, HorizonLimitIsReportedAsNoPlan) {
+  // Recovery C needs 4 steps; a horizon of 2 cannot hold it and the paper encoding has no
+  // no_plan rule, so this exercises the driver's own limit.
+  const Context c = random_context(5, 0.5, 5);
+  const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
+  ReasonerConfig config;
+  config.max_horizon = 2;
+  Reasoner reasoner(config, Encoding::paper, asp_dir());
+  const Plan plan = reasoner.plan(stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by));
+  EXPECT_EQ(plan.status, PlanStatus::no_plan);
+  EXPECT_NE(plan.reason.find("within 2 steps"), std::string::npos) << plan.reason;
+}
+
+TEST(Reasoner, DeadlineIsRespected) {
+  const Context c = random_context(20, 0.3, 6);
+  ReasonerConfig config;
+  config.deadline_ms = 1e-3;  // passes during grounding: no solve may start
+  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
+    Reasoner reasoner(config, Encoding::fras, asp_dir(), mode);
+    const Plan plan = reasoner.plan(c);
+    EXPECT_EQ(plan.status, PlanStatus::no_plan);
+    EXPECT_FALSE(plan.optimal);
+    EXPECT_NE(plan.reason.find("deadline"), std::string::npos) << plan.reason;
+  }
+}
+
+TEST(Reasoner, ExternalsAreResetBetweenCalls) {
+  // A reused Control that saw a stopped grasp, a failed block and Scenario C must plan the
+  // initial context exactly as a fresh Reasoner does.
+  const Context c = random_context(7, 0.5, 7);
+  Reasoner fresh(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::fresh);
+  const Plan expected = fresh.plan(c);
+  ASSERT_EQ(expected.status, PlanStatus::found);
+  Reasoner reused(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::reuse);
+  Context noisy = stopped_grasp_context(c, *expected.actions[0].block, expected.actions[0].arm);
+  noisy.block(*expected.actions[0].block).failed = true;
+  noisy.ignore_aps = true;
+  const Plan regrasp = reused.plan(noisy);
+  ASSERT_EQ(regrasp.status, PlanStatus::found);
+  EXPECT_NE(regrasp.actions.back().block, expected.actions[0].block);
+  const Plan again = reused.plan(c);
+  EXPECT_EQ(action_atoms(again), action_atoms(expected));
+  EXPECT_EQ(again.objective, expected.objective);
+}
+
+TEST(Reasoner, FreshAndReusedControlsAgreeOnEpisodes) {
+  for (std::uint64_t seed = 20; seed < 26; ++seed) {
+    const Context c = random_context(6 + static_cast<int>(seed % 3), 0.5, seed);
+    Reasoner fresh(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::fresh);
+    Reasoner reused(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::reuse);
+    const Plan a = fresh.plan(c);
+    EXPECT_EQ(action_atoms(reused.plan(c)), action_atoms(a));
+    ASSERT_EQ(a.status, PlanStatus::found);
+    const Context b = stopped_grasp_context(c, *a.actions[0].block, a.actions[0].arm);
+    EXPECT_EQ(action_atoms(reused.plan(b)), action_atoms(fresh.plan(b))) << seed;
+    const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
+    Context cc = stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by);
+    cc.block(near_ap).failed = true;
+    const Plan fc = fresh.plan(cc);
+    EXPECT_EQ(fc.actions.size(), 4u);
+    EXPECT_EQ(action_atoms(reused.plan(cc)), action_atoms(fc)) << seed;
+  }
+}
+
+TEST(Reasoner, SameSeedSameResult) {
+  const Context a = random_context(8, 0.3, 42);
+  const Context b = random_context(8, 0.3, 42);
+  Reasoner r1(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner r2(ReasonerConfig{}, Encoding::fras, asp_dir());
+  const Plan p1 = r1.plan(a), p2 = r2.plan(b);
+  EXPECT_EQ(action_atoms(p1), action_atoms(p2));
+  EXPECT_EQ(p1.objective, p2.objective);
+  EXPECT_EQ(p1.explanation, p2.explanation);
+  EXPECT_EQ(action_atoms(r1.plan(a)), action_atoms(p1));  // and on the next call of the episode
+}
+
+TEST(Reasoner, ScenarioCFirstGraspIgnoresAttachmentPoints) {
+  Context c = random_context(7, 0.5, 8);
+  c.ignore_aps = true;
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  const Plan plan = reasoner.plan(c);
+  ASSERT_EQ(plan.status, PlanStatus::found);
+  const BlockId roi = *roi_block(c);
+  int nearest = 1 << 30;
+  for (const BlockFacts& b : c.blocks) {
+    if (b.reachable_by) nearest = std::min(nearest, block_distance_mm(c, b.id, roi));
+  }
+  EXPECT_EQ(block_distance_mm(c, *plan.actions[0].block, roi), nearest);
+  EXPECT_NE(plan.actions[0].reason.find("Scenario C"), std::string::npos) << plan.actions[0].reason;
+}
+
+TEST(Reasoner, ExplanationGivesContextAndReasons) {
+  const Context c = random_context(7, 0.3, 9);
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  const Plan plan = reasoner.plan(c);
+  ASSERT_EQ(plan.status, PlanStatus::found);
+  ASSERT_GE(plan.explanation.size(), plan.actions.size() + 2);
+  EXPECT_NE(plan.explanation.front().find("grid 7×7"), std::string::npos) << plan.explanation.front();
+  const std::string& reach = plan.actions[0].reason;
+  EXPECT_NE(reach.find("mm from the nearest attachment point"), std::string::npos) << reach;
+  EXPECT_NE(reach.find("from the ROI"), std::string::npos) << reach;
+  EXPECT_NE(reach.find("runner-up"), std::string::npos) << reach;
+  for (const Action& a : plan.actions) EXPECT_FALSE(a.reason.empty());
+}
+
+TEST(Reasoner, ExportedContextPlansLikeTheContext) {
+  const Context c = random_context(7, 0.3, 10);
+  const auto path = std::filesystem::temp_directory_path() / "fras_reasoner_test_ctx.lp";
+  write_context_file(path, c, ReasonerConfig{});
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  EXPECT_EQ(action_atoms(reasoner.plan_asp(testing::read_file(path))), action_atoms(reasoner.plan(c)));
+  std::filesystem::remove(path);
+}
+
+TEST(Reasoner, BadInputThrowsInputError) {
+  ReasonerConfig config;
+  config.clearance_cap_mm = 1000.0;
+  EXPECT_THROW(Reasoner(config, Encoding::fras, asp_dir()), InputError);
+  EXPECT_THROW(Reasoner(ReasonerConfig{}, Encoding::fras, "/nonexistent"), InputError);
+  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  EXPECT_THROW(reasoner.plan_asp("grid(2). block(b(1,1))."), InputError);
+  EXPECT_THROW(reasoner.plan_asp("grid(2"), InputError);
+  EXPECT_THROW(encoding_from_string("clingo"), InputError);
+}
+
+}  // namespace
+}  // namespace fras::reasoner
