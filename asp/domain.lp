@@ -40,6 +40,8 @@ admissible(A,B) :- reachable(A,B), arm(A), block(B), fixed(B), ignore_aps, not f
 % grasp preference (goal.lp) weighs it once, whatever the step of the reach.
 { target(A,B) : admissible(A,B) } 1.
 target_arm(A) :- target(A,B).
+% The tool may already be at the grasp point (a re-plan after the reach).
+at_target(A,0) :- at(A,B), target(A,B).
 
 % --- Observed context: external atoms for the current step --------------------------------------
 % Situation awareness (Alg. 2) sets them on the long-lived solver of an episode (C++ driver, re-plan

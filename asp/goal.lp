@@ -30,9 +30,13 @@
 #minimize { (J-1)*N+I@0,A : target(A,b(I,J)), grid(N) }.
 
 #program base.
-% The plan as the surgeon reads it: the actions, the recovery decided, or why there is none.
-#show reach/3.
-#show grasp/3.
+% The plan as the surgeon reads it: the actions, the recovery decided, or why there is none. The
+% grasp point's actions are shown as target(A,B) with reach_target(A,T), grasp_target(A,T) and
+% pull_target(A,T), which read reach(A,B,T), grasp(A,B,T) and pull(A,B,T).
+#show target/2.
+#show reach_target/2.
+#show grasp_target/2.
+#show pull_target/2.
 #show pull/3.
 #show move/3.
 #show release/2.

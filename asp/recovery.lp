@@ -5,11 +5,11 @@
 
 % --- Reach, grasp, pull (Scenario A) -------------------------------------------------------------
 % Reach the grasp point with its arm while no arm holds tissue (and the tool is not there yet).
-at_target(A,t) :- at(A,B,t), target(A,B).
 reach_ok(A,t) :- target_arm(A), not at_target(A,t), not closed_gripper(A2,t) : arm(A2).
 % Grasp at the grasp point once the tool is there and the jaw is open.
-grasp_ok(A,B,t) :- at(A,B,t), target(A,B), not closed_gripper(A,t).
+grasp_ok(A,t) :- at_target(A,t), not closed_gripper(A,t).
 % Pull the grasped tissue up while the force limit has not stopped the arm.
+pull_target_ok(A,t) :- in_hand_target(A,t), not max_height(A,t), not visible_roi(t).
 pull_ok(A,B,t) :- in_hand(A,B,t), not max_height(A,t), not visible_roi(t).
 
 % --- Recovery (B): lateral move ------------------------------------------------------------------
@@ -28,6 +28,7 @@ regrasp(A,t) :- in_hand(A,B,t), max_height(A,t), not lateral_possible(A,t), not 
 release_ok(A,t) :- regrasp(A,t).
 % A jaw closed on nothing is opened before grasping anew.
 holding(A,t) :- in_hand(A,B,t).
+holding(A,t) :- in_hand_target(A,t).
 release_ok(A,t) :- closed_gripper(A,t), not holding(A,t), not visible_roi(t).
 
 % --- No admissible plan --------------------------------------------------------------------------

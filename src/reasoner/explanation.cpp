@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -103,14 +104,16 @@ int ap_distance_sum_mm(const ContextView& view, const BlockView& block) {
   return sum;
 }
 
-ContextView view_of(const Context& context, int clearance_cap_mm) {
+ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_distance_sums) {
   ContextView view;
   view.grid = context.grid;
   view.visible_roi = context.visible_roi;
   view.ignore_aps = context.ignore_aps;
   const std::optional<BlockId> roi = fras::roi_block(context);
-  bool any_fixed = false;
-  for (const BlockFacts& b : context.blocks) any_fixed = any_fixed || b.fixed;
+  std::vector<Vec3> fixed_points;
+  for (const BlockFacts& b : context.blocks) {
+    if (b.fixed) fixed_points.push_back(b.point_mm);
+  }
   view.blocks.reserve(context.blocks.size());
   for (const BlockFacts& b : context.blocks) {
     BlockView v;
@@ -122,12 +125,19 @@ ContextView view_of(const Context& context, int clearance_cap_mm) {
     v.above_roi = b.above_roi;
     v.failed = b.failed;
     v.reachable_by = b.reachable_by;
-    v.clearance_mm = clearance_mm(context, b.id, clearance_cap_mm);
+    // As clearance_mm() of core/context: the rounded distance to the nearest fixed block point.
+    if (!fixed_points.empty()) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Vec3& p : fixed_points) nearest = std::min(nearest, (b.point_mm - p).squaredNorm());
+      v.nearest_ap_mm = static_cast<int>(std::lround(std::sqrt(nearest)));
+    }
+    v.clearance_mm = v.nearest_ap_mm < 0 ? clearance_cap_mm : std::min(clearance_cap_mm, v.nearest_ap_mm);
     v.roi_distance_mm = roi ? block_distance_mm(context, b.id, *roi) : -1;
-    v.nearest_ap_mm = any_fixed ? clearance_mm(context, b.id, INT_MAX) : -1;
     view.blocks.push_back(v);
   }
-  for (BlockView& v : view.blocks) v.ap_distance_sum_mm = ap_distance_sum_mm(view, v);
+  if (with_ap_distance_sums) {
+    for (BlockView& v : view.blocks) v.ap_distance_sum_mm = ap_distance_sum_mm(view, v);
+  }
   for (Arm arm : kArms) {
     const ArmFacts& a = context.arms[arm_index(arm)];
     ArmView& v = view.arms[arm_index(arm)];

@@ -50,8 +50,8 @@ struct ContextView {
 
 /// The view of a Context, with the same numbers context_to_asp renders (clearance capped at
 /// `clearance_cap_mm`); ap_distance_sum from the whole-mm block points, as the paper's encoding
-/// computes it.
-ContextView view_of(const Context& context, int clearance_cap_mm);
+/// computes it (O(N² · fixed blocks) with a set per block: skipped unless `with_ap_distance_sums`).
+ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_distance_sums = true);
 
 /// Sum of the distinct rounded distances from `block` to the fixed blocks over the whole-mm block
 /// points: the value of the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t), fixed(B2,t)}.

@@ -211,7 +211,7 @@ class ModelCollector : public Clingo::SolveEventHandler {
   int models_ = 0;
 };
 
-std::optional<Action> action_of(Clingo::Symbol s) {
+std::optional<Action> action_of(Clingo::Symbol s, const std::array<std::optional<BlockId>, 2>& target) {
   if (s.type() != Clingo::SymbolType::Function) return std::nullopt;
   const std::string_view name = s.name();
   const auto args = s.arguments();
@@ -224,6 +224,13 @@ std::optional<Action> action_of(Clingo::Symbol s) {
              : name == "pull"  ? ActionKind::pull
                                : ActionKind::move;
     a.block = block_of(args[1]);
+  } else if (args.size() == 2 &&
+             (name == "reach_target" || name == "grasp_target" || name == "pull_target")) {
+    a.kind = name == "reach_target"   ? ActionKind::reach
+             : name == "grasp_target" ? ActionKind::grasp
+                                      : ActionKind::pull;
+    if (const std::optional<Arm> arm = arm_of(args[0])) a.block = target[arm_index(*arm)];
+    if (!a.block) return std::nullopt;
   } else {
     return std::nullopt;
   }
@@ -232,6 +239,50 @@ std::optional<Action> action_of(Clingo::Symbol s) {
   a.arm = *arm;
   a.step = args.back().number();
   return a;
+}
+
+/// The observation as compact facts (pooled, without the block points the fras encoding does not
+/// read): what Reasoner::plan gives a fresh Control. Same values as context_facts().
+std::string compact_facts(const ContextView& view, bool with_sums) {
+  std::string grid = fmt::format("grid({}).\n", view.grid);
+  std::string blocks, reachable, fixed, above, failed, clearance, roi, sums;
+  auto pool = [](std::string& out, const std::string& item) {
+    if (!out.empty()) out += ';';
+    out += item;
+  };
+  for (const BlockView& b : view.blocks) {
+    const std::string term = block_term(b.id);
+    pool(blocks, term);
+    if (b.reachable_by) pool(reachable, fmt::format("{},{}", arm_name(*b.reachable_by), term));
+    if (b.fixed) pool(fixed, term);
+    if (b.above_roi) pool(above, term);
+    if (b.failed) pool(failed, term);
+    if (b.clearance_mm >= 0) pool(clearance, fmt::format("{},{}", term, b.clearance_mm));
+    if (b.roi_distance_mm >= 0) pool(roi, fmt::format("{},{}", term, b.roi_distance_mm));
+    if (with_sums) pool(sums, fmt::format("{},{}", term, b.ap_distance_sum_mm));
+  }
+  std::string out = grid;
+  auto add = [&out](const char* name, const std::string& items) {
+    if (!items.empty()) out += fmt::format("{}({}).\n", name, items);
+  };
+  add("block", blocks);
+  add("reachable", reachable);
+  add("fixed", fixed);
+  add("above_roi", above);
+  add("failed", failed);
+  add("clearance", clearance);
+  add("roi_distance", roi);
+  add("ap_distance_sum", sums);
+  for (Arm arm : kArms) {
+    const ArmView& a = view.arms[arm_index(arm)];
+    if (a.closed_gripper) out += fmt::format("closed_gripper({}).\n", arm_name(arm));
+    if (a.max_height) out += fmt::format("max_height({}).\n", arm_name(arm));
+    if (a.at) out += fmt::format("at({},{}).\n", arm_name(arm), block_term(*a.at));
+    if (a.in_hand) out += fmt::format("in_hand({},{}).\n", arm_name(arm), block_term(*a.in_hand));
+  }
+  if (view.visible_roi) out += "visible_roi.\n";
+  if (view.ignore_aps) out += "ignore_aps.\n";
+  return out;
 }
 
 }  // namespace
@@ -413,7 +464,8 @@ struct Reasoner::Impl {
       const auto g0 = Clock::now();
       ctl->add("base", {}, kb_text.c_str());
       ctl->add("base", {}, facts ? facts->c_str() : "");
-      if (facts && encoding == Encoding::fras && facts->find("ap_distance_sum(") == std::string::npos) {
+      if (facts && encoding == Encoding::fras && config.objective == Objective::paper &&
+          facts->find("ap_distance_sum(") == std::string::npos) {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
       }
       std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
@@ -488,9 +540,18 @@ struct Reasoner::Impl {
                     : fmt::format("no plan reaches a visible ROI within {} steps", config.max_horizon);
     } else {
       const auto symbols = collector.symbols();
+      // The grasp point's actions: reach_target(A,T) with target(A,B) is reach(A,B,T) (asp/actions.lp).
+      std::array<std::optional<BlockId>, 2> target;
+      for (const Clingo::Symbol& s : symbols) {
+        if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "target" &&
+            s.arguments().size() == 2) {
+          if (const std::optional<Arm> arm = arm_of(s.arguments()[0]))
+            target[arm_index(*arm)] = block_of(s.arguments()[1]);
+        }
+      }
       for (const Clingo::Symbol& s : symbols) {
         plan.atoms.push_back(s.to_string());
-        if (std::optional<Action> a = action_of(s)) plan.actions.push_back(*a);
+        if (std::optional<Action> a = action_of(s, target)) plan.actions.push_back(*a);
         if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "no_plan") {
           plan.status = PlanStatus::no_plan;
           plan.reason =
@@ -554,9 +615,14 @@ Plan Reasoner::plan(const Context& context) {
                                  context.blocks.size()));
   }
   const int cap = static_cast<int>(std::lround(impl_->config.clearance_cap_mm));
-  const ContextView view = view_of(context, cap);
+  // The paper's distance sums are only weighed by objective: paper (fras's encoding reads them
+  // from ap_distance_sum/2; the paper's encoding computes them itself).
+  const bool sums = impl_->config.objective == Objective::paper && impl_->encoding == Encoding::fras;
+  const ContextView view = view_of(context, cap, sums);
   if (impl_->mode == ReplanMode::reuse) return impl_->run(view, nullptr);
-  const std::string facts = context_to_asp(context, cap) + ap_sum_facts(view);
+  // The paper's encoding reads the block points (block_point/4): it gets the full rendering.
+  const std::string facts =
+      impl_->encoding == Encoding::paper ? context_to_asp(context, cap) : compact_facts(view, sums);
   return impl_->run(view, &facts);
 }
 

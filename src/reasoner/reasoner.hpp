@@ -20,10 +20,12 @@ enum class Encoding { fras, paper };
 /// fresh — a new clingo Control per call, the context added as facts, the horizon grown from 0;
 /// reuse — one Control per episode (per grid size): base ground once, step(t) parts kept, the
 ///   context set by assigning externals, steps beyond the horizon switched off by blocked(t).
-/// Both give the same plan; the default is the faster one measured (BENCHMARKS.md). The paper's
+/// Both give the same plan; the default, fresh, is the faster one measured (BENCHMARKS.md): the
+/// externals over every block make every fluent possible everywhere, and the reused program is
+/// several times larger than a fresh one holding only the observed facts. The paper's
 /// encoding always runs fresh (its block positions are not externals).
 enum class ReplanMode { fresh, reuse };
-inline constexpr ReplanMode kDefaultReplanMode = ReplanMode::reuse;
+inline constexpr ReplanMode kDefaultReplanMode = ReplanMode::fresh;
 
 const char* to_string(Encoding encoding);
 const char* to_string(ReplanMode mode);

@@ -68,13 +68,32 @@ inline std::optional<std::vector<std::string>> clingo_cli_answer(const std::file
   return atoms;
 }
 
-inline std::vector<std::string> action_subset(std::vector<std::string> atoms) {
-  std::erase_if(atoms, [](const std::string& a) {
-    return !(a.starts_with("reach(") || a.starts_with("grasp(") || a.starts_with("pull(") ||
-             a.starts_with("move(") || a.starts_with("release("));
-  });
-  std::sort(atoms.begin(), atoms.end());
-  return atoms;
+/// The action atoms of a clingo answer, the grasp point's ones composed as the driver reads them:
+/// target(A,B) with reach_target(A,T) is reach(A,B,T) (asp/actions.lp). Sorted.
+inline std::vector<std::string> action_subset(const std::vector<std::string>& atoms) {
+  std::vector<std::string> out;
+  std::vector<std::pair<std::string, std::string>> targets;  // arm, block term
+  for (const std::string& a : atoms) {
+    if (a.starts_with("target(")) {
+      const auto comma = a.find(',');
+      targets.emplace_back(a.substr(7, comma - 7), a.substr(comma + 1, a.size() - comma - 2));
+    }
+  }
+  for (const std::string& a : atoms) {
+    if (a.starts_with("pull(") || a.starts_with("move(") || a.starts_with("release(")) out.push_back(a);
+    for (const char* kind : {"reach", "grasp", "pull"}) {
+      const std::string prefix = std::string(kind) + "_target(";
+      if (!a.starts_with(prefix)) continue;
+      const auto comma = a.find(',');
+      const std::string arm = a.substr(prefix.size(), comma - prefix.size());
+      const std::string step = a.substr(comma + 1, a.size() - comma - 2);
+      for (const auto& [target_arm, block] : targets) {
+        if (target_arm == arm) out.push_back(std::string(kind) + "(" + arm + "," + block + "," + step + ")");
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace fras::reasoner::testing
