@@ -1,7 +1,14 @@
 # The fras executable as a user runs it: exit codes and error lines of DESIGN.md.
-add_executable(cli_test cli_test.cpp)
-target_link_libraries(cli_test PRIVATE fras_warnings GTest::gtest_main)
+add_executable(cli_test cli_test.cpp run_test.cpp)
+target_link_libraries(cli_test PRIVATE fras_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE FRAS_CLI="$<TARGET_FILE:fras_app>"
                                             FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test fras_app)
 gtest_discover_tests(cli_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS cli)
+
+if(FRAS_WITH_MPI)
+  add_test(NAME CliCampaign.MpiTwoRanksSameEpisodesAsOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_campaign_test.sh $<TARGET_FILE:fras_app> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi-work)
+  set_tests_properties(CliCampaign.MpiTwoRanksSameEpisodesAsOneProcess PROPERTIES LABELS cli TIMEOUT 900)
+endif()

@@ -22,9 +22,13 @@ TEST(Cli, HelpListsEverySubcommand) {
   }
 }
 
-TEST(Cli, NoSubcommandIsBadInput) { EXPECT_EQ(run_cli("").exit_code, 2); }
+TEST(Cli, NoSubcommandIsBadInput) {
+  EXPECT_EQ(run_cli("").exit_code, 2);
+}
 
-TEST(Cli, UnknownOptionIsBadInput) { EXPECT_EQ(run_cli("config --no-such-flag").exit_code, 2); }
+TEST(Cli, UnknownOptionIsBadInput) {
+  EXPECT_EQ(run_cli("config --no-such-flag").exit_code, 2);
+}
 
 TEST(Cli, ConfigDumpPrintsEffectiveYamlWithOverrides) {
   const CliResult r = run_cli("config --dump --set awareness.grid=9 --set force.limit_n=0");
@@ -64,7 +68,8 @@ TEST(Cli, BadConfigFileNamesFileAndKey) {
 }
 
 TEST(Cli, BadConfigStopsEveryCommandBeforeItRuns) {
-  for (const char* command : {"run --scenario standard --seed 1", "sim --grasp 0,0 --lift 5", "campaign --episodes 1"}) {
+  for (const char* command :
+       {"run --scenario standard --seed 1", "sim --grasp 0,0 --lift 5", "campaign --episodes 1"}) {
     const CliResult r = run_cli(std::string(command) + " --set awareness.grid=1");
     EXPECT_EQ(r.exit_code, 2) << command << ": " << r.err;
     EXPECT_NE(r.err.find("awareness.grid"), std::string::npos) << command << ": " << r.err;

@@ -1,0 +1,56 @@
+#include "framework/world.hpp"
+
+#include "sim/mesh.hpp"
+#include "sim/mesh_io.hpp"
+
+#include <algorithm>
+
+namespace fras::framework {
+
+namespace {
+
+std::vector<sim::AttachmentDisc> discs_of(const Environment& environment) {
+  std::vector<sim::AttachmentDisc> discs;
+  for (const AttachmentPatch& p : environment.attachments) discs.push_back({p.centre_mm, p.radius_mm});
+  return discs;
+}
+
+sim::TetMesh tissue_mesh(const TissueConfig& tissue) {
+  return tissue.mesh.empty() ? sim::make_box_mesh(tissue) : sim::read_mesh(tissue.mesh);
+}
+
+}  // namespace
+
+World::World(const Config& config, const Environment& environment)
+    : tick_s_(config.motion.tick_s),
+      roi_mm_(environment.roi_mm),
+      psms_(robot::make_psm_pair(config.tissue.size_mm)),
+      tissue_(config, tissue_mesh(config.tissue), discs_of(environment)) {}
+
+std::optional<std::string> World::tick(Arm arm, const Vec3& tip_mm, double jaw_deg) {
+  robot::SimulatedPsm& active = psm(arm);
+  const robot::CommandResult moved = active.servo_tip(tip_mm);
+  if (!moved) return moved.reason;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  const robot::CommandResult jaw = active.jaw().servo_jp(jaw_deg * kDegToRad);
+  if (!jaw) return jaw.reason;
+  advance();
+  return std::nullopt;
+}
+
+void World::idle_tick() {
+  advance();
+}
+
+void World::advance() {
+  for (auto& p : psms_) p->update(tick_s_);
+  tissue_.step({psms_[0]->tip_mm(), psms_[1]->tip_mm()});
+}
+
+double World::tissue_top_z_mm() const {
+  double top = 0.0;
+  for (int node : tissue_.top_nodes()) top = std::max(top, tissue_.position_mm(node).z());
+  return top;
+}
+
+}  // namespace fras::framework

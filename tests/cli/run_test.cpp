@@ -1,0 +1,122 @@
+// `fras run` and `fras campaign` as a user runs them: the trace, the JSON contract, --record,
+// --out, and their error paths.
+
+#include "cli_helpers.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <sstream>
+
+namespace fras::test {
+namespace {
+
+nlohmann::json last_json_line(const std::string& out) {
+  const auto end = out.find_last_not_of('\n');
+  const auto start = out.rfind('\n', end);
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end - start));
+}
+
+TEST(CliRun, TraceShowsContextPlanAndActionsThenJson) {
+  const CliResult r = run_cli("run --scenario standard --seed 3 --json");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  for (const char* text :
+       {"planning: initial plan", "context (what the system believes)", "plan (", "start reach(",
+        "end   reach(", "start grasp(", "start pull(", "tool force", "ROI visibility", "── end:"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  }
+  const nlohmann::json j = last_json_line(r.out);
+  for (const char* key : {"seed", "scenario", "visible", "visibility", "replans", "max_tool_force_N",
+                          "plan_ms", "ticks", "sim_ms_per_tick", "wall_s", "end_reason"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["scenario"], "standard");
+  EXPECT_EQ(r.exit_code, j["visible"].get<bool>() ? 0 : 3);
+}
+
+TEST(CliRun, RecordWritesEveryTickAsJsonLines) {
+  const auto path = std::filesystem::temp_directory_path() / "fras_cli_run.jsonl";
+  std::filesystem::remove(path);
+  const CliResult r = run_cli("run --seed 2 --quiet --json --record '" + path.string() + "'");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  const nlohmann::json result = last_json_line(r.out);
+  std::istringstream lines(slurp(path));
+  std::string line;
+  int ticks = 0, plans = 0, starts = 0;
+  std::string first_type, last_type;
+  while (std::getline(lines, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const std::string type = j.at("type");
+    if (first_type.empty()) first_type = type;
+    last_type = type;
+    if (type == "tick") {
+      ++ticks;
+      EXPECT_EQ(j.at("tick").get<int>(), ticks);
+      EXPECT_EQ(j.at("tip_mm").size(), 2u);
+      EXPECT_EQ(j.at("tool_force_N").size(), 2u);
+      EXPECT_TRUE(j.contains("visibility"));
+      EXPECT_FALSE(j.at("action").get<std::string>().empty());
+    } else if (type == "plan") {
+      ++plans;
+      EXPECT_NE(j.at("context_asp").get<std::string>().find("grid(7)."), std::string::npos);
+      EXPECT_TRUE(j.contains("explanation"));
+    } else if (type == "action_start") {
+      ++starts;
+    }
+  }
+  EXPECT_EQ(first_type, "start");
+  EXPECT_EQ(last_type, "end");
+  EXPECT_EQ(ticks, result["ticks"].get<int>());
+  EXPECT_EQ(plans, static_cast<int>(result["plan_ms"].size()));
+  EXPECT_GE(starts, 3);
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".part"));
+}
+
+TEST(CliRun, UnknownScenarioIsBadInput) {
+  const CliResult r = run_cli("run --scenario fast --seed 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--scenario"), std::string::npos) << r.err;
+}
+
+TEST(CliRun, UnwritableRecordIsBadInputAndRunsNothing) {
+  const CliResult r = run_cli("run --seed 1 --record /nonexistent/dir/run.jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--record"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("planning"), std::string::npos) << r.out;
+}
+
+TEST(CliCampaign, SummaryJsonAndOneLinePerEpisode) {
+  const auto path = std::filesystem::temp_directory_path() / "fras_cli_campaign.jsonl";
+  std::filesystem::remove(path);
+  const CliResult r = run_cli("campaign --scenario standard --episodes 2 --seed0 5 --jobs 2 --json --out '" +
+                              path.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = last_json_line(r.out);
+  ASSERT_EQ(j["scenarios"].size(), 1u);
+  const nlohmann::json& s = j["scenarios"][0];
+  for (const char* key :
+       {"episodes", "success_rate", "visibility_mean", "visibility_std", "replans_lateral", "replans_regrasp",
+        "max_force_mean_N", "max_force_std_N", "max_force_peak_N", "wall_s"}) {
+    EXPECT_TRUE(s.contains(key)) << key;
+  }
+  EXPECT_EQ(s["episodes"], 2);
+  std::istringstream lines(slurp(path));
+  std::string line;
+  std::vector<int> seeds;
+  while (std::getline(lines, line)) seeds.push_back(nlohmann::json::parse(line).at("seed").get<int>());
+  EXPECT_EQ(seeds, (std::vector<int>{5, 6}));
+}
+
+TEST(CliCampaign, BadArgumentsAreBadInput) {
+  EXPECT_EQ(run_cli("campaign --episodes 0").exit_code, 2);
+  EXPECT_EQ(run_cli("campaign --scenario everything --episodes 1").exit_code, 2);
+  const CliResult r = run_cli("campaign --episodes 1 --out /nonexistent/dir/x.jsonl");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fras::test

@@ -1,0 +1,129 @@
+// End-to-end episodes of the FRAS loop on the paper's setup (default mesh, N = 7, ε = 0.5 N,
+// δ = 70%), seeded. Each seed was picked because its environment shows the behaviour named in
+// the test; the assertions check that behaviour, so a change in the physics, the knowledge
+// base or the loop that loses it makes the test fail. Suites end in "Slow": Release pass only.
+
+#include "framework/fras_loop.hpp"
+#include "experiments/campaign.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace fras::framework {
+namespace {
+
+/// Keeps every plan the loop made and every action it started.
+class PlanLog final : public EpisodeObserver {
+ public:
+  void on_plan(double, const std::string& trigger, const Context& context, const std::string&,
+               const Plan& plan) override {
+    triggers.push_back(trigger);
+    contexts.push_back(context);
+    plans.push_back(plan);
+  }
+  void on_action_start(double, const Action& action, const Vec3&) override { started.push_back(action); }
+  std::vector<std::string> triggers;
+  std::vector<Context> contexts;
+  std::vector<Plan> plans;
+  std::vector<Action> started;
+};
+
+EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr) {
+  Config config;
+  config.solver.threads = 1;
+  EpisodeOptions options;
+  options.scenario = scenario;
+  options.seed = seed;
+  options.observer = log;
+  return run_episode(config, options);
+}
+
+std::vector<ActionKind> kinds(const Plan& plan) {
+  std::vector<ActionKind> out;
+  for (const Action& a : plan.actions) out.push_back(a.kind);
+  return out;
+}
+
+/// The episode's JSON without its timing fields.
+std::string outcome(const EpisodeResult& r) {
+  nlohmann::json j = nlohmann::json::parse(to_json(r, true));
+  for (const char* timing : {"wall_s", "plan_ms", "sim_ms_per_tick"}) j.erase(timing);
+  return j.dump();
+}
+
+constexpr std::uint64_t kSeedStandard = 1;
+constexpr std::uint64_t kSeedLateral = 2;
+constexpr std::uint64_t kSeedRegrasp = 4;
+constexpr std::uint64_t kSeedNolimit = 3;
+
+TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
+  PlanLog log;
+  const EpisodeResult r = run(ScenarioKind::standard, kSeedStandard, &log);
+  ASSERT_FALSE(log.plans.empty());
+  EXPECT_EQ(kinds(log.plans.front()),
+            (std::vector<ActionKind>{ActionKind::reach, ActionKind::grasp, ActionKind::pull}));
+  EXPECT_TRUE(r.replans.empty()) << r.end_reason;
+  EXPECT_TRUE(r.visible) << r.end_reason;
+  EXPECT_GE(r.visibility, 0.7);
+  EXPECT_EQ(r.end_reason, "ROI exposed");
+  EXPECT_LT(r.max_tool_force_n, 0.5 + 0.05);  // stopped at the limit at most one tick late
+  EXPECT_EQ(log.plans.back().status, PlanStatus::goal_reached);
+}
+
+TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
+  PlanLog log;
+  const EpisodeResult r = run(ScenarioKind::standard, kSeedLateral, &log);
+  ASSERT_TRUE(r.replanned(ReplanKind::lateral)) << r.end_reason;
+  ASSERT_GE(log.plans.size(), 2u);
+  EXPECT_NE(log.triggers[1].find("force limit"), std::string::npos) << log.triggers[1];
+  const Context& at_limit = log.contexts[1];
+  const Plan& replan = log.plans[1];
+  ASSERT_FALSE(replan.actions.empty());
+  EXPECT_EQ(replan.actions.front().kind, ActionKind::move);
+  // Scenario B: the grasp was away from the APs and the move goes to the block above the ROI.
+  const ArmFacts& arm = at_limit.arms[static_cast<std::size_t>(arm_index(replan.actions.front().arm))];
+  ASSERT_TRUE(arm.in_hand.has_value());
+  EXPECT_TRUE(arm.max_height);
+  EXPECT_FALSE(at_limit.block(*arm.in_hand).fixed);
+  EXPECT_EQ(replan.actions.front().block, roi_block(at_limit));
+}
+
+TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
+  PlanLog log;
+  const EpisodeResult r = run(ScenarioKind::ignore_aps, kSeedRegrasp, &log);
+  ASSERT_TRUE(r.replanned(ReplanKind::regrasp)) << r.end_reason;
+  ASSERT_GE(log.plans.size(), 2u);
+  // The first selection ignored the APs and took a fixed block; the re-plan releases it and
+  // takes another block that is not fixed.
+  EXPECT_TRUE(log.contexts[0].ignore_aps);
+  const BlockId first = *log.plans[0].actions.front().block;
+  EXPECT_TRUE(log.contexts[0].block(first).fixed);
+  const Plan& replan = log.plans[1];
+  EXPECT_FALSE(log.contexts[1].ignore_aps);
+  ASSERT_FALSE(replan.actions.empty());
+  EXPECT_EQ(replan.actions.front().kind, ActionKind::release);
+  for (const Action& a : replan.actions) {
+    if (a.kind == ActionKind::reach) {
+      EXPECT_NE(*a.block, first);
+      EXPECT_FALSE(log.contexts[1].block(*a.block).fixed);
+    }
+  }
+}
+
+TEST(EpisodeSlow, NolimitForcePassesTheLimitItWouldHaveHad) {
+  const EpisodeResult r = run(ScenarioKind::nolimit, kSeedNolimit);
+  EXPECT_GT(r.max_tool_force_n, 0.5);
+  EXPECT_TRUE(r.replans.empty());
+}
+
+TEST(EpisodeSlow, CampaignResultsIdenticalWhateverTheThreads) {
+  const std::vector<std::uint64_t> seeds{kSeedStandard, kSeedLateral, kSeedRegrasp};
+  const auto runner = [](std::uint64_t seed) { return run(ScenarioKind::ignore_aps, seed); };
+  const auto one = experiments::run_episodes(seeds, 1, runner);
+  const auto two = experiments::run_episodes(seeds, 2, runner);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t k = 0; k < one.size(); ++k) EXPECT_EQ(outcome(one[k]), outcome(two[k])) << seeds[k];
+}
+
+}  // namespace
+}  // namespace fras::framework
