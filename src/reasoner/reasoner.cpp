@@ -352,10 +352,16 @@ struct Reasoner::Impl {
                                              [](Clingo::WarningCode, char const*) {});
   }
 
-  /// Steps ground in the first ground call: fras's encoding grounds the 4 steps of the longest
-  /// recovery (release, reach, grasp, pull) at once, since each ground call has a fixed cost; the
-  /// paper's encoding grows one step at a time as clingo's incremental mode does.
-  int first_horizon() const { return encoding == Encoding::fras ? std::min(4, config.max_horizon) : 0; }
+  /// Steps ground in the first ground call, since each ground call has a fixed cost: fras's
+  /// encoding grounds the 3 steps of a first grasp (reach, grasp, pull) at once, or 1 step when an
+  /// arm already holds tissue (a lateral move or a pull needs one; a regrasp then grows to 4 at once). Only
+  /// a grounding schedule: the horizon still grows one step at a time until a plan exists. The
+  /// paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
+  int first_horizon(const ContextView& view) const {
+    if (encoding == Encoding::paper) return 0;
+    const bool holding = view.arms[0].closed_gripper || view.arms[1].closed_gripper;
+    return std::min(holding ? 1 : 3, config.max_horizon);
+  }
   static void add_steps(std::vector<Clingo::Part>& parts, int from, int to) {
     for (int t = from; t <= to; ++t) {
       parts.emplace_back("step", Clingo::SymbolSpan{&step_number(t), 1});
@@ -444,10 +450,10 @@ struct Reasoner::Impl {
         control->add("base", {}, kb_text.c_str());
         control->add("base", {}, domain.c_str());
         std::vector<Clingo::Part> parts{{"base", {}}, {"reuse", {}}, {"check", {&step_number(0), 1}}};
-        add_steps(parts, 1, first_horizon());
+        add_steps(parts, 1, first_horizon(view));
         control->ground(parts);
         plan.ground_ms += ms_since(g0);
-        grounded_horizon = first_horizon();
+        grounded_horizon = first_horizon(view);
         true_externals.clear();
       }
       ctl = control.get();
@@ -469,10 +475,10 @@ struct Reasoner::Impl {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
       }
       std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
-      add_steps(parts, 1, first_horizon());
+      add_steps(parts, 1, first_horizon(view));
       ctl->ground(parts);
       plan.ground_ms += ms_since(g0);
-      grounded_horizon = first_horizon();
+      grounded_horizon = first_horizon(view);
     }
 
     // The deadline: a watchdog interrupts the solve running at that moment (or the next one at
@@ -507,12 +513,15 @@ struct Reasoner::Impl {
     int horizon = 0;
     for (horizon = 0; horizon <= config.max_horizon; ++horizon) {
       if (horizon > grounded_horizon) {
+        // fras: grow to the 4 steps of a regrasp at once (fixed cost per ground call).
+        const int to =
+            encoding == Encoding::fras ? std::min(std::max(horizon, 4), config.max_horizon) : horizon;
         const auto g0 = Clock::now();
         std::vector<Clingo::Part> parts;
-        add_steps(parts, horizon, horizon);
+        add_steps(parts, horizon, to);
         ctl->ground(parts);
         plan.ground_ms += ms_since(g0);
-        grounded_horizon = horizon;
+        grounded_horizon = to;
       }
       for (int t = 0; t <= grounded_horizon; ++t) {
         ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}),
