@@ -19,14 +19,14 @@ using testing::asp_dir;
 
 TEST(ReasonerAgreement, ClingoCliPlansExportedRandomContextsAlike) {
   const auto path = std::filesystem::temp_directory_path() / "fras_agreement_ctx.lp";
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng rng(seed);
     Context c = random_planning_context(7, 0.3, rng);
     const Plan initial = reasoner.plan(c);
     ASSERT_EQ(initial.status, PlanStatus::found);
     if (seed % 2 == 0) c = stopped_grasp_context(c, *initial.actions[0].block, initial.actions[0].arm);
-    write_context_file(path, c, ReasonerConfig{});
+    write_context_file(path, c, testing::test_config());
     const auto cli = testing::clingo_cli_answer(path);
     if (!cli) GTEST_SKIP() << "clingo CLI not installed";
     std::vector<std::string> driver = action_atoms(reasoner.plan(c));

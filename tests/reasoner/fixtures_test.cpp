@@ -59,7 +59,7 @@ TEST(ReasonerFixtures, EveryFixtureHasAnExpectedPlan) {
 }
 
 TEST(ReasonerFixtures, FreshControlGivesTheExpectedPlans) {
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::fresh);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
   for (const auto& name : fixture_names()) {
     expect_fixture(name, reasoner.plan_asp(read_file(asp_dir() / "tests" / (name + ".lp"))));
   }
@@ -67,7 +67,7 @@ TEST(ReasonerFixtures, FreshControlGivesTheExpectedPlans) {
 
 TEST(ReasonerFixtures, ReusedControlGivesTheExpectedPlansInAnyOrder) {
   // One Control for all fixtures (same grid size where possible): externals must be reset.
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::reuse);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
   auto names = fixture_names();
   for (int pass = 0; pass < 2; ++pass) {
     for (const auto& name : names) {
@@ -78,7 +78,7 @@ TEST(ReasonerFixtures, ReusedControlGivesTheExpectedPlansInAnyOrder) {
 }
 
 TEST(ReasonerFixtures, RecoveryRulesAreNamedInTheAnswerSet) {
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan b = reasoner.plan_asp(read_file(asp_dir() / "tests" / "scenario_b.lp"));
   EXPECT_NE(std::find(b.atoms.begin(), b.atoms.end(), "lateral(psm1,b(2,3))"), b.atoms.end());
   const Plan c = reasoner.plan_asp(read_file(asp_dir() / "tests" / "scenario_c.lp"));
@@ -89,7 +89,7 @@ TEST(ReasonerFixtures, RecoveryRulesAreNamedInTheAnswerSet) {
 }
 
 TEST(ReasonerFixtures, ClingoCliOnTheSameFilesGivesTheSameActions) {
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   for (const auto& name : fixture_names()) {
     const auto file = asp_dir() / "tests" / (name + ".lp");
     const auto cli = clingo_cli_answer(file);

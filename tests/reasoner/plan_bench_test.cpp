@@ -61,6 +61,7 @@ TEST(PlanBench, SmallRunFillsEveryRowWithoutFailures) {
   options.grids = {5};
   options.aps_percent = {30, 50};
   options.runs = 3;
+  options.reasoner.deadline_ms = 60000.0;  // plans, not speed, are checked here
   const auto rows = run_plan_bench(options);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].plan.count, 3);

@@ -23,7 +23,7 @@ Context random_context(int grid, double f, std::uint64_t seed) {
 
 TEST(Reasoner, InitialPlanIsReachGraspPullAtAnAdmissibleBlock) {
   const Context c = random_context(7, 0.3, 11);
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan plan = reasoner.plan(c);
   ASSERT_EQ(plan.status, PlanStatus::found);
   ASSERT_EQ(plan.actions.size(), 3u);
@@ -42,7 +42,7 @@ TEST(Reasoner, ChosenBlockIsOptimalForTheClearanceObjective) {
   // Brute force over the blocks: max min(clearance, cap), then min ROI distance.
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const Context c = random_context(6, 0.5, seed);
-    Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
     const Plan plan = reasoner.plan(c);
     ASSERT_EQ(plan.status, PlanStatus::found);
     const BlockId roi = *roi_block(c);
@@ -64,7 +64,7 @@ TEST(Reasoner, ChosenBlockIsOptimalForTheClearanceObjective) {
 TEST(Reasoner, GoalReachedGivesTheEmptyPlan) {
   Context c = random_context(5, 0.3, 3);
   c.visible_roi = true;
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan plan = reasoner.plan(c);
   EXPECT_EQ(plan.status, PlanStatus::goal_reached);
   EXPECT_TRUE(plan.actions.empty());
@@ -75,7 +75,7 @@ TEST(Reasoner, UnsatisfiableContextIsReportedNotHung) {
   Context c = random_context(5, 0.3, 4);
   for (BlockFacts& b : c.blocks) b.reachable_by.reset();
   for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
-    Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir(), mode);
+    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), mode);
     const Plan plan = reasoner.plan(c);
     EXPECT_EQ(plan.status, PlanStatus::no_plan);
     EXPECT_NE(plan.reason.find("no admissible grasp"), std::string::npos) << plan.reason;
@@ -91,6 +91,7 @@ TEST(Reasoner, HorizonLimitIsReportedAsNoPlan) {
   const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
   ReasonerConfig config;
   config.max_horizon = 2;
+  config.deadline_ms = 60000.0;  // the horizon, not the deadline, must end this search
   Reasoner reasoner(config, Encoding::paper, asp_dir());
   const Plan plan = reasoner.plan(stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by));
   EXPECT_EQ(plan.status, PlanStatus::no_plan);
@@ -114,10 +115,10 @@ TEST(Reasoner, ExternalsAreResetBetweenCalls) {
   // A reused Control that saw a stopped grasp, a failed block and Scenario C must plan the
   // initial context exactly as a fresh Reasoner does.
   const Context c = random_context(7, 0.5, 7);
-  Reasoner fresh(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::fresh);
+  Reasoner fresh(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
   const Plan expected = fresh.plan(c);
   ASSERT_EQ(expected.status, PlanStatus::found);
-  Reasoner reused(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::reuse);
+  Reasoner reused(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
   Context noisy = stopped_grasp_context(c, *expected.actions[0].block, expected.actions[0].arm);
   noisy.block(*expected.actions[0].block).failed = true;
   noisy.ignore_aps = true;
@@ -132,8 +133,8 @@ TEST(Reasoner, ExternalsAreResetBetweenCalls) {
 TEST(Reasoner, FreshAndReusedControlsAgreeOnEpisodes) {
   for (std::uint64_t seed = 20; seed < 26; ++seed) {
     const Context c = random_context(6 + static_cast<int>(seed % 3), 0.5, seed);
-    Reasoner fresh(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::fresh);
-    Reasoner reused(ReasonerConfig{}, Encoding::fras, asp_dir(), ReplanMode::reuse);
+    Reasoner fresh(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
+    Reasoner reused(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
     const Plan a = fresh.plan(c);
     EXPECT_EQ(action_atoms(reused.plan(c)), action_atoms(a));
     ASSERT_EQ(a.status, PlanStatus::found);
@@ -151,8 +152,8 @@ TEST(Reasoner, FreshAndReusedControlsAgreeOnEpisodes) {
 TEST(Reasoner, SameSeedSameResult) {
   const Context a = random_context(8, 0.3, 42);
   const Context b = random_context(8, 0.3, 42);
-  Reasoner r1(ReasonerConfig{}, Encoding::fras, asp_dir());
-  Reasoner r2(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner r1(testing::test_config(), Encoding::fras, asp_dir());
+  Reasoner r2(testing::test_config(), Encoding::fras, asp_dir());
   const Plan p1 = r1.plan(a), p2 = r2.plan(b);
   EXPECT_EQ(action_atoms(p1), action_atoms(p2));
   EXPECT_EQ(p1.objective, p2.objective);
@@ -163,7 +164,7 @@ TEST(Reasoner, SameSeedSameResult) {
 TEST(Reasoner, ScenarioCFirstGraspIgnoresAttachmentPoints) {
   Context c = random_context(7, 0.5, 8);
   c.ignore_aps = true;
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan plan = reasoner.plan(c);
   ASSERT_EQ(plan.status, PlanStatus::found);
   const BlockId roi = *roi_block(c);
@@ -177,7 +178,7 @@ TEST(Reasoner, ScenarioCFirstGraspIgnoresAttachmentPoints) {
 
 TEST(Reasoner, ExplanationGivesContextAndReasons) {
   const Context c = random_context(7, 0.3, 9);
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan plan = reasoner.plan(c);
   ASSERT_EQ(plan.status, PlanStatus::found);
   ASSERT_GE(plan.explanation.size(), plan.actions.size() + 2);
@@ -192,8 +193,8 @@ TEST(Reasoner, ExplanationGivesContextAndReasons) {
 TEST(Reasoner, ExportedContextPlansLikeTheContext) {
   const Context c = random_context(7, 0.3, 10);
   const auto path = std::filesystem::temp_directory_path() / "fras_reasoner_test_ctx.lp";
-  write_context_file(path, c, ReasonerConfig{});
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  write_context_file(path, c, testing::test_config());
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   EXPECT_EQ(action_atoms(reasoner.plan_asp(testing::read_file(path))), action_atoms(reasoner.plan(c)));
   std::filesystem::remove(path);
 }
@@ -202,8 +203,8 @@ TEST(Reasoner, BadInputThrowsInputError) {
   ReasonerConfig config;
   config.clearance_cap_mm = 1000.0;
   EXPECT_THROW(Reasoner(config, Encoding::fras, asp_dir()), InputError);
-  EXPECT_THROW(Reasoner(ReasonerConfig{}, Encoding::fras, "/nonexistent"), InputError);
-  Reasoner reasoner(ReasonerConfig{}, Encoding::fras, asp_dir());
+  EXPECT_THROW(Reasoner(testing::test_config(), Encoding::fras, "/nonexistent"), InputError);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   EXPECT_THROW(reasoner.plan_asp("grid(2). block(b(1,1))."), InputError);
   EXPECT_THROW(reasoner.plan_asp("grid(2"), InputError);
   EXPECT_THROW(encoding_from_string("clingo"), InputError);

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the reasoner tests.
 
+#include "core/config.hpp"
 #include "core/plan.hpp"
 
 #include <algorithm>
@@ -15,6 +16,13 @@
 #include <vector>
 
 namespace fras::reasoner::testing {
+
+/// The default settings with a deadline no loaded CI machine reaches: tests check plans, not speed.
+inline ReasonerConfig test_config() {
+  ReasonerConfig config;
+  config.deadline_ms = 60000.0;
+  return config;
+}
 
 inline std::filesystem::path source_dir() {
   return FRAS_SOURCE_DIR;
