@@ -5,12 +5,35 @@
 #include <cholmod.h>
 #include <fmt/format.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <cstring>
+#include <mutex>
 
 extern "C" void openblas_set_num_threads(int threads);
 
 namespace fras::sim {
+namespace {
+
+/// Debian's CHOLMOD 3 (SuiteSparse 5.12) is built with OpenMP and opens `num_threads(4)` parallel
+/// regions in the supernodal numeric factorisation (CHOLMOD_OMP_NUM_THREADS, fixed at compile
+/// time, so omp_set_num_threads cannot lower it). On the 2-core box their spinning worker threads
+/// took ~40 % of the CPU of a tick (perf: libgomp spin + kernel futex/yield) for loops of a few
+/// thousand entries. We parallelise across episodes and assemble with TBB, so CHOLMOD runs on the
+/// calling thread: max-active-levels 0 makes every OpenMP region inactive (1 thread). Looked up
+/// at run time: the symbol exists only when libgomp is loaded (i.e. CHOLMOD uses OpenMP).
+void disable_openmp_regions() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetLevels = void (*)(int);
+    if (void* symbol = dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")) {
+      reinterpret_cast<SetLevels>(symbol)(0);
+    }
+  });
+}
+
+}  // namespace
 
 struct SparseCholesky::Impl {
   cholmod_common common{};
@@ -32,6 +55,7 @@ struct SparseCholesky::Impl {
 };
 
 SparseCholesky::SparseCholesky(Ordering ordering, Factorization kind) : impl_(std::make_unique<Impl>()) {
+  disable_openmp_regions();
   cholmod_start(&impl_->common);
   auto& c = impl_->common;
   c.print = 0;
