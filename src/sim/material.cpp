@@ -38,6 +38,46 @@ Eigen::Matrix<double, 9, 1> vec(const Mat3& m) {
   return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m.data());
 }
 
+/// cof F = ∂J/∂F, J = det F.
+Mat3 cofactor(const Mat3& F) {
+  Mat3 cof;
+  cof.col(0) = F.col(1).cross(F.col(2));
+  cof.col(1) = F.col(2).cross(F.col(0));
+  cof.col(2) = F.col(0).cross(F.col(1));
+  return cof;
+}
+
+/// ∂²J/∂F² on vec(F): block (j, l) maps δ(column l of F) to δ(column j of cof F).
+Mat9 determinant_hessian(const Mat3& F) {
+  Mat9 HJ = Mat9::Zero();
+  const Eigen::Vector3d c0 = F.col(0), c1 = F.col(1), c2 = F.col(2);
+  HJ.block<3, 3>(0, 3) = -cross_matrix(c2);
+  HJ.block<3, 3>(0, 6) = cross_matrix(c1);
+  HJ.block<3, 3>(3, 6) = -cross_matrix(c0);
+  HJ.block<3, 3>(3, 0) = cross_matrix(c2);
+  HJ.block<3, 3>(6, 0) = -cross_matrix(c1);
+  HJ.block<3, 3>(6, 3) = cross_matrix(c0);
+  return HJ;
+}
+
+// Collapse barrier of the StVK variant (header): c(J) = −(J − Ĵ)² ln(J/Ĵ) for 0 < J < Ĵ, 0 beyond;
+// C² at Ĵ (value, slope and curvature vanish there), +∞ as J → 0.
+double collapse(double J) {
+  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
+  const double r = J - StVenantKirchhoff::kCollapseJ;
+  return -r * r * std::log(J / StVenantKirchhoff::kCollapseJ);
+}
+double collapse_d1(double J) {
+  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
+  const double r = J - StVenantKirchhoff::kCollapseJ;
+  return -2.0 * r * std::log(J / StVenantKirchhoff::kCollapseJ) - r * r / J;
+}
+double collapse_d2(double J) {
+  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
+  const double q = (J - StVenantKirchhoff::kCollapseJ) / J;
+  return -2.0 * std::log(J / StVenantKirchhoff::kCollapseJ) - 4.0 * q + q * q;
+}
+
 }  // namespace
 
 Lame lame_from_young(double young_pa, double poisson_ratio) {
@@ -94,13 +134,14 @@ Mat9 project_psd(const Mat9& matrix) {
 double StVenantKirchhoff::energy_density(const Mat3& F) const {
   const Mat3 E = 0.5 * (F.transpose() * F - Mat3::Identity());
   const double tr = E.trace();
-  return lame_.mu_pa * E.squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr;
+  return lame_.mu_pa * E.squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr +
+         collapse_stiffness() * collapse(F.determinant());
 }
 
 Mat3 StVenantKirchhoff::stress(const Mat3& F) const {
   const Mat3 E = 0.5 * (F.transpose() * F - Mat3::Identity());
   const Mat3 S = 2.0 * lame_.mu_pa * E + lame_.lambda_pa * E.trace() * Mat3::Identity();
-  return F * S;
+  return F * S + collapse_stiffness() * collapse_d1(F.determinant()) * cofactor(F);
 }
 
 Mat9 StVenantKirchhoff::stress_derivative(const Mat3& F, bool project) const {
@@ -115,7 +156,17 @@ Mat9 StVenantKirchhoff::stress_derivative(const Mat3& F, bool project) const {
     const Mat3 dP = dF * S + F * (2.0 * lame_.mu_pa * dE + lame_.lambda_pa * dE.trace() * Mat3::Identity());
     C.col(c) = vec(dP);
   }
+  C += collapse_hessian(F, false);
   return project ? project_psd(C) : C;
+}
+
+Mat9 StVenantKirchhoff::collapse_hessian(const Mat3& F, bool project) const {
+  const double J = F.determinant();
+  if (J >= kCollapseJ) return Mat9::Zero();
+  const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
+  const Mat9 H =
+      collapse_stiffness() * (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
+  return project ? project_psd(H) : H;
 }
 
 void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions& x, double* energy,
@@ -126,24 +177,38 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
   const Mat3 E = 0.5 * (C - Mat3::Identity());
   const double trE = E.trace();
   const Mat3 S = 2.0 * mu * E + lambda * trE * Mat3::Identity();
-  if (energy) *energy = v * (mu * E.squaredNorm() + 0.5 * lambda * trE * trE);
+  const double J = F.determinant();
+  const bool collapsing = J < kCollapseJ;
+  if (energy)
+    *energy = v * (mu * E.squaredNorm() + 0.5 * lambda * trE * trE + collapse_stiffness() * collapse(J));
   if (!gradient && !hessian) return;
-  const Mat3 P = F * S;
+  Mat3 P = F * S;
+  if (collapsing) P += collapse_stiffness() * collapse_d1(J) * cofactor(F);
   const Eigen::Matrix<double, 3, 4> h = F * geometry.grad;  // h_a = F g_a
   if (gradient) {
     const Eigen::Matrix<double, 3, 4> f = P * geometry.grad;
     for (int a = 0; a < 4; ++a) gradient->segment<3>(3 * a) = v * f.col(a);
   }
   if (!hessian) return;
-  Mat3 S_geo = S;
   if (project) {
     Eigen::SelfAdjointEigenSolver<Mat3> eig;
     eig.computeDirect(S);
-    if (eig.eigenvalues().minCoeff() < 0.0) {
-      S_geo =
-          eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() * eig.eigenvectors().transpose();
+    if (eig.eigenvalues().minCoeff() < 0.0 || collapsing) {
+      // Compressed (S not PSD): the exact Hessian may be indefinite. Clamp the eigenvalues of
+      // the exact 9×9 ∂P/∂F (the nearest PSD tangent in the Frobenius norm); the cheaper S₊
+      // substitution in the geometric term alone is a much poorer model there and left Newton
+      // converging linearly (30 iterations) on large lifts next to an AP.
+      Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
+      for (int a = 0; a < 4; ++a) {
+        for (int i = 0; i < 3; ++i) {
+          for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
+        }
+      }
+      *hessian = v * B.transpose() * stress_derivative(F, true) * B;
+      return;
     }
   }
+  const Mat3& S_geo = S;
   // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
   // header: second variation of Ψ along δx_a = e_i, δx_b = e_k).
   const Mat3 FFt = F * F.transpose();
@@ -159,19 +224,19 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
       if (b != a) hessian->block<3, 3>(3 * b, 3 * a) = block.transpose();
     }
   }
+  if (collapsing) {
+    // Rare (only nearly collapsed elements): the barrier's 9×9 Hessian through B (Material::element).
+    Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
+    for (int a = 0; a < 4; ++a) {
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
+      }
+    }
+    *hessian += v * B.transpose() * collapse_hessian(F, project) * B;
+  }
 }
 
 // ---- Stable Neo-Hookean --------------------------------------------------------------------
-
-namespace {
-Mat3 cofactor(const Mat3& F) {
-  Mat3 cof;
-  cof.col(0) = F.col(1).cross(F.col(2));
-  cof.col(1) = F.col(2).cross(F.col(0));
-  cof.col(2) = F.col(0).cross(F.col(1));
-  return cof;
-}
-}  // namespace
 
 double StableNeoHookean::energy_density(const Mat3& F) const {
   const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
@@ -190,15 +255,7 @@ Mat9 StableNeoHookean::stress_derivative(const Mat3& F, bool project) const {
   const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
   const Mat3 cof = cofactor(F);
   const Eigen::Matrix<double, 9, 1> g = vec(cof);
-  // ∂²J/∂F²: block (j, l) maps δ(column l of F) to δ(column j of cof F).
-  Mat9 HJ = Mat9::Zero();
-  const Eigen::Vector3d c0 = F.col(0), c1 = F.col(1), c2 = F.col(2);
-  HJ.block<3, 3>(0, 3) = -cross_matrix(c2);
-  HJ.block<3, 3>(0, 6) = cross_matrix(c1);
-  HJ.block<3, 3>(3, 6) = -cross_matrix(c0);
-  HJ.block<3, 3>(3, 0) = cross_matrix(c2);
-  HJ.block<3, 3>(6, 0) = -cross_matrix(c1);
-  HJ.block<3, 3>(6, 3) = cross_matrix(c0);
+  const Mat9 HJ = determinant_hessian(F);
   const Mat9 C =
       lame_.mu_pa * Mat9::Identity() + lambda * g * g.transpose() + lambda * (F.determinant() - alpha) * HJ;
   return project ? project_psd(C) : C;

@@ -65,8 +65,20 @@ class Material {
 /// geometric part tr(δF S δFᵀ) and the material part 2μ δE:δE + λ tr(δE)², which is PSD; the
 /// stress S in the geometric part is replaced by its PSD part S₊ (eigenvalues clamped at 0).
 /// Exact whenever S ⪰ 0, PSD always.
+///
+/// Collapse barrier (our addition, issue 3): StVK penalises tr(E), not J, so under a large
+/// stretch σ₁ its energy decreases monotonically as the two other principal stretches go to 0:
+/// with Ψ(σ) = μ Σ E_i² + λ/2 (Σ E_i)², E_i = (σ_i² − 1)/2, ∂Ψ/∂σ₂ = σ₂ (2μ E₂ + λ tr E) > 0 for
+/// every σ₂, σ₃ ∈ (0, 1] once E₁ > 1 + μ/λ (σ₁ > 1.79 for ν = 0.45). Such an element has no
+/// uninverted equilibrium (the infimum is the degenerate J = 0; a non-inverting line search then
+/// stalls; seen 10 mm from an AP at 17 mm lift, σ = (2.7, 0.31, 0.009)). We add
+/// κ_c c(J), c(J) = −(J − Ĵ)² ln(J/Ĵ) for J < Ĵ (the IPC barrier of Li et al. 2020, Eq. 6, on
+/// the volume ratio), κ_c = λ + μ, Ĵ = kCollapseJ: the energy is exactly StVK for J ≥ Ĵ and goes
+/// to +∞ as an element collapses. The projected Hessian clamps the barrier's 9×9 Hessian.
 class StVenantKirchhoff final : public Material {
  public:
+  /// Ĵ: volume ratio below which the collapse barrier acts (no physical tissue state is near it).
+  static constexpr double kCollapseJ = 0.2;
   explicit StVenantKirchhoff(Lame lame) : lame_(lame) {}
   double energy_density(const Mat3& F) const override;
   Mat3 stress(const Mat3& F) const override;
@@ -75,6 +87,9 @@ class StVenantKirchhoff final : public Material {
                Mat12* hessian, bool project) const override;
 
  private:
+  double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }
+  /// κ_c ∂²c(J)/∂F² on vec(F) (zero for J ≥ Ĵ), optionally PSD-projected.
+  Mat9 collapse_hessian(const Mat3& F, bool project) const;
   Lame lame_;
 };
 

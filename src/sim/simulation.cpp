@@ -24,6 +24,16 @@ constexpr double kMm = 1e-3;          // m per mm
 constexpr double kBarrierGap = 5e-6;  // d̂, m (see the header)
 constexpr double kArmijo = 1e-4;
 constexpr double kMinStep = 1e-10;
+// Secondary convergence test (IPC-style Newton step test, Li et al. 2020 §4): within
+// kFloorFactor × solver.tolerance of the force tolerance, a full Newton step that moves no free
+// node by more than kStepTolerance also ends the solve. 0.1 µm is 2 % of the barrier gap d̂ and
+// 1e-5 of an element; 100 × 1e-6 of the weight is 6e-5 N on the default tissue, far below any
+// force the episode acts on. Needed because the support barrier (stiffness ~1e3 N/m against
+// ~10 N/m of the 3 kPa tissue and the 1e-6 N/m regularisation) puts the attainable residual at
+// ~1e-6 of the weight in some states: ticks used to fail at 1.01e-6 after all halvings.
+constexpr double kFloorFactor = 100.0;
+constexpr double kStepTolerance = 1e-7;  // m
+constexpr double kMaxExpansion = 64.0;   // longest step, in projected-Newton steps, see newton()
 constexpr Ordering kDefaultOrdering = Ordering::amd;
 constexpr Factorization kDefaultFactorization = Factorization::automatic;
 constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
@@ -361,32 +371,42 @@ struct TissueSimulation::Impl {
   }
 
   /// Newton from the current x (Dirichlet nodes already at their targets). The factorisation
-  /// of the projected Hessian is kept between iterations and ticks while the free-node
-  /// residual falls at least 4× per step (a chord/lagged-Newton step costs one solve instead
-  /// of one factorisation); otherwise, or when a lagged step fails the line search, the
-  /// Hessian is reassembled and refactorised at the current iterate.
+  /// is kept between iterations and ticks while the free-node residual falls at least 4× per
+  /// step (a chord/lagged-Newton step costs one solve instead of one factorisation); otherwise,
+  /// or when a lagged step fails the line search, the Hessian is reassembled and refactorised
+  /// at the current iterate.
+  ///
+  /// Hessian: the exact one is tried first at every refactorisation (where Cholesky succeeds
+  /// Newton keeps its quadratic convergence); where it is indefinite, the per-element projected
+  /// one is used for that step and the exact one is tried again one refactorisation later (at
+  /// most one failed factorisation per two). Sticking to the projected Hessian for the rest of
+  /// the solve after one failure left large lifts next to an AP converging linearly (30
+  /// iterations at a 0.8 rate) until the iteration limit.
+  ///
+  /// Convergence (see kStepTolerance): residual ≤ solver.tolerance, or, once the residual is
+  /// within kFloorFactor of it, a full Newton step from a fresh factorisation that moves no free
+  /// node by more than kStepTolerance (the residual is then at its round-off floor).
   bool newton(int& iterations, double& residual) {
     const int nf = static_cast<int>(free_dofs.size());
     std::vector<double> rhs(static_cast<std::size_t>(nf)), step(static_cast<std::size_t>(nf));
-    Eigen::VectorXd trial(3 * n);
+    Eigen::VectorXd trial(3 * n), expanded(3 * n);
     double energy = 0.0;
     bool refactor = !factor_valid;
-    // The exact Hessian is tried first: where it is definite (Cholesky succeeds) Newton keeps
-    // its quadratic convergence even in compressed regions, where the S₊ projection is a poor
-    // model; once it fails, the projected (always PSD) Hessian is used for the rest of the solve.
-    bool exact = true;
+    bool exact = true;        // the current factor is of the exact Hessian
+    bool skip_exact = false;  // the exact Hessian failed at the last refactorisation
     double previous_residual = std::numeric_limits<double>::infinity();
     for (int it = 0;; ++it) {
-      if (!assemble(x, true, refactor, energy, !exact)) return false;
+      if (!assemble(x, true, refactor, energy, skip_exact)) return false;
       residual = free_residual();
       if (!std::isfinite(residual)) return false;
       if (residual <= solver.tolerance || nf == 0) return true;
       if (it >= solver.max_newton_iterations) return false;
       if (!refactor && residual > 0.25 * previous_residual) {
         refactor = true;
-        if (!assemble(x, true, true, energy, !exact)) return false;
+        if (!assemble(x, true, true, energy, skip_exact)) return false;
       }
       if (refactor) {
+        exact = !skip_exact;
         factor_valid = cholesky->factorize(values);
         ++factorizations;
         if (!factor_valid && exact) {
@@ -395,22 +415,28 @@ struct TissueSimulation::Impl {
           factor_valid = cholesky->factorize(values);
           ++factorizations;
         }
+        skip_exact = !exact && !skip_exact;
         if (!factor_valid) return false;
       }
       for (int p = 0; p < nf; ++p)
         rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
       cholesky->solve(rhs, step);
       ++iterations;
-      double descent = 0.0, alpha = 1.0;
+      double descent = 0.0, alpha_cap = std::numeric_limits<double>::infinity(), step_max = 0.0;
       for (int p = 0; p < nf; ++p) {
         const int dof = free_dofs[static_cast<std::size_t>(p)];
         const double s = step[static_cast<std::size_t>(p)];
         if (!std::isfinite(s)) return false;
         descent += gradient(dof) * s;
+        step_max = std::max(step_max, std::abs(s));
         // Never reach the barrier's singularity d = 0: move at most 90 % of the way there.
-        if (support && dof % 3 == 2 && s < 0.0) alpha = std::min(alpha, 0.9 * (x(dof) + kBarrierGap) / -s);
+        if (support && dof % 3 == 2 && s < 0.0)
+          alpha_cap = std::min(alpha_cap, 0.9 * (x(dof) + kBarrierGap) / -s);
       }
-      if (descent >= 0.0) return false;  // the factor is of a definite matrix: round-off only
+      double alpha = std::min(1.0, alpha_cap);
+      const bool at_floor =
+          refactor && residual <= kFloorFactor * solver.tolerance && step_max <= kStepTolerance;
+      if (descent >= 0.0) return at_floor;  // the factor is of a definite matrix: round-off only
       const double slack = 1e-13 * (std::abs(energy) + weight * 1e-3);
       const double min_step = refactor ? kMinStep : 1e-3;  // a poor lagged step: refactor instead
       bool accepted = false;
@@ -434,12 +460,38 @@ struct TissueSimulation::Impl {
         alpha *= 0.5;
       }
       if (!accepted) {
+        // A stalled line search at the round-off floor is convergence, not failure.
+        if (at_floor) return true;
         if (refactor) return false;
         refactor = true;  // retry this iterate with a fresh Hessian
         previous_residual = std::numeric_limits<double>::infinity();
         continue;
       }
+      if (accepted && alpha == 1.0 && !exact) {
+        // The projected Hessian overestimates the curvature where the exact one is indefinite
+        // (compressed, buckling regions) and then walks a long descent path in short steps
+        // (seen: 0.05 mm per iteration for 30 iterations at 27 mm lift next to an AP). While
+        // doubling the step keeps lowering the energy, take the longer step.
+        double best_energy = 0.0;
+        assemble(trial, false, false, best_energy);
+        for (double longer = 2.0; longer <= kMaxExpansion && longer <= alpha_cap; longer *= 2.0) {
+          expanded = x;
+          for (int p = 0; p < nf; ++p)
+            expanded(free_dofs[static_cast<std::size_t>(p)]) += longer * step[static_cast<std::size_t>(p)];
+          double expanded_energy = 0.0;
+          if (!assemble(expanded, false, false, expanded_energy) || !(expanded_energy < best_energy)) break;
+          best_energy = expanded_energy;
+          trial.swap(expanded);
+          alpha = longer;
+        }
+      }
       x.swap(trial);
+      if (at_floor && alpha == 1.0) {
+        // Converged on the step: the gradient at the new x is the reported residual.
+        if (!assemble(x, true, false, energy)) return false;
+        residual = free_residual();
+        return std::isfinite(residual) && residual <= kFloorFactor * solver.tolerance;
+      }
       previous_residual = residual;
       refactor = false;
     }
