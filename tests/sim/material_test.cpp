@@ -127,3 +127,69 @@ INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialDerivatives,
 
 }  // namespace
 }  // namespace fras::sim
+
+namespace fras::sim {
+namespace {
+
+Mat3 principal(double s1, double s2, double s3) {
+  // A fixed rotation so that the principal axes are not the coordinate axes.
+  const Mat3 R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  return R * Eigen::Vector3d(s1, s2, s3).asDiagonal() * R.transpose();
+}
+
+TEST(StVenantKirchhoffCollapse, LargeStretchHasNoUninvertedLateralEquilibriumWithoutTheBarrier) {
+  // σ₁ = 2.7 (seen 10 mm from an AP at 17 mm lift): with E₁ > 1 + μ/λ the StVK energy decreases
+  // monotonically as the lateral stretches shrink, over the whole range where the collapse
+  // barrier is off (J ≥ Ĵ), so no uninverted equilibrium exists; the barrier then stops it.
+  const Lame lame = lame_from_young(3e3, 0.45);
+  StVenantKirchhoff stvk(lame);
+  ASSERT_GT(0.5 * (2.7 * 2.7 - 1.0), 1.0 + lame.mu_pa / lame.lambda_pa);
+  double previous = stvk.energy_density(principal(2.7, 1.0, 1.0));
+  const double smallest = std::sqrt(StVenantKirchhoff::kCollapseJ / 2.7);
+  for (double s = 0.98; s >= smallest; s -= 0.02) {
+    const double e = stvk.energy_density(principal(2.7, s, s));
+    EXPECT_LT(e, previous) << "lateral stretch " << s;
+    previous = e;
+  }
+  EXPECT_GT(stvk.energy_density(principal(2.7, 0.03, 0.03)), previous);  // the barrier
+  EXPECT_GT(stvk.energy_density(principal(2.7, 1e-3, 1e-3)), stvk.energy_density(principal(2.7, 0.03, 0.03)));
+}
+
+TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences) {
+  const StVenantKirchhoff stvk(lame_from_young(3e3, 0.45));
+  const TetPositions rest = rest_tet();
+  const TetGeometry geometry = tet_geometry(rest);
+  for (const Mat3& A : {principal(2.7, 0.3, 0.15), principal(1.5, 0.4, 0.2), principal(0.9, 0.5, 0.25)}) {
+    const TetPositions x = A * rest;
+    ASSERT_LT(A.determinant(), StVenantKirchhoff::kCollapseJ);
+    double energy = 0.0;
+    Vec12 gradient;
+    Mat12 hessian, projected;
+    stvk.element(geometry, x, &energy, &gradient, &hessian, false);
+    stvk.element(geometry, x, nullptr, nullptr, &projected, true);
+    const double h = 1e-9;
+    Vec12 fd_gradient;
+    Mat12 fd_hessian;
+    for (int k = 0; k < 12; ++k) {
+      TetPositions plus = x, minus = x;
+      plus(k % 3, k / 3) += h;
+      minus(k % 3, k / 3) -= h;
+      double ep = 0.0, em = 0.0;
+      Vec12 gp, gm;
+      stvk.element(geometry, plus, &ep, &gp, nullptr, false);
+      stvk.element(geometry, minus, &em, &gm, nullptr, false);
+      fd_gradient(k) = (ep - em) / (2 * h);
+      fd_hessian.col(k) = (gp - gm) / (2 * h);
+    }
+    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm());
+    EXPECT_LE((hessian - fd_hessian).norm(), 1e-6 * hessian.norm());
+    Mat12 generic;
+    stvk.Material::element(geometry, x, nullptr, nullptr, &generic, false);
+    EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm());
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
+              -1e-9 * projected.norm());
+  }
+}
+
+}  // namespace
+}  // namespace fras::sim

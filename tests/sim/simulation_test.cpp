@@ -283,8 +283,9 @@ TEST(VtkSeries, WritesOneVtuPerTickAndAPvdListingThem) {
 TEST(GraspForceSlow, NearAnApIsMuchLargerThanFarFromEveryAp) {
   // Default tissue and mesh. One AP disc at (−30, −40); the near grasp is 10 mm from the disc
   // edge (15 mm from its centre), the far grasp 60 mm or more from every disc. Compared at
-  // 15 mm lift: with StVK the near-AP lift meets a compression instability at 18 mm on this
-  // mesh (no equilibrium found; reported in BENCHMARKS.md / the issue report).
+  // 20 mm lift (issue 3); the near grasp then goes on to 50 mm (the nolimit scenario's pull),
+  // which must converge at every tick: StVK's lateral collapse under the strip's large stretch
+  // is stopped by the collapse barrier (material.hpp).
   Config c;
   c.solver.threads = 1;
   const std::vector<AttachmentDisc> discs{{Vec3(-30, -40, 0), 5.0}, {Vec3(40, 50, 0), 5.0}};
@@ -299,12 +300,27 @@ TEST(GraspForceSlow, NearAnApIsMuchLargerThanFarFromEveryAp) {
     TissueSimulation s(c, make_box_mesh(c.tissue), discs);
     s.step({Vec3::Zero(), Vec3::Zero()});
     ASSERT_GT(s.grasp(Arm::psm1, grasps[k]), 0);
-    force[k] = lift(s, Arm::psm1, grasps[k], 15).tool_force_n[0];
+    const TickResult r = lift(s, Arm::psm1, grasps[k], 20);
+    EXPECT_LE(r.residual, c.solver.tolerance * 100.0);
+    force[k] = r.tool_force_n[0];
+    if (k == 0) {
+      std::array<Vec3, 2> tips{grasps[k], grasps[k]};
+      double previous = force[k];
+      for (int h = 21; h <= 50; ++h) {
+        tips[0] = grasps[k] + Vec3(0, 0, h);
+        const TickResult t = s.step(tips);  // throws SimulationError if no equilibrium
+        ASSERT_TRUE(t.solved);
+        EXPECT_GT(t.tool_force_n[0], previous) << h << " mm";  // stiffening, monotone
+        previous = t.tool_force_n[0];
+        EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm) << h << " mm";
+      }
+      std::printf("[ figures  ] near-AP tool force at 50 mm lift: %.3f N\n", previous);
+    }
   }
   std::printf(
-      "[ figures  ] tool force at 15 mm lift: %.4f N near an AP, %.4f N far from APs (weight 0.5886 N)\n",
+      "[ figures  ] tool force at 20 mm lift: %.4f N near an AP, %.4f N far from APs (weight 0.5886 N)\n",
       force[0], force[1]);
-  EXPECT_GT(force[0], 2.0 * force[1]);
+  EXPECT_GT(force[0], 5.0 * force[1]);
 }
 
 TEST(CantileverSlow, GravitySagMatchesEulerBernoulliWithinFivePercent) {
