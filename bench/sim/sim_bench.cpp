@@ -33,11 +33,12 @@ void BM_Tick(benchmark::State& state) {
   auto s = lifted(element_mm, static_cast<sim::Ordering>(state.range(1)),
                   static_cast<sim::Factorization>(state.range(2)));
   double height = 5 + kMidLift_mm;
-  long iterations = 0;
+  long iterations = 0, factorizations = 0;
   for (auto _ : state) {
     height += 1.0;
     const sim::TickResult r = s.step({Vec3(0, 0, height), Vec3(0, 0, 5)});
     iterations += r.newton_iterations;
+    factorizations += r.factorizations;
     benchmark::DoNotOptimize(r.tool_force_n[0]);
   }
   double factor_ms = 1e300;
@@ -45,6 +46,8 @@ void BM_Tick(benchmark::State& state) {
   state.counters["newton_per_tick"] =
       static_cast<double>(iterations) / static_cast<double>(state.iterations());
   state.counters["factor_ms"] = factor_ms;
+  state.counters["factor_per_tick"] =
+      static_cast<double>(factorizations) / static_cast<double>(state.iterations());
   state.counters["tets"] = s.mesh().tet_count();
   state.counters["dofs"] = s.free_dofs();
   state.counters["L_nnz"] = s.factor_nonzeros();

@@ -33,7 +33,11 @@ constexpr double kMinStep = 1e-10;
 // ~1e-6 of the weight in some states: ticks used to fail at 1.01e-6 after all halvings.
 constexpr double kFloorFactor = 100.0;
 constexpr double kStepTolerance = 1e-7;  // m
-constexpr double kMaxExpansion = 64.0;   // longest step, in projected-Newton steps, see newton()
+// A lagged (reused) factorisation is kept while the residual falls at least this much per step;
+// measured (bench/sim, default mesh): 0.5 and 0.8 save 17 % and 27 % CPU per tick for 1 and 4 more
+// Newton iterations, kept at 0.25 for robustness on hard ticks (next to APs).
+constexpr double kLagRate = 0.25;
+constexpr double kMaxExpansion = 64.0;  // longest step, in projected-Newton steps, see newton()
 constexpr Ordering kDefaultOrdering = Ordering::amd;
 constexpr Factorization kDefaultFactorization = Factorization::automatic;
 constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
@@ -116,6 +120,7 @@ struct TissueSimulation::Impl {
   Eigen::VectorXd inertia_target;  // x̃ (dynamic)
   double inertia_weight = 0.0;     // 1/Δt² of the current sub-step (dynamic)
 
+  bool stalled = false;         // the last newton() ran out of iterations from a valid state
   Eigen::VectorXd gradient;     // 3n, ∂E/∂x at the last assembly, N
   std::vector<Vec3> reactions;  // N
   std::vector<Vec3> rest_mm;
@@ -387,9 +392,11 @@ struct TissueSimulation::Impl {
   /// within kFloorFactor of it, a full Newton step from a fresh factorisation that moves no free
   /// node by more than kStepTolerance (the residual is then at its round-off floor).
   bool newton(int& iterations, double& residual) {
+    stalled = false;
     const int nf = static_cast<int>(free_dofs.size());
     std::vector<double> rhs(static_cast<std::size_t>(nf)), step(static_cast<std::size_t>(nf));
     Eigen::VectorXd trial(3 * n), expanded(3 * n);
+    std::vector<double> diagonal;
     double energy = 0.0;
     bool refactor = !factor_valid;
     bool exact = true;        // the current factor is of the exact Hessian
@@ -400,8 +407,11 @@ struct TissueSimulation::Impl {
       residual = free_residual();
       if (!std::isfinite(residual)) return false;
       if (residual <= solver.tolerance || nf == 0) return true;
-      if (it >= solver.max_newton_iterations) return false;
-      if (!refactor && residual > 0.25 * previous_residual) {
+      if (it >= solver.max_newton_iterations) {
+        stalled = true;  // a valid state of lower energy than the start: worth resuming from
+        return false;
+      }
+      if (!refactor && residual > kLagRate * previous_residual) {
         refactor = true;
         if (!assemble(x, true, true, energy, skip_exact)) return false;
       }
@@ -411,11 +421,34 @@ struct TissueSimulation::Impl {
         ++factorizations;
         if (!factor_valid && exact) {
           exact = false;
+          // Indefinite: first the exact Hessian shifted by τ I (Levenberg–Marquardt; Nocedal &
+          // Wright §3.4), τ from 1e-4 of the mean diagonal up by 100× per try. Unlike the
+          // per-element projection it keeps the small curvature of a developing buckle, so the
+          // step follows it instead of creeping (0.001 mm per iteration seen).
+          // The median, not the mean: the support barrier's diagonal is ~100× the elastic one.
+          diagonal.resize(diag_pos.size());
+          for (std::size_t k = 0; k < diag_pos.size(); ++k)
+            diagonal[k] = values[static_cast<std::size_t>(diag_pos[k])];
+          std::nth_element(diagonal.begin(),
+                           diagonal.begin() + static_cast<std::ptrdiff_t>(diagonal.size() / 2),
+                           diagonal.end());
+          const double median = diagonal[diagonal.size() / 2];
+          double applied = 0.0;
+          for (double tau = 1e-4 * median; tau <= 1.01 * median && !factor_valid; tau *= 100.0) {
+            for (int q : diag_pos) values[static_cast<std::size_t>(q)] += tau - applied;
+            applied = tau;
+            factor_valid = cholesky->factorize(values);
+            ++factorizations;
+          }
+        }
+        bool projected = skip_exact;
+        if (!factor_valid && !skip_exact) {
+          projected = true;
           if (!assemble(x, true, true, energy, true)) return false;
           factor_valid = cholesky->factorize(values);
           ++factorizations;
         }
-        skip_exact = !exact && !skip_exact;
+        skip_exact = projected && !skip_exact;
         if (!factor_valid) return false;
       }
       for (int p = 0; p < nf; ++p)
@@ -636,7 +669,9 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   const Eigen::VectorXd x_tick_start = s.x;
   const std::array<Eigen::Vector3d, 2> tip_start{s.grasp_tip[0], s.grasp_tip[1]};
   TickResult out;
+  const long factorizations_start = s.factorizations;
   double fraction = 0.0, h = 1.0, residual = 0.0;
+  Eigen::VectorXd resume;  // empty unless the last try stalled (see below)
   int depth = 0;
   while (fraction < 1.0) {
     const double next = std::min(1.0, fraction + h);
@@ -663,23 +698,33 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
         }
       }
     }
+    // A retry after a solve that ran out of iterations resumes from where it stopped: a valid
+    // state of lower energy (a released tissue falling back tens of mm, or a buckle growing,
+    // needs more iterations, not a smaller increment).
+    const bool resumed = resume.size() > 0;
+    if (resumed) {
+      s.x = resume;
+      resume.resize(0);
+    }
     s.set_dirichlet_targets(tips);
     // With no tool increment (settling under gravity), the halvings ramp gravity instead.
     s.gravity_scale = moved ? 1.0 : next;
     bool ok = true;
     if (!s.valid_state(s.x)) {
-      if (predicted) {
+      if (predicted || resumed) {
         s.x = x_before;
         s.set_dirichlet_targets(tips);
       }
       ok = s.valid_state(s.x);
     }
+    const bool solved_from_valid = ok;
     if (ok) ok = s.newton(out.newton_iterations, residual);
     if (ok) {
       if (s.solver.dynamic) s.velocity = (s.x - x_before) / (s.solver.dt_s * (next - fraction));
       fraction = next;
       continue;
     }
+    if (solved_from_valid && s.stalled) resume = s.x;
     s.x = x_before;
     ++depth;
     ++out.halvings;
@@ -707,6 +752,7 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   s.result.solved = true;
   s.result.newton_iterations = out.newton_iterations;
   s.result.halvings = out.halvings;
+  s.result.factorizations = static_cast<int>(s.factorizations - factorizations_start);
   s.result.wall_ms = now_ms() - start_ms;
   return s.result;
 }
