@@ -61,10 +61,11 @@ class Material {
 };
 
 /// St Venant–Kirchhoff: Ψ = μ E:E + λ/2 tr(E)², E = (FᵀF − I)/2, P = F S, S = 2μE + λ tr(E) I.
-/// Projection (analytic, no eigendecomposition of the 12×12): the Hessian splits into the
-/// geometric part tr(δF S δFᵀ) and the material part 2μ δE:δE + λ tr(δE)², which is PSD; the
-/// stress S in the geometric part is replaced by its PSD part S₊ (eigenvalues clamped at 0).
-/// Exact whenever S ⪰ 0, PSD always.
+/// Projection: the Hessian splits into the geometric part tr(δF S δFᵀ) and the material part
+/// 2μ δE:δE + λ tr(δE)², which is PSD, so where S ⪰ 0 the exact Hessian is PSD and is returned
+/// as is (no eigendecomposition). Where S has a negative eigenvalue (compression) or the collapse
+/// barrier acts, the eigenvalues of the exact 9×9 ∂P/∂F are clamped at 0 (the nearest PSD
+/// tangent); the cheaper S → S₊ substitution used before was a much poorer model there.
 ///
 /// Collapse barrier (our addition, issue 3): StVK penalises tr(E), not J, so under a large
 /// stretch σ₁ its energy decreases monotonically as the two other principal stretches go to 0:
