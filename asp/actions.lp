@@ -38,6 +38,8 @@ visible_roi(t) :- pull(A,B,t-1).
 % tissue stays in hand and the tool is then over the ROI block.
 visible_roi(t) :- move(A,R,t-1).
 at(A,R,t) :- move(A,R,t-1).
+% one lateral move per grasp: a move the force limit interrupted is not tried again.
+moved(A,t) :- move(A,R,t-1).
 
 % --- Inertia: a fluent keeps its value unless an action changes it -------------------------------
 relocated(A,t-1) :- reach_target(A,t-1).
@@ -51,6 +53,7 @@ closed_gripper(A,t) :- closed_gripper(A,t-1), not release(A,t-1).
 in_hand(A,B,t) :- in_hand(A,B,t-1), not release(A,t-1).
 in_hand_target(A,t) :- in_hand_target(A,t-1), not release(A,t-1).
 max_height(A,t) :- max_height(A,t-1), not release(A,t-1).
+moved(A,t) :- moved(A,t-1), not release(A,t-1).
 visible_roi(t) :- visible_roi(t-1).
 % reachable(A,B,t), fixed(B,t) and above_roi(B,t) are fluents of the paper that no action changes
 % within a plan: fras reads them at the current step only (reachable/2, fixed/1, above_roi/1)

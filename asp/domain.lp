@@ -23,6 +23,7 @@ closed_gripper(A,0) :- closed_gripper(A), arm(A).
 at(A,B,0) :- at(A,B), arm(A), block(B).
 in_hand(A,B,0) :- in_hand(A,B), arm(A), block(B).
 max_height(A,0) :- max_height(A), arm(A).
+moved(A,0) :- moved(A), arm(A).
 visible_roi(0) :- visible_roi.
 
 % --- Admissible grasp points ---------------------------------------------------------------------
@@ -57,6 +58,7 @@ at_target(A,0) :- at(A,B), target(A,B).
 #external at(A,B) : arm(A), block(B).          % the tool tip is at B's point
 #external in_hand(A,B) : arm(A), block(B).     % the arm holds the tissue at B
 #external max_height(A) : arm(A).              % pulling with A is no longer possible (force limit)
+#external moved(A) : arm(A).                   % A already moved laterally with its current grasp
 #external visible_roi.                         % the ROI is exposed
 #external ignore_aps.                          % Scenario C: this grasp selection ignores the APs
 % the numbers the grasp preference weighs, bit by bit (see above)

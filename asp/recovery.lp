@@ -15,8 +15,10 @@ pull_ok(A,B,t) :- in_hand(A,B,t), not max_height(A,t), not visible_roi(t).
 % --- Recovery (B): lateral move ------------------------------------------------------------------
 % The pull stopped at the force limit (max_height), the grasp is away from the APs and the ROI is
 % still hidden: move laterally at the current height over the block above the ROI - unless the
-% tool is already there (the move was done, or the grasp itself is over the ROI).
-lateral_grasp(A,t) :- in_hand(A,B,t), max_height(A,t), not fixed(B), not visible_roi(t).
+% tool is already there (the move was done, or the grasp itself is over the ROI). One lateral move
+% per grasp: after a move that ended (or that the force limit stopped) with the ROI still hidden,
+% the arm re-grasps instead.
+lateral_grasp(A,t) :- in_hand(A,B,t), max_height(A,t), not fixed(B), not visible_roi(t), not moved(A,t).
 lateral(A,R,t) :- lateral_grasp(A,t), above_roi(R), not in_hand(A,R,t), not at(A,R,t).
 lateral_possible(A,t) :- lateral(A,R,t).
 

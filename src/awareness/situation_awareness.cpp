@@ -240,6 +240,7 @@ std::vector<std::string> SituationAwareness::describe(const Context& context,
                                    a.closed_gripper ? "closed" : "open", mm3(a.tip_mm), where);
     if (a.in_hand) line += fmt::format(", holding the tissue at block {}", block_label(*a.in_hand));
     if (a.max_height) line += ", stopped pulling at the force limit";
+    if (a.moved) line += ", lateral move already made with this grasp";
     line += '.';
     lines.push_back(std::move(line));
   }

@@ -53,6 +53,7 @@ std::string context_to_asp(const Context& context, int clearance_cap_mm) {
     if (a.at) line(fmt::format("at({},{})", arm_name(arm), block_term(*a.at)));
     if (a.in_hand) line(fmt::format("in_hand({},{})", arm_name(arm), block_term(*a.in_hand)));
     if (a.max_height) line(fmt::format("max_height({})", arm_name(arm)));
+    if (a.moved) line(fmt::format("moved({})", arm_name(arm)));
   }
   if (context.visible_roi) line("visible_roi");
   if (context.ignore_aps) line("ignore_aps");

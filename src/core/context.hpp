@@ -26,6 +26,7 @@ struct ArmFacts {
   std::optional<BlockId> at;       ///< tool tip within at_radius of this block's point
   std::optional<BlockId> in_hand;  ///< at and closed
   bool max_height = false;         ///< the force limit stopped pulling with this arm
+  bool moved = false;              ///< this arm made its lateral move with the current grasp
   Vec3 tip_mm = Vec3::Zero();
 };
 
@@ -53,7 +54,7 @@ std::optional<BlockId> roi_block(const Context& context);
 
 /// The context as clingo facts over the current-step vocabulary read by asp/ (one atom per
 /// line, each ending in '.'): grid/1, block/1, block_point/4 (whole mm), reachable/2, fixed/1,
-/// above_roi/1, closed_gripper/1, at/2, in_hand/2, max_height/1, visible_roi/0, failed/1,
+/// above_roi/1, closed_gripper/1, at/2, in_hand/2, max_height/1, moved/1, visible_roi/0, failed/1,
 /// ignore_aps/0, and the derived clearance/2 and roi_distance/2 (whole mm).
 std::string context_to_asp(const Context& context, int clearance_cap_mm);
 

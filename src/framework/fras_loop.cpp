@@ -3,7 +3,7 @@
 //   sense()    situation awareness: FE state + robot kinematics → context fluents (Alg. 1–2)
 //   plan()     task reasoner: context → plan, with its explanation (ASP, clingo)
 //   execute()  motion control → simulated PSMs → FE simulation, tick by tick, with the
-//              force check of Alg. 1 during pulls
+//              force check of Alg. 1 during pulls (and, for safety, lateral moves)
 //
 // The reasoner is called for the initial plan and again whenever an action fails (force limit,
 // a grasp that captured nothing, a refused target) or its expected effect does not hold after
@@ -102,7 +102,10 @@ class Episode {
   /// higher (max_height), blocks whose grasp failed, and Scenario C's first-grasp flag.
   Context sense() const {
     Context context = awareness_.compute_fluents(world_.observe(), world_.robot_state());
-    for (Arm arm : kArms) context.arms[arm_index(arm)].max_height = max_height_[arm_index(arm)];
+    for (Arm arm : kArms) {
+      context.arms[arm_index(arm)].max_height = max_height_[arm_index(arm)];
+      context.arms[arm_index(arm)].moved = moved_[arm_index(arm)];
+    }
     for (const BlockId& block : failed_blocks_) context.block(block).failed = true;
     context.ignore_aps = config_.reasoner.ignore_aps_first_grasp && !grasped_once_;
     return context;
@@ -138,6 +141,7 @@ class Episode {
         failed_blocks_.insert(*action.block);
       world_.release(action.arm);
       max_height_[arm] = false;
+      moved_[arm] = false;
     }
     std::optional<std::string> failure;
     while (!primitive->done()) {
@@ -153,14 +157,20 @@ class Episode {
       const double lift = world_.psm(action.arm).tip_mm().z() - start_z;
       if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
       report_tick(action, *primitive, observation, lift);
-      // Alg. 1 line 8: check_failure during pull.
-      if (action.kind == ActionKind::pull && awareness_.check_failure(observation, action.arm)) {
+      // Alg. 1 line 8: check_failure during pull; fras also guards the lateral move, which drags the
+      // lifted tissue and can load the attachment points as much as a pull.
+      const bool loaded = action.kind == ActionKind::pull || action.kind == ActionKind::move;
+      if (loaded && awareness_.check_failure(observation, action.arm)) {
         primitive->interrupt();
         max_height_[arm] = true;
-        failure = fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force,
-                              config_.force.limit_n, lift);
+        failure = action.kind == ActionKind::pull
+                      ? fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force,
+                                    config_.force.limit_n, lift)
+                      : fmt::format("force limit during the lateral move: {:.3f} N ≥ ε = {:g} N", force,
+                                    config_.force.limit_n);
       }
     }
+    if (action.kind == ActionKind::move) moved_[arm] = true;
     if (!failure && action.kind == ActionKind::grasp) {
       grasped_once_ = true;
       if (world_.grasp(action.arm) == 0) {
@@ -246,6 +256,7 @@ class Episode {
   EpisodeResult result_;
   std::string end_reason_;
   std::array<bool, 2> max_height_{false, false};
+  std::array<bool, 2> moved_{false, false};
   std::set<BlockId> failed_blocks_;
   bool grasped_once_ = false;
   int ticks_ = 0, solved_ticks_ = 0, plans_ = 0;

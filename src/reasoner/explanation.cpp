@@ -143,6 +143,7 @@ ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_d
     ArmView& v = view.arms[arm_index(arm)];
     v.closed_gripper = a.closed_gripper;
     v.max_height = a.max_height;
+    v.moved = a.moved;
     v.at = a.at;
     v.in_hand = a.in_hand;
   }
@@ -232,8 +233,9 @@ void explain(const ContextView& view, Objective objective, Plan& plan) {
               arm_name(action.arm), block_label(held->id));
         } else if (held && arm.max_height) {
           action.reason = fmt::format(
-              "{} release: the force limit stopped the arm at {} and no lateral move is left (the tool is "
-              "already over the ROI); let go and grasp elsewhere",
+              "{} release: the force limit stopped the arm at {} and no lateral move is left (it was made, "
+              "or "
+              "the tool is already over the ROI); let go and grasp elsewhere",
               arm_name(action.arm), block_label(held->id));
         } else {
           action.reason = fmt::format("{} release: open the jaw before grasping", arm_name(action.arm));

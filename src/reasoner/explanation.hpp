@@ -29,6 +29,7 @@ struct BlockView {
 struct ArmView {
   bool closed_gripper = false;
   bool max_height = false;
+  bool moved = false;
   std::optional<BlockId> at;
   std::optional<BlockId> in_hand;
 };

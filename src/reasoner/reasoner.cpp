@@ -142,10 +142,10 @@ ContextView view_of_facts(const std::string& facts) {
       const std::optional<Arm> arm = arm_of(args[0]);
       const std::optional<BlockId> id = block_of(args[1]);
       if (arm && id) (name == "at" ? view.arms[arm_index(*arm)].at : view.arms[arm_index(*arm)].in_hand) = id;
-    } else if ((name == "closed_gripper" || name == "max_height") && args.size() == 1) {
+    } else if ((name == "closed_gripper" || name == "max_height" || name == "moved") && args.size() == 1) {
       if (const std::optional<Arm> arm = arm_of(args[0])) {
-        (name == "closed_gripper" ? view.arms[arm_index(*arm)].closed_gripper
-                                  : view.arms[arm_index(*arm)].max_height) = true;
+        ArmView& a = view.arms[arm_index(*arm)];
+        (name == "closed_gripper" ? a.closed_gripper : name == "max_height" ? a.max_height : a.moved) = true;
       }
     }
   }
@@ -277,6 +277,7 @@ std::string compact_facts(const ContextView& view, bool with_sums) {
     const ArmView& a = view.arms[arm_index(arm)];
     if (a.closed_gripper) out += fmt::format("closed_gripper({}).\n", arm_name(arm));
     if (a.max_height) out += fmt::format("max_height({}).\n", arm_name(arm));
+    if (a.moved) out += fmt::format("moved({}).\n", arm_name(arm));
     if (a.at) out += fmt::format("at({},{}).\n", arm_name(arm), block_term(*a.at));
     if (a.in_hand) out += fmt::format("in_hand({},{}).\n", arm_name(arm), block_term(*a.in_hand));
   }
@@ -403,6 +404,7 @@ struct Reasoner::Impl {
       const ArmView& a = view.arms[arm_index(arm)];
       if (a.closed_gripper) atoms.push_back(Function("closed_gripper", {arm_symbol(arm)}));
       if (a.max_height) atoms.push_back(Function("max_height", {arm_symbol(arm)}));
+      if (a.moved) atoms.push_back(Function("moved", {arm_symbol(arm)}));
       if (a.at) atoms.push_back(Function("at", {arm_symbol(arm), block_symbol(*a.at)}));
       if (a.in_hand) atoms.push_back(Function("in_hand", {arm_symbol(arm), block_symbol(*a.in_hand)}));
     }
