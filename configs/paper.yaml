@@ -36,7 +36,7 @@ motion:
   jaw_time_s: 0.5
 reasoner:
   objective: clearance       # clearance | paper
-  clearance_cap_mm: 30
+  clearance_cap_mm: 15       # "far enough" from the APs (≈ one block at N = 7; see EXPERIMENTS.md)
   deadline_ms: 1000
   max_replans: 5
   ignore_aps_first_grasp: false   # Scenario C

@@ -65,7 +65,9 @@ struct MotionConfig {
 
 struct ReasonerConfig {
   Objective objective = Objective::clearance;
-  double clearance_cap_mm = 30.0;
+  /// "Far enough" from the APs: clearance counts up to this (≈ one block pitch at N = 7; measured
+  /// against 30 mm in EXPERIMENTS.md: 30 mm pushes the grasp far from the ROI at f = 0.3).
+  double clearance_cap_mm = 15.0;
   double deadline_ms = 1000.0;
   int max_replans = 5;
   bool ignore_aps_first_grasp = false;  ///< Scenario C

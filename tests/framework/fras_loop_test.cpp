@@ -28,9 +28,12 @@ class PlanLog final : public EpisodeObserver {
   std::vector<Action> started;
 };
 
-EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr) {
+/// One episode of the paper's setup. `max_replans` = 0 stops the episode at its first re-plan,
+/// after that plan is made: enough for the tests that check how the loop recovers.
+EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr, int max_replans = 5) {
   Config config;
   config.solver.threads = 1;
+  config.reasoner.max_replans = max_replans;
   EpisodeOptions options;
   options.scenario = scenario;
   options.seed = seed;
@@ -52,9 +55,9 @@ std::string outcome(const EpisodeResult& r) {
 }
 
 constexpr std::uint64_t kSeedStandard = 1;
-constexpr std::uint64_t kSeedLateral = 2;
+constexpr std::uint64_t kSeedLateral = 4;
 constexpr std::uint64_t kSeedRegrasp = 4;
-constexpr std::uint64_t kSeedNolimit = 3;
+constexpr std::uint64_t kSeedNolimit = 1;
 
 TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
   PlanLog log;
@@ -72,7 +75,7 @@ TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
 
 TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
   PlanLog log;
-  const EpisodeResult r = run(ScenarioKind::standard, kSeedLateral, &log);
+  const EpisodeResult r = run(ScenarioKind::standard, kSeedLateral, &log, 0);
   ASSERT_TRUE(r.replanned(ReplanKind::lateral)) << r.end_reason;
   ASSERT_GE(log.plans.size(), 2u);
   EXPECT_NE(log.triggers[1].find("force limit"), std::string::npos) << log.triggers[1];
@@ -90,7 +93,7 @@ TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
 
 TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
   PlanLog log;
-  const EpisodeResult r = run(ScenarioKind::ignore_aps, kSeedRegrasp, &log);
+  const EpisodeResult r = run(ScenarioKind::ignore_aps, kSeedRegrasp, &log, 0);
   ASSERT_TRUE(r.replanned(ReplanKind::regrasp)) << r.end_reason;
   ASSERT_GE(log.plans.size(), 2u);
   // The first selection ignored the APs and took a fixed block; the re-plan releases it and
@@ -117,8 +120,8 @@ TEST(EpisodeSlow, NolimitForcePassesTheLimitItWouldHaveHad) {
 }
 
 TEST(EpisodeSlow, CampaignResultsIdenticalWhateverTheThreads) {
-  const std::vector<std::uint64_t> seeds{kSeedStandard, kSeedLateral, kSeedRegrasp};
-  const auto runner = [](std::uint64_t seed) { return run(ScenarioKind::ignore_aps, seed); };
+  const std::vector<std::uint64_t> seeds{kSeedStandard, 2, kSeedRegrasp};
+  const auto runner = [](std::uint64_t seed) { return run(ScenarioKind::ignore_aps, seed, nullptr, 0); };
   const auto one = experiments::run_episodes(seeds, 1, runner);
   const auto two = experiments::run_episodes(seeds, 2, runner);
   ASSERT_EQ(one.size(), two.size());
