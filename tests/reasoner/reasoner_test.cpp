@@ -43,17 +43,18 @@ TEST(Reasoner, ChosenBlockIsOptimalForTheClearanceObjective) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const Context c = random_context(6, 0.5, seed);
     Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
+    const int cap = static_cast<int>(testing::test_config().clearance_cap_mm);
     const Plan plan = reasoner.plan(c);
     ASSERT_EQ(plan.status, PlanStatus::found);
     const BlockId roi = *roi_block(c);
     std::pair<int, int> best{-1, 0};
     for (const BlockFacts& b : c.blocks) {
       if (b.fixed || !b.reachable_by) continue;
-      const std::pair<int, int> key{clearance_mm(c, b.id, 30), -block_distance_mm(c, b.id, roi)};
+      const std::pair<int, int> key{clearance_mm(c, b.id, cap), -block_distance_mm(c, b.id, roi)};
       best = std::max(best, key);
     }
     const BlockId chosen = *plan.actions.front().block;
-    EXPECT_EQ(clearance_mm(c, chosen, 30), best.first) << seed;
+    EXPECT_EQ(clearance_mm(c, chosen, cap), best.first) << seed;
     EXPECT_EQ(-block_distance_mm(c, chosen, roi), best.second) << seed;
     ASSERT_EQ(plan.objective.size(), 3u);
     EXPECT_EQ(plan.objective[0], 255 - best.first);  // cost 255 - clearance (asp/goal.lp)
