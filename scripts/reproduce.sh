@@ -10,7 +10,7 @@ out="${1:-out/reproduce}"
 episodes="${FRAS_EPISODES:-100}"
 runs="${FRAS_PLAN_RUNS:-25}"
 jobs="${FRAS_JOBS:-$(nproc)}"
-fras=build/release/apps/fras/fras
+fras="${FRAS_BIN:-build/release/apps/fras/fras}"
 mkdir -p "$out" docs/figures
 [[ -x "$fras" ]] || { bash scripts/setup.sh; cmake --preset release >/dev/null; cmake --build --preset release -j "$jobs"; }
 

@@ -144,6 +144,7 @@ class Episode {
       moved_[arm] = false;
     }
     std::optional<std::string> failure;
+    double move_start_force_n = -1.0;
     while (!primitive->done()) {
       const motion::Setpoint setpoint = primitive->tick(config_.motion.tick_s);
       if (auto refused = world_.tick(action.arm, setpoint.tip_mm, setpoint.jaw_deg)) {
@@ -157,17 +158,26 @@ class Episode {
       const double lift = world_.psm(action.arm).tip_mm().z() - start_z;
       if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
       report_tick(action, *primitive, observation, lift);
-      // Alg. 1 line 8: check_failure during pull; fras also guards the lateral move, which drags the
-      // lifted tissue and can load the attachment points as much as a pull.
-      const bool loaded = action.kind == ActionKind::pull || action.kind == ActionKind::move;
-      if (loaded && awareness_.check_failure(observation, action.arm)) {
+      // Alg. 1 line 8: check_failure during pull. fras also guards the lateral move, which drags the
+      // lifted tissue and can load the attachment points more than the pull did. The move starts at
+      // the limit (that is why it was planned), so it is stopped only when it loads the tissue
+      // further: 10% of ε above the larger of ε and the force at its start.
+      if (action.kind == ActionKind::move && move_start_force_n < 0) move_start_force_n = force;
+      const bool overloaded = action.kind == ActionKind::pull
+                                  ? awareness_.check_failure(observation, action.arm)
+                                  : action.kind == ActionKind::move && config_.force.limit_n > 0 &&
+                                        force >= std::max(config_.force.limit_n, move_start_force_n) +
+                                                     0.1 * config_.force.limit_n;
+      if (overloaded) {
         primitive->interrupt();
         max_height_[arm] = true;
-        failure = action.kind == ActionKind::pull
-                      ? fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force,
-                                    config_.force.limit_n, lift)
-                      : fmt::format("force limit during the lateral move: {:.3f} N ≥ ε = {:g} N", force,
-                                    config_.force.limit_n);
+        failure =
+            action.kind == ActionKind::pull
+                ? fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force,
+                              config_.force.limit_n, lift)
+                : fmt::format(
+                      "force limit during the lateral move: {:.3f} N, 10% of ε above its start at {:.3f} N",
+                      force, std::max(config_.force.limit_n, move_start_force_n));
       }
     }
     if (action.kind == ActionKind::move) moved_[arm] = true;
