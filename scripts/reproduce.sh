@@ -29,10 +29,11 @@ for scenario in standard ignore_aps nolimit; do
   timed "campaign_$scenario" "$fras" campaign --scenario "$scenario" --episodes "$episodes" --seed0 1 \
     --jobs "$jobs" --out "$out/episodes_$scenario.jsonl" --json
 done
-for encoding in fras paper; do
-  timed "plan_bench_$encoding" "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" \
-    --encoding "$encoding" --json
-done
+timed plan_bench_fras "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" --encoding fras --json
+# The paper's encoding on its own decision problem (objective paper); a 10 x 10 plan takes seconds,
+# so the default 1 s deadline would cut it.
+timed plan_bench_paper "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "${FRAS_PAPER_RUNS:-3}" \
+  --encoding paper --set reasoner.objective=paper --set reasoner.deadline_ms=60000 --json
 echo "== total: $(( $(date +%s) - total_start )) s" | tee "$out/total.time"
 
 python3 scripts/figures/extract.py "$out"
