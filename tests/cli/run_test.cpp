@@ -36,10 +36,13 @@ TEST(CliRun, TraceShowsContextPlanAndActionsThenJson) {
   EXPECT_EQ(r.exit_code, j["visible"].get<bool>() ? 0 : 3);
 }
 
-TEST(CliRun, RecordWritesEveryTickAsJsonLines) {
+TEST(CliRun, RecordWritesEveryTickAsJsonLinesAndVtkSeries) {
   const auto path = std::filesystem::temp_directory_path() / "fras_cli_run.jsonl";
+  const auto vtk = std::filesystem::temp_directory_path() / "fras_cli_run_vtk";
   std::filesystem::remove(path);
-  const CliResult r = run_cli("run --seed 2 --quiet --json --record '" + path.string() + "'");
+  std::filesystem::remove_all(vtk);
+  const CliResult r =
+      run_cli("run --seed 2 --quiet --json --record '" + path.string() + "' --vtk '" + vtk.string() + "'");
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
   const nlohmann::json result = last_json_line(r.out);
   std::istringstream lines(slurp(path));
@@ -72,6 +75,16 @@ TEST(CliRun, RecordWritesEveryTickAsJsonLines) {
   EXPECT_EQ(plans, static_cast<int>(result["plan_ms"].size()));
   EXPECT_GE(starts, 3);
   EXPECT_FALSE(std::filesystem::exists(path.string() + ".part"));
+  // One VTU per tick that moved the tissue, listed in the PVD time series for ParaView.
+  const std::string pvd = slurp(vtk / "tissue.pvd");
+  int vtus = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(vtk))
+    vtus += entry.path().extension() == ".vtu";
+  EXPECT_GT(vtus, 10);
+  int listed = 0;
+  for (std::size_t at = pvd.find("<DataSet"); at != std::string::npos; at = pvd.find("<DataSet", at + 1))
+    ++listed;
+  EXPECT_EQ(listed, vtus);
 }
 
 TEST(CliRun, UnknownScenarioIsBadInput) {
