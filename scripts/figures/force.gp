@@ -8,7 +8,7 @@ set ylabel "tool force [N]"
 set grid
 set key top left
 do for [s in "standard ignore_aps nolimit"] {
-  set title s
+  set title s noenhanced
   f = data.'/force_'.s.'.dat'
   plot f using 1:2 with lines lc rgb "#80336699" lw 1 title "episodes", \
        eps with lines lc rgb "red" lw 2 dt 2 title "ε = 0.5 N"
