@@ -126,6 +126,9 @@ void validate_mesh(const TetMesh& mesh) {
 }
 
 void assign_surfaces_by_normals(TetMesh& mesh) {
+  // The faces are read through the element indices: check them (and the geometry) first, so that
+  // a bad file gets its error line instead of an out-of-range read.
+  validate_mesh(mesh);
   // Faces opposite each vertex, ordered so that the normal points away from that vertex.
   static constexpr std::array<std::array<int, 3>, 4> kFaces{{{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}}};
   std::map<std::array<int, 3>, std::pair<int, std::array<int, 3>>> faces;  // sorted → (count, oriented)
