@@ -640,6 +640,19 @@ std::ofstream open_for_writing(const std::filesystem::path& path) {
 
 }  // namespace
 
+namespace detail {
+
+void write_vtu_cells_and_close(std::ostream& out, const TetMesh& mesh) {
+  for (const auto& t : mesh.tets) out << t[0] << " " << t[1] << " " << t[2] << " " << t[3] << "\n";
+  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << 4 * (e + 1) << "\n";
+  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << "10\n";
+  out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+}
+
+}  // namespace detail
+
 TetMesh read_mesh(const std::filesystem::path& path) {
   const std::string ext = path.extension().string();
   TetMesh mesh;
@@ -759,12 +772,7 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path) {
   for (const auto& p : mesh.rest_mm) out << p.x() << " " << p.y() << " " << p.z() << "\n";
   out << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
          "format=\"ascii\">\n";
-  for (const auto& t : mesh.tets) out << t[0] << " " << t[1] << " " << t[2] << " " << t[3] << "\n";
-  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << 4 * (e + 1) << "\n";
-  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << "10\n";
-  out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  detail::write_vtu_cells_and_close(out, mesh);
 }
 
 void write_vtk(const TetMesh& mesh, const std::filesystem::path& path, bool binary) {

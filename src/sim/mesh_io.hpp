@@ -6,6 +6,7 @@
 #include "sim/mesh.hpp"
 
 #include <filesystem>
+#include <ostream>
 
 namespace fras::sim {
 
@@ -27,5 +28,11 @@ void write_vtu(const TetMesh& mesh, const std::filesystem::path& path);
 
 /// Writes a legacy VTK unstructured grid; `binary` selects the big-endian BINARY encoding.
 void write_vtk(const TetMesh& mesh, const std::filesystem::path& path, bool binary);
+
+namespace detail {
+/// The tail of an ascii VTU after its connectivity DataArray was opened: connectivity, offsets,
+/// cell types (10 = tetrahedron) and the closing tags. Shared by write_vtu and VtkSeriesWriter.
+void write_vtu_cells_and_close(std::ostream& out, const TetMesh& mesh);
+}  // namespace detail
 
 }  // namespace fras::sim

@@ -1,6 +1,7 @@
 #include "sim/vtk_series.hpp"
 
 #include "core/errors.hpp"
+#include "sim/mesh_io.hpp"
 
 #include <fmt/format.h>
 
@@ -55,12 +56,7 @@ std::filesystem::path VtkSeriesWriter::write(const TissueSimulation& simulation,
   out << "</DataArray>\n</PointData>\n<Points>\n";
   vectors("position_mm", [&](std::size_t i) { return positions[i]; });
   out << "</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (const auto& t : mesh.tets) out << t[0] << " " << t[1] << " " << t[2] << " " << t[3] << "\n";
-  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << 4 * (e + 1) << "\n";
-  out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (std::size_t e = 0; e < mesh.tets.size(); ++e) out << "10\n";
-  out << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  detail::write_vtu_cells_and_close(out, mesh);
   if (!out) throw InputError(fmt::format("{}: write failed", path.string()));
   out.close();
 
