@@ -16,6 +16,7 @@ attachments:
   patch_radius_mm: 5         # AP disc radius, at most half a block
 roi:
   margin_mm: 15              # ROI at least this far inside the tissue edges
+  attachment_clearance_mm: 10 # ...and this far from every AP disc edge (0 = just outside)
 awareness:
   grid: 7                    # N (§IV-A)
   visibility_threshold: 0.7  # δ (§IV)
@@ -34,6 +35,7 @@ motion:
   safe_height_mm: 10
   tick_s: 0.05
   jaw_time_s: 0.5
+  stop_at_exposure: false    # true: stop pulling once the ROI is visible (paper: pull on to h)
 reasoner:
   objective: clearance       # clearance | paper
   clearance_cap_mm: 15       # "far enough" from the APs (≈ one block at N = 7; see EXPERIMENTS.md)

@@ -183,6 +183,7 @@ std::vector<Field> make_fields() {
   f.push_back(
       number_field("attachments.patch_radius_mm", FRAS_MEMBER(attachments.patch_radius_mm), 0, kInf, true));
   f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
+  f.push_back(number_field("roi.attachment_clearance_mm", FRAS_MEMBER(roi.attachment_clearance_mm), 0, kInf));
   f.push_back(integer_field("awareness.grid", FRAS_MEMBER(awareness.grid), 2, 64));
   f.push_back(
       number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
@@ -200,6 +201,7 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("motion.safe_height_mm", FRAS_MEMBER(motion.safe_height_mm), 0, kInf));
   f.push_back(number_field("motion.tick_s", FRAS_MEMBER(motion.tick_s), 0, 10, true));
   f.push_back(number_field("motion.jaw_time_s", FRAS_MEMBER(motion.jaw_time_s), 0, 60, true));
+  f.push_back(bool_field("motion.stop_at_exposure", FRAS_MEMBER(motion.stop_at_exposure)));
   f.push_back(enum_field<Objective>("reasoner.objective", FRAS_MEMBER(reasoner.objective),
                                     {{"clearance", Objective::clearance}, {"paper", Objective::paper}}));
   f.push_back(

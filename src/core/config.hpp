@@ -35,6 +35,10 @@ struct AttachmentConfig {
 
 struct RoiConfig {
   double margin_mm = 15.0;  ///< ROI at least this far inside the tissue edges
+  /// ROI at least this far from the edge of every AP disc. The default, the P_close radius of
+  /// Alg. 1, keeps attached (never moving) tissue out of the points whose displacement measures
+  /// visibility; 0 is the literal "outside every AP disc" (see EXPERIMENTS.md for both).
+  double attachment_clearance_mm = 10.0;
 };
 
 struct AwarenessConfig {
@@ -61,6 +65,9 @@ struct MotionConfig {
   double safe_height_mm = 10.0;  ///< reach travels this far above the tissue
   double tick_s = 0.05;          ///< control tick
   double jaw_time_s = 0.5;       ///< duration of a jaw close or open
+  /// Stop a pull or lateral move as soon as the ROI counts as visible, instead of pulling on to
+  /// h until the force limit (the paper's pull). Less load, visibility just above δ.
+  bool stop_at_exposure = false;
 };
 
 struct ReasonerConfig {

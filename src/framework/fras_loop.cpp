@@ -144,6 +144,7 @@ class Episode {
       moved_[arm] = false;
     }
     std::optional<std::string> failure;
+    std::string outcome = "done";
     double move_start_force_n = -1.0;
     while (!primitive->done()) {
       const motion::Setpoint setpoint = primitive->tick(config_.motion.tick_s);
@@ -157,7 +158,17 @@ class Episode {
       result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
       const double lift = world_.psm(action.arm).tip_mm().z() - start_z;
       if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
-      report_tick(action, *primitive, observation, lift);
+      const double visibility = report_tick(action, *primitive, observation, lift);
+      // The paper pulls on to h (unless the force limit stops it), which exposes the ROI widely;
+      // with motion.stop_at_exposure the pull or move ends as soon as it has its expected effect.
+      if (config_.motion.stop_at_exposure &&
+          (action.kind == ActionKind::pull || action.kind == ActionKind::move) &&
+          visibility > config_.awareness.visibility_threshold) {
+        primitive->interrupt();
+        outcome = fmt::format("done: ROI exposed ({:.0f}% > δ) at {:.1f} mm of lift, stopped there",
+                              100 * visibility, lift);
+        break;
+      }
       // Alg. 1 line 8: check_failure during pull. fras also guards the lateral move, which drags the
       // lifted tissue and can load the attachment points more than the pull did. The move starts at
       // the limit (that is why it was planned), so it is stopped only when it loads the tissue
@@ -190,7 +201,7 @@ class Episode {
     }
     const Context after = sense();
     if (!failure) failure = missing_effect(action, after);
-    observer_->on_action_end(t_s_, action, failure.value_or("done"));
+    observer_->on_action_end(t_s_, action, failure.value_or(outcome));
     return failure;
   }
 
@@ -223,8 +234,9 @@ class Episode {
     return std::nullopt;
   }
 
-  void report_tick(const Action& action, const motion::Primitive& primitive,
-                   const TissueObservation& observation, double lift_mm) {
+  /// Records one tick for the observers. @returns the ROI visibility (Alg. 2 lines 4–6).
+  double report_tick(const Action& action, const motion::Primitive& primitive,
+                     const TissueObservation& observation, double lift_mm) {
     ++ticks_;
     t_s_ += config_.motion.tick_s;
     const sim::TickResult& tick = world_.last_tick();
@@ -250,6 +262,7 @@ class Episode {
     record.sim_ms = tick.wall_ms;
     record.context_id = plans_ - 1;
     observer_->on_tick(record);
+    return record.visibility;
   }
 
   void finish(const std::string& reason) { end_reason_ = reason; }

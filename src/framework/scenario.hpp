@@ -2,8 +2,10 @@
 /// Random environments of the paper's evaluation (§IV, DESIGN.md "attachment points" and "ROI"):
 /// per seed, a fraction f of the N×N blocks each holds one attachment-point disc at a random
 /// point, and the ROI lies on the support under the tissue, at least `roi.margin_mm` inside the
-/// edges and outside every disc. The environment depends only on the seed and the config, not
-/// on the scenario, so standard, ignore_aps and nolimit run on the same tissues (§IV-A).
+/// edges and `roi.attachment_clearance_mm` clear of every disc (default: the P_close radius, so
+/// no attached tissue lies among the points that measure visibility; a layout with no such
+/// position is redrawn from the same random stream). The environment depends only on the seed and the config,
+/// not on the scenario, so standard, ignore_aps and nolimit run on the same tissues (§IV-A).
 
 #include "core/config.hpp"
 #include "core/types.hpp"
@@ -30,7 +32,7 @@ struct Environment {
 
 /// Draws the environment for `seed`. Blocks use the awareness grid N over the box extent
 /// (tissue.size_mm, centred at the origin).
-/// @throws InputError if no ROI position satisfies the margin and the AP discs (after 10000 draws).
+/// @throws InputError if no ROI position satisfies the margin and the clearance in 100 layouts.
 Environment make_environment(const Config& config, std::uint64_t seed);
 
 /// One line per patch and the ROI, for the trace.

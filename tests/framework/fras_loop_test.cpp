@@ -28,12 +28,25 @@ class PlanLog final : public EpisodeObserver {
   std::vector<Action> started;
 };
 
-/// One episode of the paper's setup. `max_replans` = 0 stops the episode at its first re-plan,
-/// after that plan is made: enough for the tests that check how the loop recovers.
-EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr, int max_replans = 5) {
+/// What a test changes in the paper's setup.
+struct Setup {
+  /// 0 stops the episode at its first re-plan, after that plan is made: enough for the tests
+  /// that check how the loop recovers.
+  int max_replans = 5;
+  /// 0: the literal environment, where the ROI may lie next to an AP disc, so that pulls near
+  /// it reach the force limit and the recoveries B and C are needed.
+  double roi_clearance_mm = Config{}.roi.attachment_clearance_mm;
+  bool stop_at_exposure = false;
+};
+
+/// One episode of the paper's setup.
+EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr,
+                  const Setup& setup = {}) {
   Config config;
   config.solver.threads = 1;
-  config.reasoner.max_replans = max_replans;
+  config.reasoner.max_replans = setup.max_replans;
+  config.roi.attachment_clearance_mm = setup.roi_clearance_mm;
+  config.motion.stop_at_exposure = setup.stop_at_exposure;
   EpisodeOptions options;
   options.scenario = scenario;
   options.seed = seed;
@@ -75,7 +88,8 @@ TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
 
 TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
   PlanLog log;
-  const EpisodeResult r = run(ScenarioKind::standard, kSeedLateral, &log, 0);
+  const EpisodeResult r =
+      run(ScenarioKind::standard, kSeedLateral, &log, {.max_replans = 0, .roi_clearance_mm = 0});
   ASSERT_TRUE(r.replanned(ReplanKind::lateral)) << r.end_reason;
   ASSERT_GE(log.plans.size(), 2u);
   EXPECT_NE(log.triggers[1].find("force limit"), std::string::npos) << log.triggers[1];
@@ -93,7 +107,8 @@ TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
 
 TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
   PlanLog log;
-  const EpisodeResult r = run(ScenarioKind::ignore_aps, kSeedRegrasp, &log, 0);
+  const EpisodeResult r =
+      run(ScenarioKind::ignore_aps, kSeedRegrasp, &log, {.max_replans = 0, .roi_clearance_mm = 0});
   ASSERT_TRUE(r.replanned(ReplanKind::regrasp)) << r.end_reason;
   ASSERT_GE(log.plans.size(), 2u);
   // The first selection ignored the APs and took a fixed block; the re-plan releases it and
@@ -113,6 +128,20 @@ TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
   }
 }
 
+TEST(EpisodeSlow, StopAtExposureEndsThePullOnceTheRoiIsVisible) {
+  PlanLog log;
+  const EpisodeResult full = run(ScenarioKind::standard, kSeedStandard);
+  const EpisodeResult stopped = run(ScenarioKind::standard, kSeedStandard, &log, {.stop_at_exposure = true});
+  EXPECT_TRUE(stopped.visible) << stopped.end_reason;
+  EXPECT_TRUE(stopped.replans.empty());
+  // It stops at the first tick above δ, so it pulls less high and loads the tissue less than the
+  // paper's pull on to h (which the force limit ends).
+  EXPECT_LT(stopped.visibility, full.visibility);
+  EXPECT_LT(stopped.max_tool_force_n, full.max_tool_force_n);
+  EXPECT_LT(stopped.force_curve.back()[0], full.force_curve.back()[0]);
+  EXPECT_EQ(log.plans.back().status, PlanStatus::goal_reached);
+}
+
 TEST(EpisodeSlow, NolimitForcePassesTheLimitItWouldHaveHad) {
   const EpisodeResult r = run(ScenarioKind::nolimit, kSeedNolimit);
   EXPECT_GT(r.max_tool_force_n, 0.5);
@@ -121,7 +150,9 @@ TEST(EpisodeSlow, NolimitForcePassesTheLimitItWouldHaveHad) {
 
 TEST(EpisodeSlow, CampaignResultsIdenticalWhateverTheThreads) {
   const std::vector<std::uint64_t> seeds{kSeedStandard, 2, kSeedRegrasp};
-  const auto runner = [](std::uint64_t seed) { return run(ScenarioKind::ignore_aps, seed, nullptr, 0); };
+  const auto runner = [](std::uint64_t seed) {
+    return run(ScenarioKind::ignore_aps, seed, nullptr, {.max_replans = 0});
+  };
   const auto one = experiments::run_episodes(seeds, 1, runner);
   const auto two = experiments::run_episodes(seeds, 2, runner);
   ASSERT_EQ(one.size(), two.size());

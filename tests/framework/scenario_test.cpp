@@ -43,6 +43,7 @@ TEST(Environment, FractionOfBlocksHoldOneDiscInsideTheBlock) {
 TEST(Environment, RoiInsideMarginAndOutsideEveryDisc) {
   Config config;
   config.attachments.fraction = 0.7;
+  config.roi.attachment_clearance_mm = 0;  // the literal reading: just outside every disc
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     const Environment env = make_environment(config, seed);
     EXPECT_GE(env.roi_mm.x(), -50.0 + 15.0);
@@ -54,6 +55,24 @@ TEST(Environment, RoiInsideMarginAndOutsideEveryDisc) {
       EXPECT_GT((env.roi_mm - p.centre_mm).head<2>().norm(), p.radius_mm);
     }
   }
+}
+
+TEST(Environment, RoiKeepsItsVisibilityNeighbourhoodFreeOfAttachedTissue) {
+  Config config;  // f = 0.3, clearance = the P_close radius (10 mm)
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const Environment env = make_environment(config, seed);
+    ASSERT_EQ(env.attachments.size(), 15u);
+    for (const AttachmentPatch& p : env.attachments) {
+      EXPECT_GE((env.roi_mm - p.centre_mm).head<2>().norm() - p.radius_mm, 10.0) << "seed " << seed;
+    }
+  }
+}
+
+TEST(Environment, ImpossibleClearanceIsAnInputError) {
+  Config config;
+  config.attachments.fraction = 1.0;  // a disc in every block
+  config.roi.attachment_clearance_mm = 30;
+  EXPECT_THROW(make_environment(config, 1), InputError);
 }
 
 TEST(Environment, DiscRadiusClampedToHalfABlockOnFineGrids) {
