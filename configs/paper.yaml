@@ -21,6 +21,7 @@ awareness:
   grid: 7                    # N (§IV-A)
   visibility_threshold: 0.7  # δ (§IV)
   close_radius_mm: 10        # P_close radius and "far enough" distance (Alg. 1–2)
+  close_points: top          # P_close from P_t, the top-surface point cloud (Alg. 1) | all FE nodes
   jaw_closed_deg: 20         # Alg. 2
   at_radius_mm: 5            # Alg. 2
 force:

@@ -53,6 +53,11 @@ std::string mm3(const Vec3& p) {
   return fmt::format("({}, {}, {}) mm", std::lround(p.x()), std::lround(p.y()), std::lround(p.z()));
 }
 
+/// The points P_close is drawn from and tracked in (awareness.close_points).
+const std::vector<Vec3>& close_cloud(const AwarenessConfig& config, const TissueObservation& observation) {
+  return config.close_points == ClosePoints::top ? observation.top_points_mm : observation.tissue_points_mm;
+}
+
 }  // namespace
 
 SituationAwareness::SituationAwareness(const AwarenessConfig& awareness, const ForceConfig& force,
@@ -62,7 +67,7 @@ SituationAwareness::SituationAwareness(const AwarenessConfig& awareness, const F
       force_(force),
       grid_(grid_from(awareness, initial)),
       roi_mm_(initial.roi_mm),
-      node_count_(initial.tissue_points_mm.size()),
+      node_count_(close_cloud(awareness, initial).size()),
       arm_base_y_mm_(arm_base_y_mm),
       reach_check_(std::move(reach_check)) {
   validate(awareness, force);
@@ -70,29 +75,30 @@ SituationAwareness::SituationAwareness(const AwarenessConfig& awareness, const F
   if (!std::isfinite(arm_base_y_mm[0]) || !std::isfinite(arm_base_y_mm[1])) {
     throw InputError("awareness: arm base y positions must be finite");
   }
-  require_finite(initial.tissue_points_mm, "tissue node");
+  const std::vector<Vec3>& cloud = close_cloud(awareness, initial);
+  require_finite(cloud, "tissue node");
   // Alg. 1 line 3: P_close = {p ∈ P_t | ||p − p_ROI||₂ < 10 mm}.
-  for (std::size_t k = 0; k < initial.tissue_points_mm.size(); ++k) {
-    if ((initial.tissue_points_mm[k] - initial.roi_mm).norm() < awareness.close_radius_mm)
-      p_close_.push_back(k);
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    if ((cloud[k] - initial.roi_mm).norm() < awareness.close_radius_mm) p_close_.push_back(k);
   }
   if (p_close_.empty()) {
     throw InputError(
         fmt::format("roi: no tissue point lies within {} mm of p_ROI = {} (P_close is empty): the ROI must "
-                    "be under the tissue",
+                    "be under the tissue (for a tissue thicker than that, set awareness.close_points: all)",
                     awareness.close_radius_mm, mm3(initial.roi_mm)));
   }
 }
 
 std::pair<std::size_t, std::size_t> SituationAwareness::visible_count(
     const TissueObservation& observation) const {
-  if (observation.tissue_points_mm.size() != node_count_) {
-    throw InputError(fmt::format("observation: {} tissue nodes, but P_close was fixed on {} nodes",
-                                 observation.tissue_points_mm.size(), node_count_));
+  const std::vector<Vec3>& cloud = close_cloud(config_, observation);
+  if (cloud.size() != node_count_) {
+    throw InputError(fmt::format("observation: {} tissue points, but P_close was fixed on {} points",
+                                 cloud.size(), node_count_));
   }
   std::size_t visible = 0;
   for (std::size_t k : p_close_) {
-    const Vec3& p = observation.tissue_points_mm[k];
+    const Vec3& p = cloud[k];
     if (!p.allFinite()) throw SimulationError(fmt::format("observation: tissue node {} is not finite", k));
     // Alg. 2 line 4: P_v = {p ∈ P_close | ||p − p_ROI||₂ > 10 mm}.
     if ((p - observation.roi_mm).norm() > config_.close_radius_mm) ++visible;

@@ -4,8 +4,9 @@
 /// the task reasoner reads, checks the force limit during a pull, and computes motion targets.
 ///
 /// Choices where the paper leaves room (DESIGN.md "Domain model"):
-/// - P_close holds the tissue nodes (TissueObservation::tissue_points_mm, all nodes) strictly
-///   within close_radius of p_ROI at task start (Alg. 1 line 3), tracked by node index.
+/// - P_close holds the points of P_t, the top-surface point cloud that also gives the blocks
+///   (TissueObservation::top_points_mm; with awareness.close_points = all, every FE node), strictly
+///   within close_radius of p_ROI at task start (Alg. 1 line 3), tracked by index.
 /// - Blocks are the N × N cells of the rest x–y extent (x_min…x_max, y_min…y_max); a point on a
 ///   border belongs to the higher-index block (BlockGrid). The block point is the current
 ///   top-surface node nearest the block centre in x–y (ties: lowest node index).

@@ -189,6 +189,8 @@ std::vector<Field> make_fields() {
       number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
   f.push_back(
       number_field("awareness.close_radius_mm", FRAS_MEMBER(awareness.close_radius_mm), 0, kInf, true));
+  f.push_back(enum_field<ClosePoints>("awareness.close_points", FRAS_MEMBER(awareness.close_points),
+                                      {{"top", ClosePoints::top}, {"all", ClosePoints::all}}));
   f.push_back(number_field("awareness.jaw_closed_deg", FRAS_MEMBER(awareness.jaw_closed_deg), 0, 180, true));
   f.push_back(number_field("awareness.at_radius_mm", FRAS_MEMBER(awareness.at_radius_mm), 0, kInf, true));
   f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
@@ -342,6 +344,9 @@ const char* to_string(MaterialModel model) {
 }
 const char* to_string(ForceMeasure measure) {
   return measure == ForceMeasure::tool ? "tool" : "max_node";
+}
+const char* to_string(ClosePoints points) {
+  return points == ClosePoints::top ? "top" : "all";
 }
 const char* to_string(Objective objective) {
   return objective == Objective::clearance ? "clearance" : "paper";

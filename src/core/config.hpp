@@ -13,6 +13,9 @@ namespace fras {
 
 enum class MaterialModel { stvk, neo_hookean, corotated };
 enum class ForceMeasure { tool, max_node };
+/// Which tissue points P_close is drawn from (Alg. 1 line 3): the top-surface point cloud P_t,
+/// as the paper writes it, or every FE node (the bottom nodes lying on the ROI included).
+enum class ClosePoints { top, all };
 enum class Objective { clearance, paper };
 
 struct TissueConfig {
@@ -42,11 +45,12 @@ struct RoiConfig {
 };
 
 struct AwarenessConfig {
-  int grid = 7;                       ///< N of the N×N grasp-candidate grid
-  double visibility_threshold = 0.7;  ///< δ of Alg. 2
-  double close_radius_mm = 10.0;      ///< P_close radius (Alg. 1) and "far enough" (Alg. 2)
-  double jaw_closed_deg = 20.0;       ///< jaw angle below which the gripper is closed
-  double at_radius_mm = 5.0;          ///< at(A,B): tool tip within this of the block point
+  int grid = 7;                                 ///< N of the N×N grasp-candidate grid
+  double visibility_threshold = 0.7;            ///< δ of Alg. 2
+  double close_radius_mm = 10.0;                ///< P_close radius (Alg. 1) and "far enough" (Alg. 2)
+  ClosePoints close_points = ClosePoints::top;  ///< P_close ⊂ P_t (top surface) or all nodes
+  double jaw_closed_deg = 20.0;                 ///< jaw angle below which the gripper is closed
+  double at_radius_mm = 5.0;                    ///< at(A,B): tool tip within this of the block point
 };
 
 struct ForceConfig {
@@ -114,6 +118,7 @@ std::string dump_config(const Config& config);
 /// Names used in YAML for the enums.
 const char* to_string(MaterialModel model);
 const char* to_string(ForceMeasure measure);
+const char* to_string(ClosePoints points);
 const char* to_string(Objective objective);
 
 }  // namespace fras

@@ -241,49 +241,72 @@ std::optional<Action> action_of(Clingo::Symbol s, const std::array<std::optional
   return a;
 }
 
-/// The observation as compact facts (pooled, without the block points the fras encoding does not
-/// read): what Reasoner::plan gives a fresh Control. Same values as context_facts().
-std::string compact_facts(const ContextView& view, bool with_sums) {
-  std::string grid = fmt::format("grid({}).\n", view.grid);
-  std::string blocks, reachable, fixed, above, failed, clearance, roi, sums;
-  auto pool = [](std::string& out, const std::string& item) {
-    if (!out.empty()) out += ';';
-    out += item;
+/// The observation for a fresh Control of the fras encoding. Per-block facts are handed to the
+/// grounder as symbols through clingo's external functions (`block(B) :- B = @block().`): text
+/// facts cost clingo a parse and a rewrite per statement, which for a 10 × 10 grid was a quarter
+/// of a plan's time. The arm facts are few and stay text. The ground program is the same as for
+/// the context facts of context_facts() (the agreement with the clingo CLI is tested).
+struct Observation {
+  std::string program;  ///< the rules that call the external functions, plus the arm facts
+  std::vector<std::pair<std::string, std::vector<Clingo::Symbol>>> symbols;  ///< @name() → values
+
+  void serve(const char* name, Clingo::SymbolSpanCallback& report) const {
+    for (const auto& [key, values] : symbols) {
+      if (key == name) return report({values.data(), values.size()});
+    }
+    throw std::runtime_error(fmt::format("no external function @{}", name));
+  }
+};
+
+Observation observation_of(const ContextView& view, bool with_sums) {
+  using Clingo::Function;
+  using Clingo::Number;
+  std::vector<Clingo::Symbol> grid{Number(view.grid)}, blocks, reachable, fixed, above, failed, clearance,
+      roi, sums;
+  auto pair = [](Clingo::Symbol a, Clingo::Symbol b) {
+    const std::array<Clingo::Symbol, 2> args{a, b};
+    return Function("", {args.data(), args.size()});
   };
   for (const BlockView& b : view.blocks) {
-    const std::string term = block_term(b.id);
-    pool(blocks, term);
-    if (b.reachable_by) pool(reachable, fmt::format("{},{}", arm_name(*b.reachable_by), term));
-    if (b.fixed) pool(fixed, term);
-    if (b.above_roi) pool(above, term);
-    if (b.failed) pool(failed, term);
-    if (b.clearance_mm >= 0) pool(clearance, fmt::format("{},{}", term, b.clearance_mm));
-    if (b.roi_distance_mm >= 0) pool(roi, fmt::format("{},{}", term, b.roi_distance_mm));
-    if (with_sums) pool(sums, fmt::format("{},{}", term, b.ap_distance_sum_mm));
+    const Clingo::Symbol term = block_symbol(b.id);
+    blocks.push_back(term);
+    if (b.reachable_by) reachable.push_back(pair(arm_symbol(*b.reachable_by), term));
+    if (b.fixed) fixed.push_back(term);
+    if (b.above_roi) above.push_back(term);
+    if (b.failed) failed.push_back(term);
+    if (b.clearance_mm >= 0) clearance.push_back(pair(term, Number(b.clearance_mm)));
+    if (b.roi_distance_mm >= 0) roi.push_back(pair(term, Number(b.roi_distance_mm)));
+    if (with_sums) sums.push_back(pair(term, Number(b.ap_distance_sum_mm)));
   }
-  std::string out = grid;
-  auto add = [&out](const char* name, const std::string& items) {
-    if (!items.empty()) out += fmt::format("{}({}).\n", name, items);
+  Observation obs;
+  auto unary = [&obs](const char* name, std::vector<Clingo::Symbol> values) {
+    obs.program += fmt::format("{}(X) :- X = @{}().\n", name, name);
+    obs.symbols.emplace_back(name, std::move(values));
   };
-  add("block", blocks);
-  add("reachable", reachable);
-  add("fixed", fixed);
-  add("above_roi", above);
-  add("failed", failed);
-  add("clearance", clearance);
-  add("roi_distance", roi);
-  add("ap_distance_sum", sums);
+  auto binary = [&obs](const char* name, std::vector<Clingo::Symbol> values) {
+    obs.program += fmt::format("{}(X,Y) :- (X,Y) = @{}().\n", name, name);
+    obs.symbols.emplace_back(name, std::move(values));
+  };
+  unary("grid", std::move(grid));
+  unary("block", std::move(blocks));
+  unary("fixed", std::move(fixed));
+  unary("above_roi", std::move(above));
+  unary("failed", std::move(failed));
+  binary("reachable", std::move(reachable));
+  binary("clearance", std::move(clearance));
+  binary("roi_distance", std::move(roi));
+  if (with_sums) binary("ap_distance_sum", std::move(sums));
   for (Arm arm : kArms) {
     const ArmView& a = view.arms[arm_index(arm)];
-    if (a.closed_gripper) out += fmt::format("closed_gripper({}).\n", arm_name(arm));
-    if (a.max_height) out += fmt::format("max_height({}).\n", arm_name(arm));
-    if (a.moved) out += fmt::format("moved({}).\n", arm_name(arm));
-    if (a.at) out += fmt::format("at({},{}).\n", arm_name(arm), block_term(*a.at));
-    if (a.in_hand) out += fmt::format("in_hand({},{}).\n", arm_name(arm), block_term(*a.in_hand));
+    if (a.closed_gripper) obs.program += fmt::format("closed_gripper({}).\n", arm_name(arm));
+    if (a.max_height) obs.program += fmt::format("max_height({}).\n", arm_name(arm));
+    if (a.moved) obs.program += fmt::format("moved({}).\n", arm_name(arm));
+    if (a.at) obs.program += fmt::format("at({},{}).\n", arm_name(arm), block_term(*a.at));
+    if (a.in_hand) obs.program += fmt::format("in_hand({},{}).\n", arm_name(arm), block_term(*a.in_hand));
   }
-  if (view.visible_roi) out += "visible_roi.\n";
-  if (view.ignore_aps) out += "ignore_aps.\n";
-  return out;
+  if (view.visible_roi) obs.program += "visible_roi.\n";
+  if (view.ignore_aps) obs.program += "ignore_aps.\n";
+  return obs;
 }
 
 }  // namespace
@@ -435,7 +458,8 @@ struct Reasoner::Impl {
     return !result.is_interrupted();
   }
 
-  Plan run(const ContextView& view, const std::string* facts) {
+  /// `facts`: the observation as text (a context file, or the paper's encoding); `obs`: as symbols.
+  Plan run(const ContextView& view, const std::string* facts, const Observation* obs = nullptr) {
     const auto start = Clock::now();
     check_view(view);
     Plan plan;
@@ -471,14 +495,19 @@ struct Reasoner::Impl {
       ctl = fresh.get();
       const auto g0 = Clock::now();
       ctl->add("base", {}, kb_text.c_str());
-      ctl->add("base", {}, facts ? facts->c_str() : "");
+      ctl->add("base", {}, obs ? obs->program.c_str() : facts ? facts->c_str() : "");
       if (facts && encoding == Encoding::fras && config.objective == Objective::paper &&
           facts->find("ap_distance_sum(") == std::string::npos) {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
       }
       std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
       add_steps(parts, 1, first_horizon(view));
-      ctl->ground(parts);
+      if (obs) {
+        ctl->ground(parts, [obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
+                                 Clingo::SymbolSpanCallback report) { obs->serve(name, report); });
+      } else {
+        ctl->ground(parts);
+      }
       plan.ground_ms += ms_since(g0);
       grounded_horizon = first_horizon(view);
     }
@@ -632,9 +661,12 @@ Plan Reasoner::plan(const Context& context) {
   const ContextView view = view_of(context, cap, sums);
   if (impl_->mode == ReplanMode::reuse) return impl_->run(view, nullptr);
   // The paper's encoding reads the block points (block_point/4): it gets the full rendering.
-  const std::string facts =
-      impl_->encoding == Encoding::paper ? context_to_asp(context, cap) : compact_facts(view, sums);
-  return impl_->run(view, &facts);
+  if (impl_->encoding == Encoding::paper) {
+    const std::string facts = context_to_asp(context, cap);
+    return impl_->run(view, &facts);
+  }
+  const Observation obs = observation_of(view, sums);
+  return impl_->run(view, nullptr, &obs);
 }
 
 Plan Reasoner::plan_asp(const std::string& facts) {

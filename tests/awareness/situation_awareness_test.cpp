@@ -53,12 +53,29 @@ TEST(SituationAwareness, RejectsInvalidConfig) {
   EXPECT_THROW(SituationAwareness(c, ForceConfig{}, lattice(Vec3::Zero()), kArmY), InputError);
 }
 
+TEST(SituationAwareness, PcloseIsDrawnFromTheTopSurfacePointCloudByDefault) {
+  TissueObservation o;
+  o.roi_mm = Vec3::Zero();
+  o.top_points_mm = {Vec3(3.0, 0.0, 5.0), Vec3(9.0, 0.0, 5.0), Vec3(30.0, 0.0, 5.0)};
+  o.tissue_points_mm = o.top_points_mm;
+  o.tissue_points_mm.emplace_back(0.0, 0.0, 0.0);  // a bottom node on the ROI: not in P_t
+  const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
+  EXPECT_EQ(sa.p_close(), (std::vector<std::size_t>{0}));  // |(9, 0, 5)| = 10.3 mm
+  o.top_points_mm[0] = Vec3(3.0, 0.0, 16.0);               // lifted: now more than 10 mm away
+  EXPECT_EQ(sa.visible_count(o), (std::pair<std::size_t, std::size_t>{1, 1}));
+  AwarenessConfig all = grid5();
+  all.close_points = ClosePoints::all;
+  EXPECT_EQ(SituationAwareness(all, ForceConfig{}, o, kArmY).p_close(), (std::vector<std::size_t>{0, 3}));
+}
+
 TEST(SituationAwareness, PcloseIsFixedAtStartStrictlyWithinTheRadius) {
   TissueObservation o;
   o.roi_mm = Vec3::Zero();
   o.top_points_mm = {Vec3(0.0, 0.0, 5.0)};
   o.tissue_points_mm = {Vec3(9.0, 0.0, 0.0), Vec3(10.0, 0.0, 0.0), Vec3(0.0, 0.0, 5.0), Vec3(30.0, 0.0, 0.0)};
-  const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
+  AwarenessConfig all = grid5();
+  all.close_points = ClosePoints::all;
+  const SituationAwareness sa(all, ForceConfig{}, o, kArmY);
   EXPECT_EQ(sa.p_close(), (std::vector<std::size_t>{0, 2}));  // 10 mm exactly is not < 10 mm
   // The far point coming close later does not join P_close.
   o.tissue_points_mm[3] = Vec3(1.0, 0.0, 0.0);
@@ -69,9 +86,9 @@ TEST(SituationAwareness, PcloseIsFixedAtStartStrictlyWithinTheRadius) {
 TissueObservation ten_close_points(int moved, double distance) {
   TissueObservation o;
   o.roi_mm = Vec3::Zero();
-  o.top_points_mm = {Vec3(0.0, 0.0, 5.0)};
-  for (int k = 0; k < 10; ++k) o.tissue_points_mm.emplace_back(0.5 * k, 0.0, 1.0);
-  for (int k = 0; k < moved; ++k) o.tissue_points_mm[static_cast<std::size_t>(k)] = Vec3(0.0, 0.0, distance);
+  for (int k = 0; k < 10; ++k) o.top_points_mm.emplace_back(0.5 * k, 0.0, 1.0);
+  for (int k = 0; k < moved; ++k) o.top_points_mm[static_cast<std::size_t>(k)] = Vec3(0.0, 0.0, distance);
+  o.tissue_points_mm = o.top_points_mm;
   return o;
 }
 
@@ -335,8 +352,14 @@ TEST(SituationAwareness, RejectsObservationsThatDoNotMatchTheStart) {
   TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
   TissueObservation fewer = o;
-  fewer.tissue_points_mm.pop_back();
+  fewer.top_points_mm.pop_back();
   EXPECT_THROW(sa.compute_fluents(fewer, parked()), InputError);
+  AwarenessConfig all = grid5();
+  all.close_points = ClosePoints::all;
+  const SituationAwareness sa_all(all, ForceConfig{}, o, kArmY);
+  fewer = o;
+  fewer.tissue_points_mm.pop_back();
+  EXPECT_THROW(sa_all.compute_fluents(fewer, parked()), InputError);
   TissueObservation broken = o;
   broken.top_points_mm[3].z() = std::nan("");
   EXPECT_THROW(sa.compute_fluents(broken, parked()), SimulationError);
