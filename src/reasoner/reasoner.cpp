@@ -24,6 +24,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kMaxHorizon = 64;
 
+/// clingo 5.4 is not safe for Controls used at the same time in several threads: the ground
+/// callback of one Control can be called for another (potassco/clingo#412) and the symbol table
+/// can hand out wrong symbols under concurrent inserts (potassco/clingo#641); both were seen here
+/// in campaigns on 2 threads. Every use of clingo in this process holds this lock; planning is a
+/// small share of an episode, so campaign threads lose little by it.
+std::mutex& clingo_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -638,9 +648,16 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
                          fmt::format("objective={}", to_string(config.objective))};
 }
 
-Reasoner::~Reasoner() = default;
+Reasoner::~Reasoner() {
+  const std::lock_guard<std::mutex> lock(clingo_mutex());
+  impl_.reset();
+}
 Reasoner::Reasoner(Reasoner&&) noexcept = default;
-Reasoner& Reasoner::operator=(Reasoner&&) noexcept = default;
+Reasoner& Reasoner::operator=(Reasoner&& other) noexcept {
+  const std::lock_guard<std::mutex> lock(clingo_mutex());  // the old Control is destroyed here
+  impl_ = std::move(other.impl_);
+  return *this;
+}
 
 Encoding Reasoner::encoding() const {
   return impl_->encoding;
@@ -650,6 +667,7 @@ ReplanMode Reasoner::mode() const {
 }
 
 Plan Reasoner::plan(const Context& context) {
+  const std::lock_guard<std::mutex> lock(clingo_mutex());
   if (context.grid < 1 || context.blocks.size() != static_cast<std::size_t>(context.grid * context.grid)) {
     throw InputError(fmt::format("context: expected {}×{} blocks, got {}", context.grid, context.grid,
                                  context.blocks.size()));
@@ -670,6 +688,7 @@ Plan Reasoner::plan(const Context& context) {
 }
 
 Plan Reasoner::plan_asp(const std::string& facts) {
+  const std::lock_guard<std::mutex> lock(clingo_mutex());
   const ContextView view = view_of_facts(facts);
   return impl_->run(view, &facts);
 }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 namespace fras::reasoner {
 namespace {
 
@@ -160,6 +162,37 @@ TEST(Reasoner, SameSeedSameResult) {
   EXPECT_EQ(p1.objective, p2.objective);
   EXPECT_EQ(p1.explanation, p2.explanation);
   EXPECT_EQ(action_atoms(r1.plan(a)), action_atoms(p1));  // and on the next call of the episode
+}
+
+TEST(Reasoner, ConcurrentReasonersPlanAsIfAlone) {
+  // Campaign threads each run a Reasoner: their plans must be those of a lone call (clingo 5.4 mixes
+  // up the ground callbacks and symbols of Controls grounding at the same time in two threads).
+  constexpr int kContexts = 12;
+  std::vector<Context> contexts;
+  std::vector<std::vector<std::string>> alone;
+  Reasoner lone(testing::test_config(), Encoding::fras, asp_dir());
+  for (int k = 0; k < kContexts; ++k) {
+    contexts.push_back(random_context(5 + k % 6, 0.3, 100 + static_cast<std::uint64_t>(k)));
+    alone.push_back(action_atoms(lone.plan(contexts.back())));
+  }
+  std::vector<std::vector<std::string>> got[2];
+  auto worker = [&](int id) {
+    Reasoner r(testing::test_config(), Encoding::fras, asp_dir());
+    for (int round = 0; round < 5; ++round) {
+      for (int k = 0; k < kContexts; ++k)
+        got[id].push_back(action_atoms(r.plan(contexts[(k + id) % kContexts])));
+    }
+  };
+  std::thread a(worker, 0), b(worker, 1);
+  a.join();
+  b.join();
+  for (int id = 0; id < 2; ++id) {
+    ASSERT_EQ(got[id].size(), 5u * kContexts);
+    for (std::size_t n = 0; n < got[id].size(); ++n) {
+      EXPECT_EQ(got[id][n], alone[(n % kContexts + static_cast<std::size_t>(id)) % kContexts])
+          << id << " " << n;
+    }
+  }
 }
 
 TEST(Reasoner, ScenarioCFirstGraspIgnoresAttachmentPoints) {
