@@ -234,8 +234,7 @@ void explain(const ContextView& view, Objective objective, Plan& plan) {
         } else if (held && arm.max_height) {
           action.reason = fmt::format(
               "{} release: the force limit stopped the arm at {} and no lateral move is left (it was made, "
-              "or "
-              "the tool is already over the ROI); let go and grasp elsewhere",
+              "or the tool is already over the ROI); let go and grasp elsewhere",
               arm_name(action.arm), block_label(held->id));
         } else {
           action.reason = fmt::format("{} release: open the jaw before grasping", arm_name(action.arm));

@@ -500,7 +500,7 @@ struct TissueSimulation::Impl {
         previous_residual = std::numeric_limits<double>::infinity();
         continue;
       }
-      if (accepted && alpha == 1.0 && !exact) {
+      if (alpha == 1.0 && !exact) {
         // The projected Hessian overestimates the curvature where the exact one is indefinite
         // (compressed, buckling regions) and then walks a long descent path in short steps
         // (seen: 0.05 mm per iteration for 30 iterations at 27 mm lift next to an AP). While

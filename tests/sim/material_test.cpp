@@ -41,6 +41,29 @@ TetPositions random_deformation(std::mt19937& rng, const TetPositions& rest) {
   return x;
 }
 
+/// Central differences of the element energy (→ gradient) and of its gradient (→ Hessian) at x,
+/// node offsets of ±h (m).
+struct CentralDifferences {
+  Vec12 gradient;
+  Mat12 hessian;
+};
+CentralDifferences central_differences(const Material& material, const TetGeometry& geometry,
+                                       const TetPositions& x, double h) {
+  CentralDifferences fd;
+  for (int k = 0; k < 12; ++k) {
+    TetPositions plus = x, minus = x;
+    plus(k % 3, k / 3) += h;
+    minus(k % 3, k / 3) -= h;
+    double ep = 0.0, em = 0.0;
+    Vec12 gp, gm;
+    material.element(geometry, plus, &ep, &gp, nullptr, false);
+    material.element(geometry, minus, &em, &gm, nullptr, false);
+    fd.gradient(k) = (ep - em) / (2 * h);
+    fd.hessian.col(k) = (gp - gm) / (2 * h);
+  }
+  return fd;
+}
+
 TEST_P(MaterialDerivatives, GradientAndHessianMatchCentralDifferences) {
   const auto material = make_material(GetParam().model, lame_from_young(3e3, 0.45));
   const TetPositions rest = rest_tet();
@@ -55,23 +78,10 @@ TEST_P(MaterialDerivatives, GradientAndHessianMatchCentralDifferences) {
     Vec12 gradient;
     Mat12 hessian;
     material->element(geometry, x, &energy, &gradient, &hessian, false);
-    const double h = 1e-8;  // m, against node offsets of mm
-    Vec12 fd_gradient;
-    Mat12 fd_hessian;
-    for (int k = 0; k < 12; ++k) {
-      TetPositions plus = x, minus = x;
-      plus(k % 3, k / 3) += h;
-      minus(k % 3, k / 3) -= h;
-      double ep = 0.0, em = 0.0;
-      Vec12 gp, gm;
-      material->element(geometry, plus, &ep, &gp, nullptr, false);
-      material->element(geometry, minus, &em, &gm, nullptr, false);
-      fd_gradient(k) = (ep - em) / (2 * h);
-      fd_hessian.col(k) = (gp - gm) / (2 * h);
-    }
-    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm() + 1e-12)
+    const CentralDifferences fd = central_differences(*material, geometry, x, 1e-8);  // m, nodes mm apart
+    EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm() + 1e-12)
         << GetParam().name << " trial " << trial;
-    EXPECT_LE((hessian - fd_hessian).norm(), 1e-6 * hessian.norm()) << GetParam().name << " trial " << trial;
+    EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm()) << GetParam().name << " trial " << trial;
     // The generic B^T (dP/dF) B path agrees with any specialised element routine.
     Mat12 generic;
     material->Material::element(geometry, x, nullptr, nullptr, &generic, false);
@@ -167,22 +177,9 @@ TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences
     Mat12 hessian, projected;
     stvk.element(geometry, x, &energy, &gradient, &hessian, false);
     stvk.element(geometry, x, nullptr, nullptr, &projected, true);
-    const double h = 1e-9;
-    Vec12 fd_gradient;
-    Mat12 fd_hessian;
-    for (int k = 0; k < 12; ++k) {
-      TetPositions plus = x, minus = x;
-      plus(k % 3, k / 3) += h;
-      minus(k % 3, k / 3) -= h;
-      double ep = 0.0, em = 0.0;
-      Vec12 gp, gm;
-      stvk.element(geometry, plus, &ep, &gp, nullptr, false);
-      stvk.element(geometry, minus, &em, &gm, nullptr, false);
-      fd_gradient(k) = (ep - em) / (2 * h);
-      fd_hessian.col(k) = (gp - gm) / (2 * h);
-    }
-    EXPECT_LE((gradient - fd_gradient).norm(), 1e-6 * gradient.norm());
-    EXPECT_LE((hessian - fd_hessian).norm(), 1e-6 * hessian.norm());
+    const CentralDifferences fd = central_differences(stvk, geometry, x, 1e-9);
+    EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
+    EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
     Mat12 generic;
     stvk.Material::element(geometry, x, nullptr, nullptr, &generic, false);
     EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm());
