@@ -251,6 +251,25 @@ std::optional<Action> action_of(Clingo::Symbol s, const std::array<std::optional
   return a;
 }
 
+/// The observed arm facts and the two flags of a view as atoms: closed_gripper(A), max_height(A),
+/// moved(A), at(A,B), in_hand(A,B), visible_roi, ignore_aps (facts of a fresh Control, externals
+/// of a reused one).
+std::vector<Clingo::Symbol> arm_atoms(const ContextView& view) {
+  using Clingo::Function;
+  std::vector<Clingo::Symbol> atoms;
+  for (Arm arm : kArms) {
+    const ArmView& a = view.arms[arm_index(arm)];
+    if (a.closed_gripper) atoms.push_back(Function("closed_gripper", {arm_symbol(arm)}));
+    if (a.max_height) atoms.push_back(Function("max_height", {arm_symbol(arm)}));
+    if (a.moved) atoms.push_back(Function("moved", {arm_symbol(arm)}));
+    if (a.at) atoms.push_back(Function("at", {arm_symbol(arm), block_symbol(*a.at)}));
+    if (a.in_hand) atoms.push_back(Function("in_hand", {arm_symbol(arm), block_symbol(*a.in_hand)}));
+  }
+  if (view.visible_roi) atoms.push_back(Function("visible_roi", {}));
+  if (view.ignore_aps) atoms.push_back(Function("ignore_aps", {}));
+  return atoms;
+}
+
 /// The observation for a fresh Control of the fras encoding. Per-block facts are handed to the
 /// grounder as symbols through clingo's external functions (`block(B) :- B = @block().`): text
 /// facts cost clingo a parse and a rewrite per statement, which for a 10 × 10 grid was a quarter
@@ -306,16 +325,10 @@ Observation observation_of(const ContextView& view, bool with_sums) {
   binary("clearance", std::move(clearance));
   binary("roi_distance", std::move(roi));
   if (with_sums) binary("ap_distance_sum", std::move(sums));
-  for (Arm arm : kArms) {
-    const ArmView& a = view.arms[arm_index(arm)];
-    if (a.closed_gripper) obs.program += fmt::format("closed_gripper({}).\n", arm_name(arm));
-    if (a.max_height) obs.program += fmt::format("max_height({}).\n", arm_name(arm));
-    if (a.moved) obs.program += fmt::format("moved({}).\n", arm_name(arm));
-    if (a.at) obs.program += fmt::format("at({},{}).\n", arm_name(arm), block_term(*a.at));
-    if (a.in_hand) obs.program += fmt::format("in_hand({},{}).\n", arm_name(arm), block_term(*a.in_hand));
+  for (const Clingo::Symbol& atom : arm_atoms(view)) {
+    obs.program += atom.to_string();
+    obs.program += ".\n";
   }
-  if (view.visible_roi) obs.program += "visible_roi.\n";
-  if (view.ignore_aps) obs.program += "ignore_aps.\n";
   return obs;
 }
 
@@ -433,16 +446,7 @@ struct Reasoner::Impl {
       if (b.roi_distance_mm > 0) bits("roi_distance_bit", bs, b.roi_distance_mm, 9);
       if (b.ap_distance_sum_mm > 0) bits("ap_distance_sum_bit", bs, b.ap_distance_sum_mm, 16);
     }
-    for (Arm arm : kArms) {
-      const ArmView& a = view.arms[arm_index(arm)];
-      if (a.closed_gripper) atoms.push_back(Function("closed_gripper", {arm_symbol(arm)}));
-      if (a.max_height) atoms.push_back(Function("max_height", {arm_symbol(arm)}));
-      if (a.moved) atoms.push_back(Function("moved", {arm_symbol(arm)}));
-      if (a.at) atoms.push_back(Function("at", {arm_symbol(arm), block_symbol(*a.at)}));
-      if (a.in_hand) atoms.push_back(Function("in_hand", {arm_symbol(arm), block_symbol(*a.in_hand)}));
-    }
-    if (view.visible_roi) atoms.push_back(Function("visible_roi", {}));
-    if (view.ignore_aps) atoms.push_back(Function("ignore_aps", {}));
+    for (const Clingo::Symbol& atom : arm_atoms(view)) atoms.push_back(atom);
     return atoms;
   }
 
