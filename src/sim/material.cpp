@@ -208,20 +208,25 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
       return;
     }
   }
-  const Mat3& S_geo = S;
   // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
-  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k).
+  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k). Written entry by entry into
+  // both triangles: the Eigen block expressions took ~6× longer (bench/sim, issue 3).
   const Mat3 FFt = F * F.transpose();
-  const Eigen::Matrix<double, 4, 4> gSg = geometry.grad.transpose() * S_geo * geometry.grad;
+  const Eigen::Matrix<double, 4, 4> gSg = geometry.grad.transpose() * S * geometry.grad;
   const Eigen::Matrix<double, 4, 4> gg = geometry.grad.transpose() * geometry.grad;
+  Mat12& K = *hessian;
   for (int a = 0; a < 4; ++a) {
     for (int b = a; b < 4; ++b) {
-      Mat3 block =
-          lambda * h.col(a) * h.col(b).transpose() + mu * (gg(a, b) * FFt + h.col(b) * h.col(a).transpose());
-      block.diagonal().array() += gSg(a, b);
-      block *= v;
-      hessian->block<3, 3>(3 * a, 3 * b) = block;
-      if (b != a) hessian->block<3, 3>(3 * b, 3 * a) = block.transpose();
+      const double geometric = v * gSg(a, b), stretch = v * mu * gg(a, b);
+      for (int k = 0; k < 3; ++k) {
+        const double lambda_hbk = v * lambda * h(k, b), mu_hak = v * mu * h(k, a);
+        for (int i = 0; i < 3; ++i) {
+          double entry = lambda_hbk * h(i, a) + mu_hak * h(i, b) + stretch * FFt(i, k);
+          if (i == k) entry += geometric;
+          K(3 * a + i, 3 * b + k) = entry;
+          K(3 * b + k, 3 * a + i) = entry;
+        }
+      }
     }
   }
   if (collapsing) {

@@ -33,9 +33,24 @@ constexpr double kMinStep = 1e-10;
 // ~1e-6 of the weight in some states: ticks used to fail at 1.01e-6 after all halvings.
 constexpr double kFloorFactor = 100.0;
 constexpr double kStepTolerance = 1e-7;  // m
-// A lagged (reused) factorisation is kept while the residual falls at least this much per step;
-// measured (bench/sim, default mesh): 0.5 and 0.8 save 17 % and 27 % CPU per tick for 1 and 4 more
-// Newton iterations, kept at 0.25 for robustness on hard ticks (next to APs).
+// Between refactorisations the Newton step solves the current Hessian by conjugate gradients
+// preconditioned with the lagged factor (the old chord step is PCG's first iterate, scaled): one
+// triangular solve costs ~1/20 of a numeric factorisation on both bench meshes, so a few
+// iterations buy a near-Newton step without a factorisation (measured, BENCHMARKS.md issue 3).
+// kPcgTolerance: the forcing term η of inexact Newton (Eisenstat & Walker 1996); even exact
+// Newton steps cut the residual only 3–7× per iteration on the lift (tent and contact
+// nonlinearity), so η = 0.1 costs no iterations and 1e-3 needed 2× the solves. A PCG stopped at
+// kPcgMaxIterations within kPcgAccept is still taken (its solves are not wasted) and the factor
+// renewed at the next iterate, as after a PCG that needed more than kPcgRefactorIterations (the
+// factor is stale: a fresh one costs less than the solves it saves); worse, or negative
+// curvature, refactorises at once. The convergence test itself (solver.tolerance) is unchanged.
+constexpr double kPcgTolerance = 0.1;
+constexpr int kPcgMaxIterations = 12;
+constexpr double kPcgAccept = 0.5;
+constexpr int kPcgRefactorIterations = 6;
+// With a shifted or projected factor, the factor is also renewed while the residual falls by less
+// than this per step (the exact Hessian is retried at every refactorisation; kept at the 0.25
+// measured for the chord steps before PCG, for robustness on hard ticks next to APs).
 constexpr double kLagRate = 0.25;
 constexpr double kMaxExpansion = 64.0;  // longest step, in projected-Newton steps, see newton()
 constexpr Ordering kDefaultOrdering = Ordering::amd;
@@ -90,7 +105,11 @@ struct TissueSimulation::Impl {
 
   // Newton system on the free dofs: upper triangle in CSC, scatter map per element.
   bool pattern_dirty = true;
-  bool factor_valid = false;  // the factor holds a definite matrix of the current pattern
+  bool factor_valid = false;      // the factor holds a definite matrix of the current pattern
+  bool factor_projected = false;  // ... of the per-element projected Hessian (else the exact one)
+  double factor_shift = 0.0;      // ... plus this τ on the diagonal (N/m), see newton()
+  int pcg_iterations = 0;
+  std::vector<double> pcg_residual, pcg_preconditioned, pcg_direction, pcg_product;  // PCG work
   long factorizations = 0;
   double gravity_scale = 1.0;  // < 1 only while a zero-increment settle is ramped
   bool need_solve = true;
@@ -98,7 +117,12 @@ struct TissueSimulation::Impl {
   std::vector<int> free_index;  // per dof, −1 if Dirichlet
   std::vector<int> free_dofs;   // free dof → global dof
   std::vector<int> col_ptr, row_index;
-  std::vector<int> scatter;   // 144 per tet
+  // Per tet, the entries of its 12×12 Hessian that land in the upper triangle: entry k of tet e
+  // (scatter_begin[e] ≤ k < scatter_begin[e + 1]) adds element entry scatter_local[k] (column-major)
+  // to values[scatter_position[k]]. At most 78 of the 144 per tet, no branch in the hot loop.
+  std::vector<int> scatter_begin;
+  std::vector<std::uint8_t> scatter_local;
+  std::vector<int> scatter_position;
   std::vector<int> diag_pos;  // per free dof
   std::vector<double> values;
   std::unique_ptr<SparseCholesky> cholesky =
@@ -116,6 +140,8 @@ struct TissueSimulation::Impl {
   Eigen::VectorXd last_dx;  // change of x over the last solved tick
   Eigen::Matrix<double, 6, 1> last_tool_increment = Eigen::Matrix<double, 6, 1>::Zero();
   int last_pattern_version = -1;
+  Eigen::VectorXd previous_dx;  // change of x over the tick before, when it had the same increment
+  bool previous_dx_valid = false;
   Eigen::VectorXd velocity;        // m/s (dynamic)
   Eigen::VectorXd inertia_target;  // x̃ (dynamic)
   double inertia_weight = 0.0;     // 1/Δt² of the current sub-step (dynamic)
@@ -234,16 +260,22 @@ struct TissueSimulation::Impl {
       const auto end = row_index.begin() + col_ptr[static_cast<std::size_t>(q + 1)];
       return static_cast<int>(std::lower_bound(begin, end, p) - row_index.begin());
     };
-    scatter.assign(mesh.tets.size() * 144, -1);
+    scatter_begin.assign(mesh.tets.size() + 1, 0);
+    scatter_local.clear();
+    scatter_position.clear();
     for (std::size_t e = 0; e < mesh.tets.size(); ++e) {
       for (int a = 0; a < 12; ++a) {
         const int p = local_free(mesh.tets[e], a);
         if (p < 0) continue;
         for (int b = 0; b < 12; ++b) {
           const int q = local_free(mesh.tets[e], b);
-          if (q >= p) scatter[e * 144 + static_cast<std::size_t>(12 * a + b)] = position(p, q);
+          if (q < p) continue;
+          // Symmetric element matrix: column-major entry 12 a + b is (b, a) = (a, b).
+          scatter_local.push_back(static_cast<std::uint8_t>(12 * a + b));
+          scatter_position.push_back(position(p, q));
         }
       }
+      scatter_begin[e + 1] = static_cast<int>(scatter_position.size());
     }
     diag_pos.resize(static_cast<std::size_t>(nf));
     for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
@@ -288,10 +320,11 @@ struct TissueSimulation::Impl {
             g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
         }
         if (want_hessian) {
-          const int* map = scatter.data() + static_cast<std::size_t>(e) * 144;
-          const double* k = element_hessian.data();  // column-major; symmetric, so (a,b) = (b,a)
-          for (int i = 0; i < 144; ++i) {
-            if (map[i] >= 0) h[static_cast<std::size_t>(map[i])] += k[i];
+          const double* k = element_hessian.data();
+          for (auto i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e)]),
+                    end_i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e) + 1]);
+               i < end_i; ++i) {
+            h[static_cast<std::size_t>(scatter_position[i])] += k[scatter_local[i]];
           }
         }
       }
@@ -369,6 +402,70 @@ struct TissueSimulation::Impl {
     return std::isfinite(energy);
   }
 
+  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values`.
+  void multiply(const std::vector<double>& v, double shift, std::vector<double>& y) const {
+    const std::size_t nf = free_dofs.size();
+    for (std::size_t q = 0; q < nf; ++q) y[q] = shift * v[q];
+    for (std::size_t q = 0; q < nf; ++q) {
+      double column_dot = 0.0;
+      const double vq = v[q];
+      for (int k = col_ptr[q]; k < col_ptr[q + 1]; ++k) {
+        const auto p = static_cast<std::size_t>(row_index[static_cast<std::size_t>(k)]);
+        const double a = values[static_cast<std::size_t>(k)];
+        y[p] += a * vq;
+        if (p != q) column_dot += a * v[p];
+      }
+      y[q] += column_dot;
+    }
+  }
+
+  /// Solves (A + factor_shift I) step = rhs for the matrix in `values` by conjugate gradients
+  /// preconditioned with the current (lagged) factor (Nocedal & Wright, Alg. 5.3), stopping at
+  /// kPcgTolerance or after kPcgMaxIterations. Every iterate is a descent direction while the
+  /// curvature along the search directions stays positive (Steihaug 1983).
+  /// @returns the linear residual reached relative to |rhs|; +∞ on non-positive curvature.
+  double pcg_solve(const std::vector<double>& rhs, std::vector<double>& step) {
+    const std::size_t nf = free_dofs.size();
+    auto& r = pcg_residual;
+    auto& z = pcg_preconditioned;
+    auto& d = pcg_direction;
+    auto& ad = pcg_product;
+    r = rhs;
+    ad.resize(nf);
+    std::fill(step.begin(), step.end(), 0.0);
+    double rhs_norm = 0.0;
+    for (double b : rhs) rhs_norm += b * b;
+    if (!(rhs_norm > 0.0)) return 0.0;
+    cholesky->solve(r, z);
+    d = z;
+    double rz = 0.0;
+    for (std::size_t p = 0; p < nf; ++p) rz += r[p] * z[p];
+    double r_norm = rhs_norm;
+    pcg_iterations = 0;
+    for (int k = 0; k < kPcgMaxIterations; ++k) {
+      ++pcg_iterations;
+      multiply(d, factor_shift, ad);
+      double curvature = 0.0;
+      for (std::size_t p = 0; p < nf; ++p) curvature += d[p] * ad[p];
+      if (!(curvature > 0.0)) return std::numeric_limits<double>::infinity();
+      const double alpha = rz / curvature;
+      r_norm = 0.0;
+      for (std::size_t p = 0; p < nf; ++p) {
+        step[p] += alpha * d[p];
+        r[p] -= alpha * ad[p];
+        r_norm += r[p] * r[p];
+      }
+      if (r_norm <= kPcgTolerance * kPcgTolerance * rhs_norm || k + 1 == kPcgMaxIterations) break;
+      cholesky->solve(r, z);
+      double rz_next = 0.0;
+      for (std::size_t p = 0; p < nf; ++p) rz_next += r[p] * z[p];
+      const double beta = rz_next / rz;
+      rz = rz_next;
+      for (std::size_t p = 0; p < nf; ++p) d[p] = z[p] + beta * d[p];
+    }
+    return std::sqrt(r_norm / rhs_norm);
+  }
+
   double free_residual() const {
     double sum = 0.0;
     for (int dof : free_dofs) sum += gradient(dof) * gradient(dof);
@@ -376,10 +473,13 @@ struct TissueSimulation::Impl {
   }
 
   /// Newton from the current x (Dirichlet nodes already at their targets). The factorisation
-  /// is kept between iterations and ticks while the free-node residual falls at least 4× per
-  /// step (a chord/lagged-Newton step costs one solve instead of one factorisation); otherwise,
-  /// or when a lagged step fails the line search, the Hessian is reassembled and refactorised
-  /// at the current iterate.
+  /// is kept between iterations and ticks; meanwhile each step solves the current Hessian (exact,
+  /// or exact + τ I for a shifted factor) by PCG with the lagged factor as preconditioner (see
+  /// kPcgTolerance). A projected factor gives chord steps (its Hessian costs a 9×9
+  /// eigendecomposition per compressed element, about one factorisation per assembly). The
+  /// Hessian is refactorised at the current iterate when PCG fails or was slow, when the residual
+  /// did not fall (for a shifted or projected factor: fell less than kLagRate), or when a lagged
+  /// step fails the line search.
   ///
   /// Hessian: the exact one is tried first at every refactorisation (where Cholesky succeeds
   /// Newton keeps its quadratic convergence); where it is indefinite, the per-element projected
@@ -399,7 +499,8 @@ struct TissueSimulation::Impl {
     std::vector<double> diagonal;
     double energy = 0.0;
     bool refactor = !factor_valid;
-    bool exact = true;        // the current factor is of the exact Hessian
+    bool refactor_next = false;  // a truncated PCG step was taken: refactorise at the next iterate
+    bool exact = !factor_projected && factor_shift == 0.0;  // the current factor is of the exact Hessian
     bool skip_exact = false;  // the exact Hessian failed at the last refactorisation
     double previous_residual = std::numeric_limits<double>::infinity();
     for (int it = 0;; ++it) {
@@ -411,14 +512,39 @@ struct TissueSimulation::Impl {
         stalled = true;  // a valid state of lower energy than the start: worth resuming from
         return false;
       }
-      if (!refactor && residual > kLagRate * previous_residual) {
+      for (int p = 0; p < nf; ++p)
+        rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
+      // The Hessian in `values` at x: −1 none yet, 0 exact, 1 projected.
+      int assembled = refactor ? static_cast<int>(skip_exact) : -1;
+      // A slow fall keeps the old rule where a fresh factorisation changes the step: a shifted or
+      // projected factor (the exact Hessian is retried at every refactorisation). With an exact
+      // factor PCG already solves the current exact Hessian, so only a residual that did not fall
+      // at all renews it (which also reaches the floor test, that needs a fresh factor).
+      if (!refactor && residual > kLagRate * previous_residual && (!exact || residual >= previous_residual))
         refactor = true;
-        if (!assemble(x, true, true, energy, skip_exact)) return false;
+      if (!refactor && factor_projected) {
+        cholesky->solve(rhs, step);
+      } else if (!refactor) {
+        // Hessian only: the gradient of this x is already in `gradient`.
+        if (!assemble(x, false, true, energy, false)) return false;
+        assembled = 0;
+        // Short of the tolerance the step is kept if it got within kPcgAccept (a descent
+        // direction that reduced the model residual: the solves are not wasted) and the factor
+        // is renewed at the next iterate; a worse one is replaced by a fresh factorisation now.
+        const double reached = pcg_solve(rhs, step);
+        if (reached > kPcgAccept)
+          refactor = true;
+        else if (reached > kPcgTolerance || pcg_iterations > kPcgRefactorIterations)
+          refactor_next = true;
       }
       if (refactor) {
+        if (assembled != static_cast<int>(skip_exact) && !assemble(x, false, true, energy, skip_exact))
+          return false;
         exact = !skip_exact;
         factor_valid = cholesky->factorize(values);
         ++factorizations;
+        factor_projected = skip_exact;
+        factor_shift = 0.0;
         if (!factor_valid && exact) {
           exact = false;
           // Indefinite: first the exact Hessian shifted by τ I (Levenberg–Marquardt; Nocedal &
@@ -440,6 +566,7 @@ struct TissueSimulation::Impl {
             factor_valid = cholesky->factorize(values);
             ++factorizations;
           }
+          factor_shift = applied;
         }
         bool projected = skip_exact;
         if (!factor_valid && !skip_exact) {
@@ -447,13 +574,13 @@ struct TissueSimulation::Impl {
           if (!assemble(x, true, true, energy, true)) return false;
           factor_valid = cholesky->factorize(values);
           ++factorizations;
+          factor_projected = true;
+          factor_shift = 0.0;
         }
         skip_exact = projected && !skip_exact;
         if (!factor_valid) return false;
+        cholesky->solve(rhs, step);
       }
-      for (int p = 0; p < nf; ++p)
-        rhs[static_cast<std::size_t>(p)] = -gradient(free_dofs[static_cast<std::size_t>(p)]);
-      cholesky->solve(rhs, step);
       ++iterations;
       double descent = 0.0, alpha_cap = std::numeric_limits<double>::infinity(), step_max = 0.0;
       for (int p = 0; p < nf; ++p) {
@@ -497,6 +624,7 @@ struct TissueSimulation::Impl {
         if (at_floor) return true;
         if (refactor) return false;
         refactor = true;  // retry this iterate with a fresh Hessian
+        refactor_next = false;
         previous_residual = std::numeric_limits<double>::infinity();
         continue;
       }
@@ -526,7 +654,8 @@ struct TissueSimulation::Impl {
         return std::isfinite(residual) && residual <= kFloorFactor * solver.tolerance;
       }
       previous_residual = residual;
-      refactor = false;
+      refactor = refactor_next;
+      refactor_next = false;
     }
   }
 
@@ -694,6 +823,9 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
         const double scale = increment.dot(s.last_tool_increment) / denominator;
         if (scale > 0.0 && (increment - scale * s.last_tool_increment).norm() <= 1e-6 * increment.norm()) {
           s.x += scale * s.last_dx;
+          // Second order when the tick before moved the tools by the same increment: x(t) along
+          // the lift is smooth, so x_{n+1} ≈ x_n + Δx_n + (Δx_n − Δx_{n−1}).
+          if (s.previous_dx_valid && std::abs(scale - 1.0) <= 1e-6) s.x += s.last_dx - s.previous_dx;
           predicted = true;
         }
       }
@@ -741,6 +873,10 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
     }
   }
   s.gravity_scale = 1.0;
+  const bool same_increment = s.last_pattern_version == s.pattern_version && out.halvings == 0 &&
+                              (increment - s.last_tool_increment).norm() <= 1e-6 * increment.norm();
+  s.previous_dx_valid = same_increment && increment.norm() > 0.0;
+  if (s.previous_dx_valid) s.previous_dx.swap(s.last_dx);
   s.last_dx = s.x - x_tick_start;
   s.last_tool_increment = increment;
   s.last_pattern_version = out.halvings == 0 ? s.pattern_version : -1;
@@ -853,9 +989,13 @@ double TissueSimulation::time_factorization_ms() {
   double energy = 0.0;
   if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
   const double start = now_ms();
-  if (!s.cholesky->factorize(s.values))
-    throw SimulationError("time_factorization_ms: matrix not positive definite");
-  return now_ms() - start;
+  // The timed factor replaces the lagged one that newton() would precondition with next.
+  s.factor_valid = s.cholesky->factorize(s.values);
+  s.factor_projected = true;
+  s.factor_shift = 0.0;
+  const double elapsed = now_ms() - start;
+  if (!s.factor_valid) throw SimulationError("time_factorization_ms: matrix not positive definite");
+  return elapsed;
 }
 
 void TissueSimulation::set_linear_solver(Ordering ordering, Factorization kind) {
