@@ -596,6 +596,13 @@ struct TissueSimulation::Impl {
       double alpha = std::min(1.0, alpha_cap);
       const bool at_floor =
           refactor && residual <= kFloorFactor * solver.tolerance && step_max <= kStepTolerance;
+      if (descent >= 0.0 && !refactor) {
+        // A lagged step that is no descent direction (round-off in PCG): retry with a fresh factor.
+        refactor = true;
+        refactor_next = false;
+        previous_residual = std::numeric_limits<double>::infinity();
+        continue;
+      }
       if (descent >= 0.0) return at_floor;  // the factor is of a definite matrix: round-off only
       const double slack = 1e-13 * (std::abs(energy) + weight * 1e-3);
       const double min_step = refactor ? kMinStep : 1e-3;  // a poor lagged step: refactor instead
