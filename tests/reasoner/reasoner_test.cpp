@@ -6,8 +6,13 @@
 #include "experiments/plan_bench.hpp"
 #include "test_support.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 namespace fras::reasoner {
@@ -242,6 +247,28 @@ TEST(Reasoner, BadInputThrowsInputError) {
   EXPECT_THROW(reasoner.plan_asp("grid(2). block(b(1,1))."), InputError);
   EXPECT_THROW(reasoner.plan_asp("grid(2"), InputError);
   EXPECT_THROW(encoding_from_string("clingo"), InputError);
+}
+
+TEST(Reasoner, KnowledgeBaseThatDoesNotParseIsInputError) {
+  // A copy of asp/ with one rule broken: the error names the file and line, and clingo's message.
+  const auto dir = std::filesystem::temp_directory_path() / "fras_reasoner_test_bad_kb";
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(asp_dir(), dir, std::filesystem::copy_options::recursive);
+  {
+    std::ofstream out(dir / "recovery.lp", std::ios::app);
+    out << "broken(X :- block(X).\n";
+  }
+  try {
+    Reasoner reasoner(testing::test_config(), Encoding::fras, dir);
+    ADD_FAILURE() << "a knowledge base that does not parse was accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    std::ifstream original(asp_dir() / "recovery.lp");
+    const auto lines = std::count(std::istreambuf_iterator<char>(original), {}, '\n');
+    EXPECT_EQ(message.find(fmt::format("{}:{}:", (dir / "recovery.lp").string(), lines + 1)), 0u) << message;
+    EXPECT_NE(message.find("syntax error"), std::string::npos) << message;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
