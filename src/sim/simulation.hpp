@@ -4,8 +4,9 @@
 /// potential
 ///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + d̂) [+ Σ_i m_i/(2Δt²)|x_i − x̃_i|²]
 /// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions.
-/// Projected Newton with CHOLMOD, backtracking line search that never inverts an element and
-/// never lets a node reach the barrier's singularity. Positions at the API are in mm in the
+/// Projected Newton with CHOLMOD (between refactorisations, conjugate gradients on the current
+/// Hessian preconditioned by the lagged factor), backtracking line search that never inverts an
+/// element and never lets a node reach the barrier's singularity. Positions at the API are in mm in the
 /// tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
 ///
 /// Support plane (our choice, documented here): the rigid plane z = 0 is an IPC log barrier
