@@ -6,8 +6,8 @@
 /// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions.
 /// Projected Newton with CHOLMOD (between refactorisations, conjugate gradients on the current
 /// Hessian preconditioned by the lagged factor), backtracking line search that never inverts an
-/// element and never lets a node reach the barrier's singularity. Positions at the API are in mm in the
-/// tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
+/// element and never lets a node reach the barrier's singularity. Positions at the API are in mm
+/// in the tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
 ///
 /// Support plane (our choice, documented here): the rigid plane z = 0 is an IPC log barrier
 /// (Li et al. 2020, "Incremental Potential Contact", Eq. 6) b(d) = −(d − d̂)² ln(d/d̂) for
