@@ -16,7 +16,7 @@ arm(psm1). arm(psm2).
 % distance from B to the nearest fixed block, capped; roi_distance(B,X), the distance from B to the
 % block above the ROI; ap_distance_sum(B,X), the paper's objective, the sum of the distinct
 % distances from B to the fixed blocks (written by the reasoner beside the context). A long-lived
-% solver sets them bit by bit instead (observed_in_bits, part "reuse" below).
+% solver sets them bit by bit instead (asp/reuse.lp).
 
 % --- Initial state: the fluents at t = 0 are the observation ------------------------------------
 closed_gripper(A,0) :- closed_gripper(A), arm(A).
@@ -43,26 +43,3 @@ admissible(A,B) :- reachable(A,B), arm(A), block(B), fixed(B), ignore_aps, not f
 target_arm(A) :- target(A,B).
 % The tool may already be at the grasp point (a re-plan after the reach).
 at_target(A,0) :- at(A,B), target(A,B).
-
-% --- Observed context: external atoms for the current step --------------------------------------
-% Situation awareness (Alg. 2) sets them on the long-lived solver of an episode (C++ driver, re-plan
-% mode reuse). From a context file (clingo CLI, re-plan mode fresh) they are plain facts instead, and
-% this part is not ground: declared over every block they would make every fluent possible
-% everywhere and multiply the ground program.
-#program reuse.
-#external reachable(A,B) : arm(A), block(B).  % the arm nearest in |y| can reach the block point
-#external fixed(B) : block(B).                 % B is close to attachment points (APs)
-#external above_roi(B) : block(B).             % the ROI lies under B
-#external failed(B) : block(B).                % a grasp at B failed before: never chosen again
-#external closed_gripper(A) : arm(A).          % the jaw is closed
-#external at(A,B) : arm(A), block(B).          % the tool tip is at B's point
-#external in_hand(A,B) : arm(A), block(B).     % the arm holds the tissue at B
-#external max_height(A) : arm(A).              % pulling with A is no longer possible (force limit)
-#external moved(A) : arm(A).                   % A already moved laterally with its current grasp
-#external visible_roi.                         % the ROI is exposed
-#external ignore_aps.                          % Scenario C: this grasp selection ignores the APs
-% the numbers the grasp preference weighs, bit by bit (see above)
-observed_in_bits.
-#external clearance_bit(B,K) : block(B), K = 0..7.
-#external roi_distance_bit(B,K) : block(B), K = 0..8.
-#external ap_distance_sum_bit(B,K) : block(B), K = 0..15.

@@ -9,22 +9,16 @@
 % --- Grasp-point preference (§III-A), over the plan's grasp point ---------------------------------
 % Maximising X is minimising C - X for a constant C: the costs stay non-negative (clasp 5.4's
 % multi-shot optimisation can stall on the negative weights of #maximize), and a plan without a
-% grasp point (a lateral move) costs nothing. Each level is written twice: over the values of a
-% context file, and over their binary digits for the long-lived solver (observed_in_bits), where
-% maximising X < 2^n is minimising the weight of the digits of X that are 0.
+% grasp point (a lateral move) costs nothing. asp/reuse.lp writes each level again over the binary
+% digits of the values, for the long-lived solver.
 % objective clearance, priority 2: as far from the APs as needed, i.e. maximise min(clearance, cap);
 % cost 255 - clearance. Scenario C's first grasp ignores the APs: this level is off with ignore_aps.
 #minimize { 255-X@2,A,B : target(A,B), clearance(B,X), not ignore_aps, objective = clearance }.
-#minimize { 2**K@2,A,B,K : target(A,B), K = 0..7, not clearance_bit(B,K), observed_in_bits, not ignore_aps,
-            objective = clearance }.
 % objective paper, priority 2: the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t),
 % fixed(B2,t)}, the sum of the distinct distances to the fixed blocks; cost 65535 - sum.
 #minimize { 65535-X@2,A,B : target(A,B), ap_distance_sum(B,X), not ignore_aps, objective = paper }.
-#minimize { 2**K@2,A,B,K : target(A,B), K = 0..15, not ap_distance_sum_bit(B,K), observed_in_bits,
-            not ignore_aps, objective = paper }.
 % priority 1: as close to the ROI as possible, for a faster exposure.
 #minimize { X@1,A,B : target(A,B), roi_distance(B,X) }.
-#minimize { 2**K@1,A,B,K : target(A,B), roi_distance_bit(B,K), observed_in_bits }.
 % priority 0: equal grasp points are told apart by their grid order, so every run of the same
 % context (clingo CLI, C++ driver, either re-plan mode) returns the same plan.
 #minimize { (J-1)*N+I@0,A : target(A,b(I,J)), grid(N) }.

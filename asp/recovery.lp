@@ -33,11 +33,13 @@ holding(A,t) :- in_hand(A,B,t).
 holding(A,t) :- in_hand_target(A,t).
 release_ok(A,t) :- closed_gripper(A,t), not holding(A,t), not visible_roi(t).
 
+#program base.
 % --- No admissible plan --------------------------------------------------------------------------
-% Decided on the observed state: the ROI is hidden, the current grasp can neither be pulled nor
-% moved, and no admissible grasp point is left. Then the plan is empty and says why.
-progress_possible :- t = 0, visible_roi(0).
-progress_possible :- t = 0, pull_ok(A,B,0).
-progress_possible :- t = 0, lateral(A,R,0).
-progress_possible :- t = 0, admissible(A,B).
-no_plan(no_admissible_grasp) :- t = 0, not progress_possible.
+% Decided on the observed state (t = 0; base is ground with check(0)): the ROI is hidden, the
+% current grasp can neither be pulled nor moved, and no admissible grasp point is left. Then the
+% plan is empty and says why.
+progress_possible :- visible_roi(0).
+progress_possible :- pull_ok(A,B,0).
+progress_possible :- lateral(A,R,0).
+progress_possible :- admissible(A,B).
+no_plan(no_admissible_grasp) :- not progress_possible.

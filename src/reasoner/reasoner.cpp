@@ -38,10 +38,16 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI.
-std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding) {
+/// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI, and
+/// asp/reuse.lp (the observation as externals) only serves the long-lived Control of mode reuse: a
+/// fresh Control would pay for its statements at every plan without grounding them.
+std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding,
+                                            ReplanMode mode) {
   if (encoding == Encoding::paper) return {dir / "baseline" / "paper.lp"};
-  return {dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp", dir / "goal.lp"};
+  std::vector<std::filesystem::path> files{dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp",
+                                           dir / "goal.lp"};
+  if (mode == ReplanMode::reuse) files.push_back(dir / "reuse.lp");
+  return files;
 }
 
 /// Parses the knowledge-base files into statements, each file from `#program base.` on and without
@@ -448,7 +454,7 @@ struct Reasoner::Impl {
     return numbers.at(static_cast<std::size_t>(t));
   }
 
-  /// Observation atoms for the externals of asp/domain.lp (reuse mode).
+  /// Observation atoms for the externals of asp/reuse.lp (reuse mode).
   static std::vector<Clingo::Symbol> observation_atoms(const ContextView& view) {
     using Clingo::Function;
     using Clingo::Number;
@@ -670,7 +676,7 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   impl_->mode = encoding == Encoding::paper ? ReplanMode::fresh : mode;
   {
     const std::lock_guard<std::mutex> lock(clingo_mutex());
-    impl_->kb = parse_kb(kb_files(asp_dir, encoding));
+    impl_->kb = parse_kb(kb_files(asp_dir, encoding, impl_->mode));
   }
   // One solver thread: the same context always gives the same plan. --opt-mode=opt: optimise,
   // reporting every better model, so an interrupted solve still has the best plan found.
