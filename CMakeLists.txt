@@ -13,6 +13,7 @@ option(FRAS_BUILD_TESTS "Build the test suite" ON)
 option(FRAS_BUILD_BENCH "Build the benchmarks" ON)
 option(FRAS_WITH_MPI "Distribute campaigns with MPI" OFF)
 option(FRAS_WERROR "Treat warnings as errors in project code" ON)
+option(FRAS_WITH_TCMALLOC "Link the executables with tcmalloc instead of glibc malloc (faster planning)" ON)
 set(FRAS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(GNUInstallDirs)

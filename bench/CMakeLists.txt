@@ -3,8 +3,8 @@ find_package(benchmark REQUIRED)
 
 # fras_add_bench(NAME sources...)
 function(fras_add_bench name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fras::fras fras_warnings benchmark::benchmark fmt::fmt)
+  add_executable(${name} ${ARGN} ${PROJECT_SOURCE_DIR}/bench/bench_main.cpp)
+  target_link_libraries(${name} PRIVATE fras::fras fras_allocator fras_warnings benchmark::benchmark fmt::fmt)
   target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 

@@ -26,6 +26,17 @@ add_library(fras_clingo INTERFACE)
 target_include_directories(fras_clingo SYSTEM INTERFACE ${FRAS_CLINGO_INCLUDE_DIR})
 target_link_libraries(fras_clingo INTERFACE ${CLINGO_LIBRARY})
 
+# tcmalloc (gperftools' tcmalloc_minimal) as the heap of fras's executables, tests and benchmarks
+# (fras_allocator): clingo's grounder spends about a third of a plan in glibc's malloc and free
+# (BENCHMARKS.md). Linked with --no-as-needed, since nothing calls it by name. Not with sanitizers,
+# which bring their own allocator.
+add_library(fras_allocator INTERFACE)
+if(FRAS_WITH_TCMALLOC AND NOT FRAS_SANITIZE)
+  find_library(TCMALLOC_LIBRARY NAMES tcmalloc_minimal REQUIRED)
+  target_link_libraries(fras_allocator INTERFACE "-Wl,--push-state,--no-as-needed" ${TCMALLOC_LIBRARY}
+                                                 "-Wl,--pop-state")
+endif()
+
 if(FRAS_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
 endif()

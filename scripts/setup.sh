@@ -17,7 +17,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libsuitesparse-dev libopenblas-dev libtbb-dev
+  libsuitesparse-dev libopenblas-dev libtbb-dev libgoogle-perftools-dev
   gringo
   libopenmpi-dev openmpi-bin
   gnuplot-nox clang-format clang-tidy dpkg-dev

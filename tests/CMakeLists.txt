@@ -4,7 +4,7 @@ include(GoogleTest)
 # fras_add_test(NAME sources...): one test executable per module folder.
 function(fras_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fras::fras fras_warnings GTest::gtest_main GTest::gmock fmt::fmt
+  target_link_libraries(${name} PRIVATE fras::fras fras_allocator fras_warnings GTest::gtest_main GTest::gmock fmt::fmt
                                         nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FRAS_BINARY_DIR="${PROJECT_BINARY_DIR}")

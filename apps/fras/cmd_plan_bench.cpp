@@ -2,6 +2,7 @@
 // planning benchmark of §IV-B and Table I on the task reasoner alone (src/experiments/plan_bench).
 
 #include "command.hpp"
+#include "core/allocator.hpp"
 #include "core/errors.hpp"
 #include "experiments/plan_bench.hpp"
 
@@ -69,9 +70,10 @@ int run_plan_bench_command(const CommonOptions& common, const PlanBenchCli& o) {
   options.replan_mode = reasoner::replan_mode_from_string(o.replan);
   options.reasoner = config.reasoner;
   if (!common.json) {
-    fmt::print("plan-bench: encoding {}, re-plan {}, {} runs per cell, objective {}, deadline {} ms\n",
-               o.encoding, o.replan, o.runs, to_string(config.reasoner.objective),
-               config.reasoner.deadline_ms);
+    fmt::print(
+        "plan-bench: encoding {}, re-plan {}, {} runs per cell, objective {}, deadline {} ms, heap {}\n",
+        o.encoding, o.replan, o.runs, to_string(config.reasoner.objective), config.reasoner.deadline_ms,
+        allocator_name());
     fmt::print("{:>3} {:>4} {:>18} {:>18} {:>18} {:>6}\n", "N", "f%", "plan ms", "re-plan B ms",
                "re-plan C ms", "cut");
   }

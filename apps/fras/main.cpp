@@ -1,6 +1,7 @@
 // fras: the command line. Subcommands are in cmd_*.cpp; see DESIGN.md's contract table.
 
 #include "command.hpp"
+#include "core/allocator.hpp"
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
@@ -38,7 +39,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "fras — autonomous tissue retraction with ASP task reasoning, situation awareness "
       "and FE tissue simulation"};
-  app.set_version_flag("--version", std::string("fras ") + FRAS_VERSION);
+  app.set_version_flag("--version",
+                       std::string("fras ") + FRAS_VERSION + ", heap: " + fras::allocator_name());
   app.require_subcommand(1);
   Handler handler;
   add_run_command(app, handler);

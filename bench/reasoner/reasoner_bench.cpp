@@ -88,5 +88,3 @@ BENCHMARK(BM_RegraspReuse)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_InitialPaper)->Arg(5)->Arg(7)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

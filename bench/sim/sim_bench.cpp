@@ -65,5 +65,3 @@ BENCHMARK(BM_Tick)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

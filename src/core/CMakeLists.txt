@@ -1,2 +1,2 @@
-target_sources(fras PRIVATE types.cpp config.cpp context.cpp plan.cpp)
+target_sources(fras PRIVATE types.cpp config.cpp context.cpp plan.cpp allocator.cpp)
 target_link_libraries(fras PRIVATE yaml-cpp fmt::fmt)

@@ -12,6 +12,10 @@ TEST(Cli, VersionPrintsVersionAndExitsZero) {
   const CliResult r = run_cli("--version");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.out.rfind("fras ", 0), 0u) << r.out;
+  // The heap the timings ran on (core/allocator.hpp): tcmalloc unless built without it.
+  EXPECT_NE(r.out.find(FRAS_TCMALLOC ? "heap: tcmalloc (gperftools " : "heap: glibc malloc"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(Cli, HelpListsEverySubcommand) {
