@@ -10,8 +10,9 @@
 #program step(t).
 
 % --- At most one action per step, among those whose pre-conditions hold (the paper's
-% 0 { action(t) : pre-cond(t) } 1). blocked(t) switches off the steps beyond the horizon a
-% long-lived solver is solving for (an external of asp/reuse.lp; without that file, never true).
+% 0 { action(t) : pre-cond(t) } 1). blocked(t) is an external the C++ driver sets, to switch off
+% the steps ground beyond the horizon it is solving for.
+#external blocked(t).
 0 { reach_target(A,t-1) : reach_ok(A,t-1);
     grasp_target(A,t-1) : grasp_ok(A,t-1);
     pull_target(A,t-1) : pull_target_ok(A,t-1);

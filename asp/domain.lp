@@ -1,6 +1,8 @@
 % fras task knowledge (§III-B.1 of the paper): domain, observed context and initial state.
 % The observation vocabulary is the one core/context.cpp renders (no time argument: it is the
-% current step, t = 0); the fluents below carry the time step t.
+% current step, t = 0); the fluents below carry the time step t. Part base is always ground together
+% with check(0) (by clingo's incremental mode and by the C++ driver), so a base rule may read the
+% state at t = 0 that check(0) derives (recovery.lp, goal.lp).
 
 #program base.
 

@@ -26,10 +26,6 @@ observed_in_bits.
 #external roi_distance_bit(B,K) : block(B), K = 0..8.
 #external ap_distance_sum_bit(B,K) : block(B), K = 0..15.
 
-#program step(t).
-% Steps beyond the horizon being solved for are switched off (the choice rule of actions.lp).
-#external blocked(t).
-
 #program base.
 % --- The grasp-point preference of goal.lp over the binary digits -------------------------------
 % Maximising X < 2^n is minimising the weight of the digits of X that are 0; same levels, same

@@ -400,10 +400,72 @@ void write_context_file(const std::filesystem::path& path, const Context& contex
   if (!out) throw InputError(fmt::format("{}: writing the context file failed", path.string()));
 }
 
+/// Interrupts a solve at its deadline. One thread per Reasoner, asleep between plans: starting a
+/// thread per plan cost 60 µs, 3% of a re-plan.
+class Watchdog {
+ public:
+  Watchdog() : thread_([this] { watch(); }) {}
+  ~Watchdog() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  Watchdog(const Watchdog&) = delete;
+  Watchdog& operator=(const Watchdog&) = delete;
+
+  /// Watches `ctl` until `deadline` while alive; once destroyed, `ctl` is never touched again.
+  class Armed {
+   public:
+    Armed(Watchdog& dog, Clingo::Control& ctl, Clock::time_point deadline) : dog_(dog) {
+      {
+        const std::lock_guard<std::mutex> lock(dog_.mutex_);
+        dog_.target_ = &ctl;
+        dog_.deadline_ = deadline;
+      }
+      dog_.cv_.notify_all();
+    }
+    ~Armed() {
+      const std::lock_guard<std::mutex> lock(dog_.mutex_);
+      dog_.target_ = nullptr;
+    }
+    Armed(const Armed&) = delete;
+    Armed& operator=(const Armed&) = delete;
+
+   private:
+    Watchdog& dog_;
+  };
+
+ private:
+  void watch() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+      if (target_ == nullptr) {
+        cv_.wait(lock);
+      } else if (Clock::now() >= deadline_) {
+        target_->interrupt();  // thread-safe in clingo; the lock keeps the Control alive
+        target_ = nullptr;
+      } else {
+        cv_.wait_until(lock, deadline_);
+      }
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  Clingo::Control* target_ = nullptr;
+  Clock::time_point deadline_;
+  bool stop_ = false;
+  std::thread thread_;  // last: started once the members above exist
+};
+
 struct Reasoner::Impl {
   ReasonerConfig config;
   Encoding encoding;
   ReplanMode mode;
+  std::unique_ptr<Watchdog> watchdog = std::make_unique<Watchdog>();
   /// The knowledge base, parsed once: adding the statements to a Control costs a third of adding
   /// the text (0.18 against 0.54 ms at every plan, measured), since clingo's parser runs only once.
   std::vector<Clingo::AST::Statement> kb;
@@ -428,15 +490,31 @@ struct Reasoner::Impl {
                                              [](Clingo::WarningCode, char const*) {});
   }
 
-  /// Steps ground in the first ground call, since each ground call has a fixed cost: fras's
-  /// encoding grounds the 3 steps of a first grasp (reach, grasp, pull) at once, or 1 step when an
-  /// arm already holds tissue (a lateral move or a pull needs one; a regrasp then grows to 4 at once). Only
-  /// a grounding schedule: the horizon still grows one step at a time until a plan exists. The
-  /// paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
+  /// The steps ground with base and check(0), since each ground call has a fixed cost (clingo
+  /// converts and analyses every statement of the parts it grounds: a second call for a regrasp cost
+  /// 18% of the plan). fras's encoding grounds the steps the observed state needs: 3 with no jaw
+  /// closed (reach, grasp, pull); 4 for a grasp that the force limit stopped with no lateral move
+  /// left or a jaw closed on nothing (release first; the conditions of asp/recovery.lp); else 1
+  /// (a pull or a lateral move). The reused Control grounds the 4 steps of the longest recovery once.
+  /// Only a grounding schedule: the horizon still grows one step at a time from 0, the steps beyond
+  /// it switched off by blocked(t), and one more step is ground whenever the horizon passes them.
+  /// The paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
   int first_horizon(const ContextView& view) const {
     if (encoding == Encoding::paper) return 0;
-    const bool holding = view.arms[0].closed_gripper || view.arms[1].closed_gripper;
-    return std::min(holding ? 1 : 3, config.max_horizon);
+    if (mode == ReplanMode::reuse) return std::min(4, config.max_horizon);
+    int steps = 3;
+    for (const ArmView& a : view.arms) {
+      if (!a.closed_gripper) continue;
+      steps = 1;
+      if (!a.in_hand) return std::min(4, config.max_horizon);
+      const BlockView* held = nullptr;
+      for (const BlockView& b : view.blocks) {
+        if (b.id == *a.in_hand) held = &b;
+      }
+      if (a.max_height && (a.moved || (held && (held->fixed || held->above_roi))))
+        return std::min(4, config.max_horizon);
+    }
+    return view.visible_roi ? 0 : std::min(steps, config.max_horizon);
   }
   static void add_steps(std::vector<Clingo::Part>& parts, int from, int to) {
     for (int t = from; t <= to; ++t) {
@@ -518,11 +596,11 @@ struct Reasoner::Impl {
         const auto g0 = Clock::now();
         add_kb(*control);
         control->add("base", {}, domain.c_str());
+        grounded_horizon = first_horizon(view);
         std::vector<Clingo::Part> parts{{"base", {}}, {"reuse", {}}, {"check", {&step_number(0), 1}}};
-        add_steps(parts, 1, first_horizon(view));
+        add_steps(parts, 1, grounded_horizon);
         control->ground(parts);
         plan.ground_ms += ms_since(g0);
-        grounded_horizon = first_horizon(view);
         true_externals.clear();
       }
       ctl = control.get();
@@ -543,8 +621,9 @@ struct Reasoner::Impl {
           facts->find("ap_distance_sum(") == std::string::npos) {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
       }
+      grounded_horizon = first_horizon(view);
       std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
-      add_steps(parts, 1, first_horizon(view));
+      add_steps(parts, 1, grounded_horizon);
       if (obs) {
         ctl->ground(parts, [obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
                                  Clingo::SymbolSpanCallback report) { obs->serve(name, report); });
@@ -552,34 +631,13 @@ struct Reasoner::Impl {
         ctl->ground(parts);
       }
       plan.ground_ms += ms_since(g0);
-      grounded_horizon = first_horizon(view);
     }
 
-    // The deadline: a watchdog interrupts the solve running at that moment (or the next one at
+    // The deadline: the watchdog interrupts the solve running at that moment (or the next one at
     // its start); grounding is not interruptible.
     const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                       std::chrono::duration<double, std::milli>(config.deadline_ms));
-    std::mutex watchdog_mutex;
-    std::condition_variable watchdog_cv;
-    bool planning_done = false;
-    std::thread watchdog([&] {
-      std::unique_lock<std::mutex> lock(watchdog_mutex);
-      if (!watchdog_cv.wait_until(lock, deadline, [&] { return planning_done; })) ctl->interrupt();
-    });
-    struct StopWatchdog {
-      std::mutex& mutex;
-      std::condition_variable& cv;
-      bool& done;
-      std::thread& thread;
-      ~StopWatchdog() {
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          done = true;
-        }
-        cv.notify_all();
-        thread.join();
-      }
-    } stop_watchdog{watchdog_mutex, watchdog_cv, planning_done, watchdog};
+    const Watchdog::Armed armed(*watchdog, *ctl, deadline);
 
     ModelCollector collector;
     bool exhausted = false;
@@ -587,15 +645,12 @@ struct Reasoner::Impl {
     int horizon = 0;
     for (horizon = 0; horizon <= config.max_horizon; ++horizon) {
       if (horizon > grounded_horizon) {
-        // fras: grow to the 4 steps of a regrasp at once (fixed cost per ground call).
-        const int to =
-            encoding == Encoding::fras ? std::min(std::max(horizon, 4), config.max_horizon) : horizon;
         const auto g0 = Clock::now();
         std::vector<Clingo::Part> parts;
-        add_steps(parts, horizon, to);
+        add_steps(parts, horizon, horizon);
         ctl->ground(parts);
         plan.ground_ms += ms_since(g0);
-        grounded_horizon = to;
+        grounded_horizon = horizon;
       }
       for (int t = 0; t <= grounded_horizon; ++t) {
         ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}),

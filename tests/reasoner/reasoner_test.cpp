@@ -92,6 +92,40 @@ TEST(Reasoner, UnsatisfiableContextIsReportedNotHung) {
   }
 }
 
+TEST(Reasoner, HeldGraspIsUsedWhenNoOtherBlockIsAdmissible) {
+  // Only the grasp in hand can still expose the ROI: every other block is unreachable. "No
+  // admissible grasp point" must not be concluded before the recovery rules of the current state
+  // (pull, lateral move) are ground with base (asp/recovery.lp; the driver grounds base first).
+  const Context c = random_context(5, 0.3, 6);
+  BlockId held{};
+  for (const BlockFacts& b : c.blocks) {
+    if (!b.fixed && !b.above_roi && b.reachable_by) held = b.id;
+  }
+  ASSERT_GT(held.i, 0);
+  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
+    Context pulling = stopped_grasp_context(c, held, *c.block(held).reachable_by);
+    for (BlockFacts& b : pulling.blocks) {
+      if (b.id != held) b.reachable_by.reset();
+    }
+    Context stopped = pulling;
+    pulling.arms[arm_index(*c.block(held).reachable_by)].max_height = false;
+    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), mode);
+    const Plan pull = reasoner.plan(pulling);
+    ASSERT_EQ(pull.status, PlanStatus::found) << to_string(mode) << ": " << pull.reason;
+    EXPECT_EQ(action_atoms(pull),
+              std::vector<std::string>{
+                  fmt::format("pull({},{},0)", arm_name(*c.block(held).reachable_by), block_term(held))});
+    const Plan move = reasoner.plan(stopped);
+    ASSERT_EQ(move.status, PlanStatus::found) << to_string(mode) << ": " << move.reason;
+    ASSERT_EQ(move.actions.size(), 1u);
+    EXPECT_EQ(move.actions[0].kind, ActionKind::move);
+    EXPECT_NE(std::find(move.atoms.begin(), move.atoms.end(),
+                        fmt::format("lateral({},{})", arm_name(*c.block(held).reachable_by),
+                                    block_term(*roi_block(c)))),
+              move.atoms.end());
+  }
+}
+
 TEST(Reasoner, HorizonLimitIsReportedAsNoPlan) {
   // Recovery C needs 4 steps; a horizon of 2 cannot hold it and the paper encoding has no
   // no_plan rule, so this exercises the driver's own limit.
