@@ -1,6 +1,7 @@
 // The task reasoner's planning and re-planning times (issue 4): initial plan for N×N grids,
 // re-plans for Scenarios B (lateral move) and C (release and regrasp), with a fresh clingo
-// Control per call and with one Control reused over the episode. Results: BENCHMARKS.md.
+// Control per call (prepared ahead between plans, or built in the call: Cold) and with one Control
+// reused over the episode. Results: BENCHMARKS.md.
 
 #include "core/rng.hpp"
 #include "experiments/plan_bench.hpp"
@@ -25,10 +26,13 @@ fras::Context context_for(int grid, std::uint64_t seed) {
 
 /// Plans one phase repeatedly on a rotating set of 8 contexts; the Reasoner (one episode) is
 /// built outside the timing, as in the episode loop.
-void plan_phase(benchmark::State& state, Phase phase, ReplanMode mode, Encoding encoding) {
+/// `ahead`: reasoner.prepare_ahead, the next Control built between plans (outside the timing, as
+/// an episode's motion would hide it); without it each plan builds its Control itself.
+void plan_phase(benchmark::State& state, Phase phase, ReplanMode mode, Encoding encoding, bool ahead = true) {
   const int grid = static_cast<int>(state.range(0));
   fras::ReasonerConfig config;
   config.deadline_ms = 60000.0;
+  config.prepare_ahead = ahead;
   Reasoner reasoner(config, encoding, fras::reasoner::default_asp_dir(), mode);
   std::vector<fras::Context> contexts;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -47,6 +51,11 @@ void plan_phase(benchmark::State& state, Phase phase, ReplanMode mode, Encoding 
   std::size_t k = 0;
   double ground = 0.0, solve = 0.0;
   for (auto _ : state) {
+    if (ahead) {
+      state.PauseTiming();
+      reasoner.await_prepared();
+      state.ResumeTiming();
+    }
     const fras::Plan p = reasoner.plan(contexts[k++ % contexts.size()]);
     if (p.status != fras::PlanStatus::found) throw std::runtime_error("reasoner_bench: no plan");
     ground += p.ground_ms;
@@ -75,6 +84,15 @@ void BM_RegraspFresh(benchmark::State& s) {
 void BM_RegraspReuse(benchmark::State& s) {
   plan_phase(s, Phase::regrasp, ReplanMode::reuse, Encoding::fras);
 }
+void BM_InitialCold(benchmark::State& s) {
+  plan_phase(s, Phase::initial, ReplanMode::fresh, Encoding::fras, false);
+}
+void BM_LateralCold(benchmark::State& s) {
+  plan_phase(s, Phase::lateral, ReplanMode::fresh, Encoding::fras, false);
+}
+void BM_RegraspCold(benchmark::State& s) {
+  plan_phase(s, Phase::regrasp, ReplanMode::fresh, Encoding::fras, false);
+}
 void BM_InitialPaper(benchmark::State& s) {
   plan_phase(s, Phase::initial, ReplanMode::fresh, Encoding::paper);
 }
@@ -85,6 +103,9 @@ BENCHMARK(BM_LateralFresh)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_LateralReuse)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegraspFresh)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegraspReuse)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InitialCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LateralCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RegraspCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InitialPaper)->Arg(5)->Arg(7)->Unit(benchmark::kMillisecond);
 
 }  // namespace

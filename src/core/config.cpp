@@ -212,6 +212,7 @@ std::vector<Field> make_fields() {
   f.push_back(integer_field("reasoner.max_replans", FRAS_MEMBER(reasoner.max_replans), 0, 100));
   f.push_back(bool_field("reasoner.ignore_aps_first_grasp", FRAS_MEMBER(reasoner.ignore_aps_first_grasp)));
   f.push_back(integer_field("reasoner.max_horizon", FRAS_MEMBER(reasoner.max_horizon), 1, 100));
+  f.push_back(bool_field("reasoner.prepare_ahead", FRAS_MEMBER(reasoner.prepare_ahead)));
   f.push_back(number_field("solver.tolerance", FRAS_MEMBER(solver.tolerance), 0, 1, true));
   f.push_back(
       integer_field("solver.max_newton_iterations", FRAS_MEMBER(solver.max_newton_iterations), 1, 1000));

@@ -83,6 +83,9 @@ struct ReasonerConfig {
   int max_replans = 5;
   bool ignore_aps_first_grasp = false;  ///< Scenario C
   int max_horizon = 12;                 ///< steps the incremental solve may grow to
+  /// Build the clingo Control of the next plan in the background after each plan, while the arms
+  /// move (fresh re-plan mode, fras's encoding): a re-plan then starts from the loaded knowledge base.
+  bool prepare_ahead = true;
 };
 
 struct SolverConfig {

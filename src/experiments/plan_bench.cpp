@@ -121,6 +121,9 @@ std::vector<PlanBenchRow> run_plan_bench(const PlanBenchOptions& options,
         if (aps != options.replan_aps_percent || initial.actions.empty() || !initial.actions.front().block)
           continue;
         const Action& reach = initial.actions.front();
+        // A re-plan follows the motion of the previous plan, during which the Reasoner prepares
+        // its next Control (reasoner.prepare_ahead); the time is from the observation to the plan.
+        episode.await_prepared();
         const Plan lateral = episode.plan(stopped_grasp_context(context, *reach.block, reach.arm));
         tally(lateral);
         lateral_ms.push_back(lateral.total_ms);
@@ -132,6 +135,7 @@ std::vector<PlanBenchRow> run_plan_bench(const PlanBenchOptions& options,
         first.ignore_aps = true;
         tally(episode_c.plan(first));
         if (const std::optional<BlockId> near_ap = nearest_fixed_to_roi(context)) {
+          episode_c.await_prepared();
           const Plan regrasp =
               episode_c.plan(stopped_grasp_context(context, *near_ap, *context.block(*near_ap).reachable_by));
           tally(regrasp);

@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -291,18 +292,53 @@ std::vector<Clingo::Symbol> arm_atoms(const ContextView& view) {
   return atoms;
 }
 
-/// The observation for a fresh Control of the fras encoding. Per-block facts are handed to the
-/// grounder as symbols through clingo's external functions (`block(B) :- B = @block().`): text
-/// facts cost clingo a parse and a rewrite per statement, which for a 10 × 10 grid was a quarter
-/// of a plan's time. The arm facts are few and stay text. The ground program is the same as for
-/// the context facts of context_facts() (the agreement with the clingo CLI is tested).
-struct Observation {
-  std::string program;  ///< the rules that call the external functions, plus the arm facts
-  std::vector<std::pair<std::string, std::vector<Clingo::Symbol>>> symbols;  ///< @name() → values
+/// The observation for a fresh Control of the fras encoding, handed to the grounder as symbols
+/// through clingo's external functions (`block(B) :- B = @block().`), one rule per observed
+/// predicate. Text facts would cost clingo a parse and a rewrite per statement at every plan (a
+/// quarter of a plan's time on a 10 × 10 grid); these rules are parsed once per Reasoner and are
+/// part of the Control prepared ahead. The ground program is the same as for the context facts of
+/// context_facts() (the agreement with the clingo CLI is tested).
+constexpr std::array<std::pair<std::string_view, int>, 16> kObserved{{
+    {"grid", 1},
+    {"block", 1},
+    {"fixed", 1},
+    {"above_roi", 1},
+    {"failed", 1},
+    {"reachable", 2},
+    {"clearance", 2},
+    {"roi_distance", 2},
+    {"ap_distance_sum", 2},
+    {"closed_gripper", 1},
+    {"max_height", 1},
+    {"moved", 1},
+    {"at", 2},
+    {"in_hand", 2},
+    {"visible_roi", 0},
+    {"ignore_aps", 0},
+}};
 
+std::string observation_rules() {
+  std::string rules;
+  for (const auto& [name, arity] : kObserved) {
+    rules += arity == 0   ? fmt::format("{} :- 1 = @{}().\n", name, name)
+             : arity == 1 ? fmt::format("{}(X) :- X = @{}().\n", name, name)
+                          : fmt::format("{}(X,Y) :- (X,Y) = @{}().\n", name, name);
+  }
+  return rules;
+}
+
+struct Observation {
+  std::array<std::vector<Clingo::Symbol>, kObserved.size()> values;  ///< of @name(), as kObserved
+
+  std::vector<Clingo::Symbol>& of(std::string_view name) {
+    for (std::size_t k = 0; k < kObserved.size(); ++k) {
+      if (kObserved[k].first == name) return values[k];
+    }
+    throw std::logic_error(fmt::format("observation: no predicate {}", name));
+  }
   void serve(const char* name, Clingo::SymbolSpanCallback& report) const {
-    for (const auto& [key, values] : symbols) {
-      if (key == name) return report({values.data(), values.size()});
+    for (std::size_t k = 0; k < kObserved.size(); ++k) {
+      if (kObserved[k].first == name) return report({values[k].data(), values[k].size()});
     }
     throw std::runtime_error(fmt::format("no external function @{}", name));
   }
@@ -311,44 +347,29 @@ struct Observation {
 Observation observation_of(const ContextView& view, bool with_sums) {
   using Clingo::Function;
   using Clingo::Number;
-  std::vector<Clingo::Symbol> grid{Number(view.grid)}, blocks, reachable, fixed, above, failed, clearance,
-      roi, sums;
   auto pair = [](Clingo::Symbol a, Clingo::Symbol b) {
     const std::array<Clingo::Symbol, 2> args{a, b};
     return Function("", {args.data(), args.size()});
   };
+  Observation obs;
+  obs.of("grid").push_back(Number(view.grid));
   for (const BlockView& b : view.blocks) {
     const Clingo::Symbol term = block_symbol(b.id);
-    blocks.push_back(term);
-    if (b.reachable_by) reachable.push_back(pair(arm_symbol(*b.reachable_by), term));
-    if (b.fixed) fixed.push_back(term);
-    if (b.above_roi) above.push_back(term);
-    if (b.failed) failed.push_back(term);
-    if (b.clearance_mm >= 0) clearance.push_back(pair(term, Number(b.clearance_mm)));
-    if (b.roi_distance_mm >= 0) roi.push_back(pair(term, Number(b.roi_distance_mm)));
-    if (with_sums) sums.push_back(pair(term, Number(b.ap_distance_sum_mm)));
+    obs.of("block").push_back(term);
+    if (b.reachable_by) obs.of("reachable").push_back(pair(arm_symbol(*b.reachable_by), term));
+    if (b.fixed) obs.of("fixed").push_back(term);
+    if (b.above_roi) obs.of("above_roi").push_back(term);
+    if (b.failed) obs.of("failed").push_back(term);
+    if (b.clearance_mm >= 0) obs.of("clearance").push_back(pair(term, Number(b.clearance_mm)));
+    if (b.roi_distance_mm >= 0) obs.of("roi_distance").push_back(pair(term, Number(b.roi_distance_mm)));
+    if (with_sums) obs.of("ap_distance_sum").push_back(pair(term, Number(b.ap_distance_sum_mm)));
   }
-  Observation obs;
-  auto unary = [&obs](const char* name, std::vector<Clingo::Symbol> values) {
-    obs.program += fmt::format("{}(X) :- X = @{}().\n", name, name);
-    obs.symbols.emplace_back(name, std::move(values));
-  };
-  auto binary = [&obs](const char* name, std::vector<Clingo::Symbol> values) {
-    obs.program += fmt::format("{}(X,Y) :- (X,Y) = @{}().\n", name, name);
-    obs.symbols.emplace_back(name, std::move(values));
-  };
-  unary("grid", std::move(grid));
-  unary("block", std::move(blocks));
-  unary("fixed", std::move(fixed));
-  unary("above_roi", std::move(above));
-  unary("failed", std::move(failed));
-  binary("reachable", std::move(reachable));
-  binary("clearance", std::move(clearance));
-  binary("roi_distance", std::move(roi));
-  if (with_sums) binary("ap_distance_sum", std::move(sums));
   for (const Clingo::Symbol& atom : arm_atoms(view)) {
-    obs.program += atom.to_string();
-    obs.program += ".\n";
+    const auto args = atom.arguments();
+    obs.of(atom.name())
+        .push_back(args.empty()       ? Number(1)
+                   : args.size() == 1 ? args[0]
+                                      : pair(args[0], args[1]));
   }
   return obs;
 }
@@ -461,6 +482,87 @@ class Watchdog {
   std::thread thread_;  // last: started once the members above exist
 };
 
+/// Builds the fresh Control of the next plan in its own thread, after each plan (while the arms
+/// move): a Control with the knowledge base added and rewritten, ready for the observation. The
+/// build takes clingo_mutex() like every use of clingo, so it never runs during a plan; a plan that
+/// finds none ready builds its own.
+class Prepared {
+ public:
+  explicit Prepared(std::function<std::unique_ptr<Clingo::Control>()> build)
+      : build_(std::move(build)), thread_([this] { work(); }) {}
+  ~Prepared() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    const std::lock_guard<std::mutex> lock(clingo_mutex());
+    ready_.reset();
+  }
+  Prepared(const Prepared&) = delete;
+  Prepared& operator=(const Prepared&) = delete;
+
+  /// The prepared Control, or null when none is ready. The caller holds clingo_mutex().
+  std::unique_ptr<Clingo::Control> take() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return std::move(ready_);
+  }
+  /// Asks for the next one.
+  void request() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      wanted_ = true;
+    }
+    cv_.notify_all();
+  }
+  /// Returns once no Control is being or waiting to be built. The caller holds no clingo lock.
+  void await() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return !wanted_ && !building_; });
+  }
+  double last_build_ms() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return build_ms_;
+  }
+
+ private:
+  void work() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (true) {
+      cv_.wait(lock, [this] { return stop_ || wanted_; });
+      if (stop_) return;
+      wanted_ = false;
+      building_ = true;
+      lock.unlock();
+      std::unique_ptr<Clingo::Control> ctl;
+      double ms = 0.0;
+      {
+        const std::lock_guard<std::mutex> clingo(clingo_mutex());
+        const auto start = Clock::now();
+        ctl = build_();
+        ms = ms_since(start);
+        if (ctl && ready_) ready_.reset();  // not taken: replaced (under the clingo lock)
+      }
+      lock.lock();
+      ready_ = std::move(ctl);
+      build_ms_ = ms;
+      building_ = false;
+      cv_.notify_all();
+    }
+  }
+
+  std::function<std::unique_ptr<Clingo::Control>()> build_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::unique_ptr<Clingo::Control> ready_;
+  bool wanted_ = false;
+  bool building_ = false;
+  bool stop_ = false;
+  double build_ms_ = 0.0;
+  std::thread thread_;  // last: started once the members above exist
+};
+
 struct Reasoner::Impl {
   ReasonerConfig config;
   Encoding encoding;
@@ -470,10 +572,26 @@ struct Reasoner::Impl {
   /// the text (0.18 against 0.54 ms at every plan, measured), since clingo's parser runs only once.
   std::vector<Clingo::AST::Statement> kb;
 
-  void add_kb(Clingo::Control& ctl) const {
-    ctl.with_builder([this](Clingo::ProgramBuilder& builder) {
+  /// The rules of observation_rules(), parsed once too (fras's encoding).
+  std::vector<Clingo::AST::Statement> observation;
+  /// The Control of the next plan from an observation (fras, fresh mode, prepare_ahead).
+  std::unique_ptr<Prepared> prepared;
+
+  void add_kb(Clingo::Control& ctl, bool with_observation) const {
+    ctl.with_builder([this, with_observation](Clingo::ProgramBuilder& builder) {
       for (const Clingo::AST::Statement& statement : kb) builder.add(statement);
+      if (!with_observation) return;
+      for (const Clingo::AST::Statement& statement : observation) builder.add(statement);
     });
+  }
+  /// A fresh Control for an observation: the knowledge base and the observation rules added, and
+  /// rewritten (a ground call without parts), so that a plan only grounds and solves. The caller
+  /// holds clingo_mutex().
+  std::unique_ptr<Clingo::Control> observation_control() const {
+    std::unique_ptr<Clingo::Control> ctl = make_control();
+    add_kb(*ctl, true);
+    ctl->ground({});
+    return ctl;
   }
   std::vector<std::string> control_args;
 
@@ -594,7 +712,7 @@ struct Reasoner::Impl {
         std::string domain = fmt::format("grid({}).\n", view.grid);
         for (const BlockView& b : view.blocks) domain += fmt::format("block({}).\n", block_term(b.id));
         const auto g0 = Clock::now();
-        add_kb(*control);
+        add_kb(*control, false);
         control->add("base", {}, domain.c_str());
         grounded_horizon = first_horizon(view);
         std::vector<Clingo::Part> parts{{"base", {}}, {"reuse", {}}, {"check", {&step_number(0), 1}}};
@@ -612,11 +730,16 @@ struct Reasoner::Impl {
       for (const Clingo::Symbol& s : atoms) ctl->assign_external(s, Clingo::TruthValue::True);
       true_externals = atoms;
     } else {
-      fresh = make_control();
-      ctl = fresh.get();
       const auto g0 = Clock::now();
-      add_kb(*ctl);
-      ctl->add("base", {}, obs ? obs->program.c_str() : facts ? facts->c_str() : "");
+      if (obs) {
+        if (prepared) fresh = prepared->take();
+        if (!fresh) fresh = observation_control();
+      } else {
+        fresh = make_control();
+        add_kb(*fresh, false);
+        fresh->add("base", {}, facts ? facts->c_str() : "");
+      }
+      ctl = fresh.get();
       if (facts && encoding == Encoding::fras && config.objective == Objective::paper &&
           facts->find("ap_distance_sum(") == std::string::npos) {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
@@ -708,6 +831,7 @@ struct Reasoner::Impl {
     }
     plan.total_ms = ms_since(start);
     explain(view, config.objective, plan);
+    if (prepared && obs) prepared->request();
     return plan;
   }
 };
@@ -732,22 +856,41 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   {
     const std::lock_guard<std::mutex> lock(clingo_mutex());
     impl_->kb = parse_kb(kb_files(asp_dir, encoding, impl_->mode));
+    if (encoding == Encoding::fras) {
+      const std::string rules = observation_rules();
+      Clingo::parse_program(rules.c_str(), [this](const Clingo::AST::Statement& statement) {
+        impl_->observation.push_back(statement);
+      });
+    }
   }
   // One solver thread: the same context always gives the same plan. --opt-mode=opt: optimise,
   // reporting every better model, so an interrupted solve still has the best plan found.
   impl_->control_args = {"--warn=none", "--opt-mode=opt", "-c",
                          fmt::format("objective={}", to_string(config.objective))};
+  if (config.prepare_ahead && encoding == Encoding::fras && impl_->mode == ReplanMode::fresh) {
+    impl_->prepared =
+        std::make_unique<Prepared>([impl = impl_.get()] { return impl->observation_control(); });
+  }
 }
 
 Reasoner::~Reasoner() {
+  if (impl_) impl_->prepared.reset();  // joins its thread, which takes clingo_mutex() itself
   const std::lock_guard<std::mutex> lock(clingo_mutex());
   impl_.reset();
 }
 Reasoner::Reasoner(Reasoner&&) noexcept = default;
 Reasoner& Reasoner::operator=(Reasoner&& other) noexcept {
+  if (impl_) impl_->prepared.reset();
   const std::lock_guard<std::mutex> lock(clingo_mutex());  // the old Control is destroyed here
   impl_ = std::move(other.impl_);
   return *this;
+}
+
+void Reasoner::await_prepared() {
+  if (impl_->prepared) impl_->prepared->await();
+}
+double Reasoner::last_prepare_ms() const {
+  return impl_->prepared ? impl_->prepared->last_build_ms() : 0.0;
 }
 
 Encoding Reasoner::encoding() const {

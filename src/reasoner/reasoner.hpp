@@ -67,6 +67,15 @@ class Reasoner {
   /// @throws InputError when the facts do not parse or lack grid/1 and block/1.
   Plan plan_asp(const std::string& facts);
 
+  /// Returns once the Control of the next plan is prepared. With reasoner.prepare_ahead (fresh
+  /// re-plan mode, fras's encoding), a Control holding the loaded knowledge base is built in a
+  /// background thread after each plan, while the arms move; the next plan then only grounds and
+  /// solves (a plan that finds none ready builds its own). plan-bench calls this before timing a
+  /// re-plan, as an episode's motion gives that time; without prepare_ahead it returns at once.
+  void await_prepared();
+  /// Milliseconds the last background preparation took (0 when none ran).
+  double last_prepare_ms() const;
+
   Encoding encoding() const;
   ReplanMode mode() const;
 

@@ -172,6 +172,45 @@ TEST(Reasoner, ExternalsAreResetBetweenCalls) {
   EXPECT_EQ(again.objective, expected.objective);
 }
 
+TEST(Reasoner, ControlPreparedAheadPlansAsOneBuiltInTheCall) {
+  // reasoner.prepare_ahead builds the next Control in the background; plans, objectives and the
+  // answer-set atoms must be those of a Control built in the call, over an episode's re-plans.
+  ReasonerConfig cold_config = testing::test_config();
+  cold_config.prepare_ahead = false;
+  Reasoner ahead(testing::test_config(), Encoding::fras, asp_dir());
+  Reasoner cold(cold_config, Encoding::fras, asp_dir());
+  EXPECT_EQ(ahead.last_prepare_ms(), 0.0);
+  for (std::uint64_t seed = 20; seed < 24; ++seed) {
+    const Context c = random_context(7, 0.5, seed);
+    const Plan a = ahead.plan(c);
+    ASSERT_EQ(a.status, PlanStatus::found) << seed;
+    const Context b = stopped_grasp_context(c, *a.actions[0].block, a.actions[0].arm);
+    const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
+    const Context r = stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by);
+    for (const Context* context : {&c, &b, &r}) {
+      ahead.await_prepared();
+      const Plan p = ahead.plan(*context);
+      const Plan q = cold.plan(*context);
+      EXPECT_EQ(action_atoms(p), action_atoms(q)) << seed;
+      EXPECT_EQ(p.objective, q.objective) << seed;
+      EXPECT_EQ(p.atoms, q.atoms) << seed;
+    }
+  }
+  ahead.await_prepared();
+  EXPECT_GT(ahead.last_prepare_ms(), 0.0);
+  EXPECT_EQ(cold.last_prepare_ms(), 0.0);
+}
+
+TEST(Reasoner, ReasonerEndsWhilePreparingAhead) {
+  // Destroyed right after a plan, while its next Control is being built: no hang, no leak under
+  // the sanitizers.
+  const Context c = random_context(10, 0.5, 25);
+  for (int k = 0; k < 20; ++k) {
+    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
+    EXPECT_EQ(reasoner.plan(c).status, PlanStatus::found);
+  }
+}
+
 TEST(Reasoner, FreshAndReusedControlsAgreeOnEpisodes) {
   for (std::uint64_t seed = 20; seed < 26; ++seed) {
     const Context c = random_context(6 + static_cast<int>(seed % 3), 0.5, seed);
