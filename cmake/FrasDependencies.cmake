@@ -31,7 +31,9 @@ target_link_libraries(fras_clingo INTERFACE ${CLINGO_LIBRARY})
 # (BENCHMARKS.md). Linked with --no-as-needed, since nothing calls it by name. Not with sanitizers,
 # which bring their own allocator.
 add_library(fras_allocator INTERFACE)
+set(FRAS_HEAP_TCMALLOC 0)
 if(FRAS_WITH_TCMALLOC AND NOT FRAS_SANITIZE)
+  set(FRAS_HEAP_TCMALLOC 1)
   find_library(TCMALLOC_LIBRARY NAMES tcmalloc_minimal REQUIRED)
   target_link_libraries(fras_allocator INTERFACE "-Wl,--push-state,--no-as-needed" ${TCMALLOC_LIBRARY}
                                                  "-Wl,--pop-state")

@@ -3,7 +3,7 @@ add_executable(cli_test cli_test.cpp run_test.cpp)
 target_link_libraries(cli_test PRIVATE fras_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE FRAS_CLI="$<TARGET_FILE:fras_app>"
                                             FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                            FRAS_TCMALLOC=$<AND:$<BOOL:${FRAS_WITH_TCMALLOC}>,$<NOT:$<BOOL:${FRAS_SANITIZE}>>>)
+                                            FRAS_TCMALLOC=${FRAS_HEAP_TCMALLOC})
 add_dependencies(cli_test fras_app)
 gtest_discover_tests(cli_test WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES LABELS cli)
 
