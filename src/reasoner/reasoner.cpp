@@ -499,6 +499,7 @@ class Prepared {
     thread_.join();
     const std::lock_guard<std::mutex> lock(clingo_mutex());
     ready_.reset();
+    retired_.clear();
   }
   Prepared(const Prepared&) = delete;
   Prepared& operator=(const Prepared&) = delete;
@@ -508,10 +509,13 @@ class Prepared {
     const std::lock_guard<std::mutex> lock(mutex_);
     return std::move(ready_);
   }
-  /// Asks for the next one.
-  void request() {
+  /// Asks for the next one; `used`, the Control of the plan just made, is destroyed by the thread
+  /// too (a quarter of a millisecond that the caller no longer waits for). The caller holds
+  /// clingo_mutex().
+  void request(std::unique_ptr<Clingo::Control> used) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
+      if (used) retired_.push_back(std::move(used));
       wanted_ = true;
     }
     cv_.notify_all();
@@ -539,6 +543,12 @@ class Prepared {
       double ms = 0.0;
       {
         const std::lock_guard<std::mutex> clingo(clingo_mutex());
+        std::vector<std::unique_ptr<Clingo::Control>> used;
+        {
+          const std::lock_guard<std::mutex> relock(mutex_);
+          used.swap(retired_);
+        }
+        used.clear();
         const auto start = Clock::now();
         ctl = build_();
         ms = ms_since(start);
@@ -556,6 +566,7 @@ class Prepared {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::unique_ptr<Clingo::Control> ready_;
+  std::vector<std::unique_ptr<Clingo::Control>> retired_;  ///< used ones, to destroy
   bool wanted_ = false;
   bool building_ = false;
   bool stop_ = false;
@@ -831,7 +842,7 @@ struct Reasoner::Impl {
     }
     plan.total_ms = ms_since(start);
     explain(view, config.objective, plan);
-    if (prepared && obs) prepared->request();
+    if (prepared && obs) prepared->request(std::move(fresh));
     return plan;
   }
 };
