@@ -27,7 +27,7 @@ target_include_directories(fras_clingo SYSTEM INTERFACE ${FRAS_CLINGO_INCLUDE_DI
 target_link_libraries(fras_clingo INTERFACE ${CLINGO_LIBRARY})
 
 # tcmalloc (gperftools' tcmalloc_minimal) as the heap of fras's executables, tests and benchmarks
-# (fras_allocator): clingo's grounder spends about a third of a plan in glibc's malloc and free
+# (fras_allocator): glibc's malloc and free were 28% of a plan's instructions in clingo's grounder
 # (BENCHMARKS.md). Linked with --no-as-needed, since nothing calls it by name. Not with sanitizers,
 # which bring their own allocator.
 add_library(fras_allocator INTERFACE)

@@ -353,16 +353,24 @@ Observation observation_of(const ContextView& view, bool with_sums) {
   };
   Observation obs;
   obs.of("grid").push_back(Number(view.grid));
+  auto& blocks = obs.of("block");
+  auto& reachable = obs.of("reachable");
+  auto& fixed = obs.of("fixed");
+  auto& above = obs.of("above_roi");
+  auto& failed = obs.of("failed");
+  auto& clearance = obs.of("clearance");
+  auto& roi = obs.of("roi_distance");
+  auto& sums = obs.of("ap_distance_sum");
   for (const BlockView& b : view.blocks) {
     const Clingo::Symbol term = block_symbol(b.id);
-    obs.of("block").push_back(term);
-    if (b.reachable_by) obs.of("reachable").push_back(pair(arm_symbol(*b.reachable_by), term));
-    if (b.fixed) obs.of("fixed").push_back(term);
-    if (b.above_roi) obs.of("above_roi").push_back(term);
-    if (b.failed) obs.of("failed").push_back(term);
-    if (b.clearance_mm >= 0) obs.of("clearance").push_back(pair(term, Number(b.clearance_mm)));
-    if (b.roi_distance_mm >= 0) obs.of("roi_distance").push_back(pair(term, Number(b.roi_distance_mm)));
-    if (with_sums) obs.of("ap_distance_sum").push_back(pair(term, Number(b.ap_distance_sum_mm)));
+    blocks.push_back(term);
+    if (b.reachable_by) reachable.push_back(pair(arm_symbol(*b.reachable_by), term));
+    if (b.fixed) fixed.push_back(term);
+    if (b.above_roi) above.push_back(term);
+    if (b.failed) failed.push_back(term);
+    if (b.clearance_mm >= 0) clearance.push_back(pair(term, Number(b.clearance_mm)));
+    if (b.roi_distance_mm >= 0) roi.push_back(pair(term, Number(b.roi_distance_mm)));
+    if (with_sums) sums.push_back(pair(term, Number(b.ap_distance_sum_mm)));
   }
   for (const Clingo::Symbol& atom : arm_atoms(view)) {
     const auto args = atom.arguments();
@@ -636,10 +644,7 @@ struct Reasoner::Impl {
       if (!a.closed_gripper) continue;
       steps = 1;
       if (!a.in_hand) return std::min(4, config.max_horizon);
-      const BlockView* held = nullptr;
-      for (const BlockView& b : view.blocks) {
-        if (b.id == *a.in_hand) held = &b;
-      }
+      const BlockView* held = view.find(*a.in_hand);
       if (a.max_height && (a.moved || (held && (held->fixed || held->above_roi))))
         return std::min(4, config.max_horizon);
     }

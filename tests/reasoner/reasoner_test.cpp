@@ -94,8 +94,8 @@ TEST(Reasoner, UnsatisfiableContextIsReportedNotHung) {
 
 TEST(Reasoner, HeldGraspIsUsedWhenNoOtherBlockIsAdmissible) {
   // Only the grasp in hand can still expose the ROI: every other block is unreachable. "No
-  // admissible grasp point" must not be concluded before the recovery rules of the current state
-  // (pull, lateral move) are ground with base (asp/recovery.lp; the driver grounds base first).
+  // admissible grasp point" (base, asp/recovery.lp) reads the pull and lateral-move rules of
+  // check(0): it holds only while base is ground together with check(0), as the driver does.
   const Context c = random_context(5, 0.3, 6);
   BlockId held{};
   for (const BlockFacts& b : c.blocks) {
