@@ -67,6 +67,15 @@ SparseCholesky::SparseCholesky(Ordering ordering, Factorization kind) : impl_(st
     case Ordering::nesdis: c.method[0].ordering = CHOLMOD_NESDIS; break;
     case Ordering::natural: c.method[0].ordering = CHOLMOD_NATURAL; break;
   }
+  // Relaxed supernodal amalgamation: merge adjacent supernodes of up to 16 columns always, up to 64
+  // while under 80 % explicit zeros, up to 160 under 10 % (CHOLMOD's defaults: 4, 16, 48). The
+  // Newton matrix has 3 × 3 node blocks and the tissue is a thin plate, so the default supernodes
+  // are narrow and the dense BLAS kernels run on small blocks; the wider ones cut a numeric
+  // factorisation by a quarter on both bench meshes (default 9.7 → 7.3 ms, fine 58 → 50 ms with
+  // AMD; measured, BENCHMARKS.md). Wider (32, 128, 256) was slower again on the default mesh.
+  c.nrelax[0] = 16;
+  c.nrelax[1] = 64;
+  c.nrelax[2] = 160;
   c.supernodal = kind == Factorization::simplicial   ? CHOLMOD_SIMPLICIAL
                  : kind == Factorization::supernodal ? CHOLMOD_SUPERNODAL
                                                      : CHOLMOD_AUTO;
