@@ -2,6 +2,7 @@
 
 #include "core/errors.hpp"
 
+#include <cblas.h>
 #include <cholmod.h>
 #include <fmt/format.h>
 
@@ -43,6 +44,10 @@ struct SparseCholesky::Impl {
   cholmod_dense* solution = nullptr;
   cholmod_dense* work_y = nullptr;
   cholmod_dense* work_e = nullptr;
+  // solve_single(): the supernodal values of `factor` in float, valid while single_current.
+  std::vector<float> single_values;
+  std::vector<float> single_x, single_work;
+  bool single_current = false;
 
   void release_matrix() {
     if (factor) cholmod_free_factor(&factor, &common);
@@ -112,6 +117,7 @@ bool SparseCholesky::factorize(const std::vector<double>& values) {
   std::memcpy(impl_->matrix->x, values.data(), values.size() * sizeof(double));
   c.quick_return_if_not_posdef = 1;
   const int ok = cholmod_factorize(impl_->matrix, impl_->factor, &c);
+  impl_->single_current = false;
   return ok && c.status == CHOLMOD_OK;
 }
 
@@ -125,6 +131,54 @@ void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x)
   }
   x.resize(static_cast<std::size_t>(n_));
   std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
+}
+
+void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<double>& x) {
+  Impl& m = *impl_;
+  const cholmod_factor& L = *m.factor;
+  if (!L.is_super || L.xtype != CHOLMOD_REAL) return solve(b, x);
+  const auto nsuper = static_cast<int>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  const int* rows = static_cast<const int*>(L.s);
+  const int* perm = static_cast<const int*>(L.Perm);
+  if (!m.single_current) {
+    const double* values = static_cast<const double*>(L.x);
+    m.single_values.assign(values, values + L.xsize);
+    m.single_x.resize(static_cast<std::size_t>(n_));
+    m.single_work.resize(L.maxesize);
+    m.single_current = true;
+  }
+  float* y = m.single_x.data();
+  float* work = m.single_work.data();
+  const float* lx = m.single_values.data();
+  // P A Pᵀ = L Lᵀ with row k of P A Pᵀ row perm[k] of A: y = P b, L Lᵀ y' = y, x = Pᵀ y'.
+  for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
+  // Each supernode: columns k1..k2 of L stored as a dense column-major block of its rows (the
+  // first ncol are k1..k2, a lower triangle; the rest below it).
+  for (int sn = 0; sn < nsuper; ++sn) {
+    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+    const float* block = lx + px[sn];
+    cblas_strsv(CblasColMajor, CblasLower, CblasNoTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
+    if (below == 0) continue;
+    cblas_sgemv(CblasColMajor, CblasNoTrans, below, ncol, 1.0f, block + ncol, nrow, y + k1, 1, 0.0f, work, 1);
+    const int* r = rows + pi[sn] + ncol;
+    for (int i = 0; i < below; ++i) y[r[i]] -= work[i];
+  }
+  for (int sn = nsuper - 1; sn >= 0; --sn) {
+    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+    const float* block = lx + px[sn];
+    if (below > 0) {
+      const int* r = rows + pi[sn] + ncol;
+      for (int i = 0; i < below; ++i) work[i] = y[r[i]];
+      cblas_sgemv(CblasColMajor, CblasTrans, below, ncol, -1.0f, block + ncol, nrow, work, 1, 1.0f, y + k1,
+                  1);
+    }
+    cblas_strsv(CblasColMajor, CblasLower, CblasTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
+  }
+  x.resize(static_cast<std::size_t>(n_));
+  for (int k = 0; k < n_; ++k) x[static_cast<std::size_t>(perm[k])] = static_cast<double>(y[k]);
 }
 
 double SparseCholesky::factor_nonzeros() const {

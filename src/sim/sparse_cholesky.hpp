@@ -32,6 +32,11 @@ class SparseCholesky {
 
   /// Solves A x = b with the last factorisation.
   void solve(const std::vector<double>& b, std::vector<double>& x);
+  /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
+  /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
+  /// only changes how fast the iteration converges. The copy is made at the first call after each
+  /// factorize(). Falls back to solve() for a simplicial factor.
+  void solve_single(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
   double factor_nonzeros() const;

@@ -1,0 +1,140 @@
+// The CHOLMOD wrapper: solves against a known solution, the single-precision solve used as the
+// Newton solver's preconditioner against the double one, and the simplicial fallback.
+
+#include "sim/sparse_cholesky.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace fras::sim {
+namespace {
+
+/// A 3-D grid operator: 7-point Laplacian plus `shift` on the diagonal, with random positive
+/// off-diagonal weights so that no two columns are alike; upper triangle, compressed columns.
+struct Matrix {
+  int n = 0;
+  std::vector<int> col_ptr, row_index;
+  std::vector<double> values;
+
+  std::vector<double> times(const std::vector<double>& v) const {
+    std::vector<double> y(static_cast<std::size_t>(n), 0.0);
+    for (int c = 0; c < n; ++c) {
+      for (int k = col_ptr[static_cast<std::size_t>(c)]; k < col_ptr[static_cast<std::size_t>(c) + 1]; ++k) {
+        const auto r = static_cast<std::size_t>(row_index[static_cast<std::size_t>(k)]);
+        const double a = values[static_cast<std::size_t>(k)];
+        y[r] += a * v[static_cast<std::size_t>(c)];
+        if (r != static_cast<std::size_t>(c)) y[static_cast<std::size_t>(c)] += a * v[r];
+      }
+    }
+    return y;
+  }
+};
+
+Matrix grid_operator(int side, double shift, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> weight(0.5, 1.5);
+  Matrix m;
+  m.n = side * side * side;
+  auto index = [side](int i, int j, int k) { return (k * side + j) * side + i; };
+  std::vector<double> diagonal(static_cast<std::size_t>(m.n), shift);
+  std::vector<std::vector<std::pair<int, double>>> upper(static_cast<std::size_t>(m.n));
+  for (int k = 0; k < side; ++k) {
+    for (int j = 0; j < side; ++j) {
+      for (int i = 0; i < side; ++i) {
+        const int c = index(i, j, k);
+        for (const int r : {i > 0 ? index(i - 1, j, k) : -1, j > 0 ? index(i, j - 1, k) : -1,
+                            k > 0 ? index(i, j, k - 1) : -1}) {
+          if (r < 0) continue;
+          const double w = weight(rng);
+          upper[static_cast<std::size_t>(c)].emplace_back(r, -w);
+          diagonal[static_cast<std::size_t>(c)] += w;
+          diagonal[static_cast<std::size_t>(r)] += w;
+        }
+      }
+    }
+  }
+  m.col_ptr.push_back(0);
+  for (int c = 0; c < m.n; ++c) {
+    auto& column = upper[static_cast<std::size_t>(c)];
+    std::sort(column.begin(), column.end());
+    for (const auto& [r, a] : column) {
+      m.row_index.push_back(r);
+      m.values.push_back(a);
+    }
+    m.row_index.push_back(c);
+    m.values.push_back(diagonal[static_cast<std::size_t>(c)]);
+    m.col_ptr.push_back(static_cast<int>(m.row_index.size()));
+  }
+  return m;
+}
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0.0, norm = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    diff += (a[k] - b[k]) * (a[k] - b[k]);
+    norm += b[k] * b[k];
+  }
+  return std::sqrt(diff / norm);
+}
+
+std::vector<double> random_vector(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> v(static_cast<std::size_t>(n));
+  for (double& x : v) x = normal(rng);
+  return v;
+}
+
+TEST(SparseCholesky, SolvesAKnownSystem) {
+  const Matrix m = grid_operator(14, 0.1, 1);
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  ASSERT_TRUE(cholesky.factorize(m.values));
+  const std::vector<double> expected = random_vector(m.n, 2);
+  std::vector<double> x;
+  cholesky.solve(m.times(expected), x);
+  EXPECT_LT(relative_difference(x, expected), 1e-10);
+}
+
+TEST(SparseCholesky, SingleSolveAgreesToSinglePrecision) {
+  const Matrix m = grid_operator(14, 0.1, 3);
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  ASSERT_TRUE(cholesky.factorize(m.values));
+  const std::vector<double> b = random_vector(m.n, 4);
+  std::vector<double> exact, single;
+  cholesky.solve(b, exact);
+  cholesky.solve_single(b, single);
+  const double difference = relative_difference(single, exact);
+  // float has a 6e-8 unit round-off and this operator a condition number of ~1e2 (measured 1.4e-7)
+  EXPECT_LT(difference, 1e-5);
+  EXPECT_GT(difference, 0.0) << "the single solve should not be the double one";
+
+  // A new factorisation (other values, same pattern) renews the single-precision copy.
+  Matrix shifted = m;
+  for (int c = 0; c < m.n; ++c)
+    shifted.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] += 5.0;
+  ASSERT_TRUE(cholesky.factorize(shifted.values));
+  cholesky.solve(b, exact);
+  cholesky.solve_single(b, single);
+  EXPECT_LT(relative_difference(single, exact), 1e-5);
+}
+
+TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
+  const Matrix m = grid_operator(6, 0.1, 5);
+  SparseCholesky cholesky(Ordering::amd, Factorization::simplicial);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  ASSERT_TRUE(cholesky.factorize(m.values));
+  const std::vector<double> b = random_vector(m.n, 6);
+  std::vector<double> exact, single;
+  cholesky.solve(b, exact);
+  cholesky.solve_single(b, single);
+  EXPECT_EQ(single, exact);
+}
+
+}  // namespace
+}  // namespace fras::sim
