@@ -53,8 +53,11 @@ void BM_Tick(benchmark::State& state) {
   state.counters["L_nnz"] = s.factor_nonzeros();
 }
 
-// Arguments: element size in 0.1 mm, ordering (0 amd, 1 metis, 2 nesdis), kind (1 simplicial, 2 supernodal).
+// Arguments: element size in 0.1 mm, ordering (0 amd, 1 metis, 2 nesdis, 4 least_fill: AMD or
+// METIS, the default), kind (1 simplicial, 2 supernodal).
 BENCHMARK(BM_Tick)
+    ->Args({50, 4, 2})
+    ->Args({25, 4, 2})
     ->Args({50, 0, 2})
     ->Args({50, 1, 2})
     ->Args({50, 2, 2})

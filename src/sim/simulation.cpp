@@ -56,7 +56,9 @@ constexpr int kPcgRefactorIterations = 6;
 // measured for the chord steps before PCG, for robustness on hard ticks next to APs).
 constexpr double kLagRate = 0.25;
 constexpr double kMaxExpansion = 64.0;  // longest step, in projected-Newton steps, see newton()
-constexpr Ordering kDefaultOrdering = Ordering::amd;
+// AMD or METIS, whichever fills less: equal on the default mesh (AMD kept), METIS 8 % faster per
+// tick on the fine one (BENCHMARKS.md).
+constexpr Ordering kDefaultOrdering = Ordering::least_fill;
 constexpr Factorization kDefaultFactorization = Factorization::automatic;
 constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
 

@@ -71,6 +71,11 @@ SparseCholesky::SparseCholesky(Ordering ordering, Factorization kind) : impl_(st
     case Ordering::metis: c.method[0].ordering = CHOLMOD_METIS; break;
     case Ordering::nesdis: c.method[0].ordering = CHOLMOD_NESDIS; break;
     case Ordering::natural: c.method[0].ordering = CHOLMOD_NATURAL; break;
+    case Ordering::least_fill:
+      c.nmethods = 2;
+      c.method[0].ordering = CHOLMOD_AMD;
+      c.method[1].ordering = CHOLMOD_METIS;
+      break;
   }
   // Relaxed supernodal amalgamation: merge adjacent supernodes of up to 16 columns always, up to 64
   // while under 80 % explicit zeros, up to 160 under 10 % (CHOLMOD's defaults: 4, 16, 48). The
@@ -103,7 +108,15 @@ void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::
   std::memcpy(impl_->matrix->p, col_ptr.data(), col_ptr.size() * sizeof(int));
   std::memcpy(impl_->matrix->i, row_index.data(), nnz * sizeof(int));
   std::fill_n(static_cast<double*>(impl_->matrix->x), nnz, 0.0);
-  impl_->factor = cholmod_analyze(impl_->matrix, &c);
+  {
+    // One analysis at a time in the process: METIS (through CHOLMOD) draws from a process-wide
+    // random state that it seeds at each call, so concurrent orderings (the episodes of a
+    // campaign) changed each other's permutations and the results in the last bits. Analyses are
+    // rare (a grasp, a release), so the lock costs nothing measurable.
+    static std::mutex analysis;
+    const std::lock_guard<std::mutex> lock(analysis);
+    impl_->factor = cholmod_analyze(impl_->matrix, &c);
+  }
   if (!impl_->factor || c.status < CHOLMOD_OK) throw SimulationError("CHOLMOD: symbolic analysis failed");
   impl_->rhs = cholmod_zeros(static_cast<std::size_t>(n), 1, CHOLMOD_REAL, &c);
 }

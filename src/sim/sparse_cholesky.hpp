@@ -9,8 +9,10 @@
 
 namespace fras::sim {
 
-/// Fill-reducing orderings CHOLMOD offers (measured in bench/sim, BENCHMARKS.md).
-enum class Ordering { amd, metis, nesdis, natural };
+/// Fill-reducing orderings CHOLMOD offers (measured in bench/sim, BENCHMARKS.md). least_fill
+/// computes AMD and METIS at each symbolic analysis and keeps the one with the fewer nonzeros in L
+/// (CHOLMOD's choice among the methods it tried): AMD on the default mesh, METIS on the fine one.
+enum class Ordering { amd, metis, nesdis, natural, least_fill };
 /// Simplicial (up-looking, no BLAS) or supernodal (dense BLAS blocks) factorisation.
 enum class Factorization { automatic, simplicial, supernodal };
 

@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace fras::sim {
@@ -134,6 +136,36 @@ TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
   cholesky.solve(b, exact);
   cholesky.solve_single(b, single);
   EXPECT_EQ(single, exact);
+}
+
+/// METIS draws from a process-wide random state: two threads ordering at once used to get other
+/// orderings than one alone (and a campaign other results with --jobs 2 than with --jobs 1).
+TEST(SparseCholesky, MetisOrderingIsTheSameWhenThreadsAnalyseAtOnce) {
+  const Matrix m = grid_operator(12, 0.1, 7);
+  const std::vector<double> b = random_vector(m.n, 8);
+  auto solution = [&m, &b] {
+    SparseCholesky cholesky(Ordering::metis, Factorization::supernodal);
+    cholesky.analyze(m.n, m.col_ptr, m.row_index);
+    EXPECT_TRUE(cholesky.factorize(m.values));
+    std::vector<double> x;
+    cholesky.solve(b, x);
+    return x;
+  };
+  const std::vector<double> alone = solution();
+  constexpr int kRounds = 8;
+  std::array<std::vector<std::vector<double>>, 2> results;
+  {
+    std::array<std::thread, 2> threads;
+    for (std::size_t t = 0; t < threads.size(); ++t) {
+      threads[t] = std::thread([&results, &solution, t] {
+        for (int k = 0; k < kRounds; ++k) results[t].push_back(solution());
+      });
+    }
+    for (std::thread& t : threads) t.join();
+  }
+  for (const auto& per_thread : results) {
+    for (const std::vector<double>& x : per_thread) EXPECT_EQ(x, alone);
+  }
 }
 
 }  // namespace
