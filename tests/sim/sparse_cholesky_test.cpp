@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <thread>
 #include <vector>
@@ -91,27 +92,40 @@ std::vector<double> random_vector(int n, unsigned seed) {
   return v;
 }
 
+/// A factorisation of `m` (analysed and factorised; fails the test if not definite).
+std::unique_ptr<SparseCholesky> factorized(const Matrix& m, Ordering ordering, Factorization kind) {
+  auto cholesky = std::make_unique<SparseCholesky>(ordering, kind);
+  cholesky->analyze(m.n, m.col_ptr, m.row_index);
+  EXPECT_TRUE(cholesky->factorize(m.values));
+  return cholesky;
+}
+
+/// The double and the single-precision solution of A x = b.
+struct Solutions {
+  std::vector<double> exact, single;
+};
+Solutions both_solves(SparseCholesky& cholesky, const std::vector<double>& b) {
+  Solutions x;
+  cholesky.solve(b, x.exact);
+  cholesky.solve_single(b, x.single);
+  return x;
+}
+
 TEST(SparseCholesky, SolvesAKnownSystem) {
   const Matrix m = grid_operator(14, 0.1, 1);
-  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
-  cholesky.analyze(m.n, m.col_ptr, m.row_index);
-  ASSERT_TRUE(cholesky.factorize(m.values));
+  const auto cholesky = factorized(m, Ordering::amd, Factorization::supernodal);
   const std::vector<double> expected = random_vector(m.n, 2);
   std::vector<double> x;
-  cholesky.solve(m.times(expected), x);
+  cholesky->solve(m.times(expected), x);
   EXPECT_LT(relative_difference(x, expected), 1e-10);
 }
 
 TEST(SparseCholesky, SingleSolveAgreesToSinglePrecision) {
   const Matrix m = grid_operator(14, 0.1, 3);
-  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
-  cholesky.analyze(m.n, m.col_ptr, m.row_index);
-  ASSERT_TRUE(cholesky.factorize(m.values));
+  const auto cholesky = factorized(m, Ordering::amd, Factorization::supernodal);
   const std::vector<double> b = random_vector(m.n, 4);
-  std::vector<double> exact, single;
-  cholesky.solve(b, exact);
-  cholesky.solve_single(b, single);
-  const double difference = relative_difference(single, exact);
+  const Solutions x = both_solves(*cholesky, b);
+  const double difference = relative_difference(x.single, x.exact);
   // float has a 6e-8 unit round-off and this operator a condition number of ~1e2 (measured 1.4e-7)
   EXPECT_LT(difference, 1e-5);
   EXPECT_GT(difference, 0.0) << "the single solve should not be the double one";
@@ -120,22 +134,17 @@ TEST(SparseCholesky, SingleSolveAgreesToSinglePrecision) {
   Matrix shifted = m;
   for (int c = 0; c < m.n; ++c)
     shifted.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] += 5.0;
-  ASSERT_TRUE(cholesky.factorize(shifted.values));
-  cholesky.solve(b, exact);
-  cholesky.solve_single(b, single);
-  EXPECT_LT(relative_difference(single, exact), 1e-5);
+  ASSERT_TRUE(cholesky->factorize(shifted.values));
+  const Solutions renewed = both_solves(*cholesky, b);
+  EXPECT_LT(relative_difference(renewed.single, renewed.exact), 1e-5);
+  EXPECT_GT(relative_difference(renewed.exact, x.exact), 1e-3) << "the shift should change the solution";
 }
 
 TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
   const Matrix m = grid_operator(6, 0.1, 5);
-  SparseCholesky cholesky(Ordering::amd, Factorization::simplicial);
-  cholesky.analyze(m.n, m.col_ptr, m.row_index);
-  ASSERT_TRUE(cholesky.factorize(m.values));
-  const std::vector<double> b = random_vector(m.n, 6);
-  std::vector<double> exact, single;
-  cholesky.solve(b, exact);
-  cholesky.solve_single(b, single);
-  EXPECT_EQ(single, exact);
+  const auto cholesky = factorized(m, Ordering::amd, Factorization::simplicial);
+  const Solutions x = both_solves(*cholesky, random_vector(m.n, 6));
+  EXPECT_EQ(x.single, x.exact);
 }
 
 /// METIS draws from a process-wide random state: two threads ordering at once used to get other
@@ -144,11 +153,8 @@ TEST(SparseCholesky, MetisOrderingIsTheSameWhenThreadsAnalyseAtOnce) {
   const Matrix m = grid_operator(12, 0.1, 7);
   const std::vector<double> b = random_vector(m.n, 8);
   auto solution = [&m, &b] {
-    SparseCholesky cholesky(Ordering::metis, Factorization::supernodal);
-    cholesky.analyze(m.n, m.col_ptr, m.row_index);
-    EXPECT_TRUE(cholesky.factorize(m.values));
     std::vector<double> x;
-    cholesky.solve(b, x);
+    factorized(m, Ordering::metis, Factorization::supernodal)->solve(b, x);
     return x;
   };
   const std::vector<double> alone = solution();
