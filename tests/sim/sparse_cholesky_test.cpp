@@ -147,6 +147,15 @@ TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
   EXPECT_EQ(x.single, x.exact);
 }
 
+TEST(SparseCholesky, LeastFillKeepsTheOrderingWithFewerNonzeros) {
+  const Matrix m = grid_operator(12, 0.1, 9);
+  const double amd = factorized(m, Ordering::amd, Factorization::supernodal)->factor_nonzeros();
+  const double metis = factorized(m, Ordering::metis, Factorization::supernodal)->factor_nonzeros();
+  const double least = factorized(m, Ordering::least_fill, Factorization::supernodal)->factor_nonzeros();
+  EXPECT_NE(amd, metis);
+  EXPECT_EQ(least, std::min(amd, metis));
+}
+
 /// METIS draws from a process-wide random state: two threads ordering at once used to get other
 /// orderings than one alone (and a campaign other results with --jobs 2 than with --jobs 1).
 TEST(SparseCholesky, MetisOrderingIsTheSameWhenThreadsAnalyseAtOnce) {
