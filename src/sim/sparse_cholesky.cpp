@@ -50,6 +50,7 @@ struct SparseCholesky::Impl {
   bool single_current = false;
 
   void release_matrix() {
+    single_current = false;  // the copy belongs to the factor freed here
     if (factor) cholmod_free_factor(&factor, &common);
     if (matrix) cholmod_free_sparse(&matrix, &common);
     if (rhs) cholmod_free_dense(&rhs, &common);
