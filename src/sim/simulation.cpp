@@ -20,17 +20,19 @@
 namespace fras::sim {
 namespace {
 
-constexpr double kMm = 1e-3;          // m per mm
-constexpr double kBarrierGap = 5e-6;  // d̂, m (see the header)
+constexpr double kMm = 1e-3;                     // m per mm
+constexpr double kBarrierGapPerDiagonal = 1e-3;  // d̂ / rest bounding-box diagonal (IPC's default)
+constexpr double kBarrierOffset = 5e-6;          // ε, m: no node goes below z = −5 µm
 constexpr double kArmijo = 1e-4;
 constexpr double kMinStep = 1e-10;
 // Secondary convergence test (IPC-style Newton step test, Li et al. 2020 §4): within
 // kFloorFactor × solver.tolerance of the force tolerance, a full Newton step that moves no free
-// node by more than kStepTolerance also ends the solve. 0.1 µm is 2 % of the barrier gap d̂ and
-// 1e-5 of an element; 100 × 1e-6 of the weight is 6e-5 N on the default tissue, far below any
-// force the episode acts on. Needed because the support barrier (stiffness ~1e3 N/m against
-// ~10 N/m of the 3 kPa tissue and the 1e-6 N/m regularisation) puts the attainable residual at
-// ~1e-6 of the weight in some states: ticks used to fail at 1.01e-6 after all halvings.
+// node by more than kStepTolerance also ends the solve. 0.1 µm is 2 % of the barrier offset ε
+// and 1e-5 of an element; 100 × 1e-6 of the weight is 6e-5 N on the default tissue, far below
+// any force the episode acts on. Needed because the support barrier (stiffness up to ~1e3 N/m
+// near its singularity against ~10 N/m of the 3 kPa tissue and the 1e-6 N/m regularisation)
+// puts the attainable residual at ~1e-6 of the weight in some states: ticks used to fail at
+// 1.01e-6 after all halvings.
 constexpr double kFloorFactor = 100.0;
 constexpr double kStepTolerance = 1e-7;  // m
 // Between refactorisations the Newton step solves the current Hessian by conjugate gradients
@@ -69,17 +71,21 @@ double now_ms() {
       .count();
 }
 
-// IPC barrier b(d) = −(d − d̂)² ln(d/d̂) and its first two derivatives (d < d̂).
-double barrier(double d) {
-  return -(d - kBarrierGap) * (d - kBarrierGap) * std::log(d / kBarrierGap);
-}
-double barrier_d1(double d) {
-  return -2.0 * (d - kBarrierGap) * std::log(d / kBarrierGap) - (d - kBarrierGap) * (d - kBarrierGap) / d;
-}
-double barrier_d2(double d) {
-  const double r = (d - kBarrierGap) / d;
-  return -2.0 * std::log(d / kBarrierGap) - 4.0 * r + r * r;
-}
+// The support plane's IPC barrier (Li et al. 2020, Eq. 6) on the gap d = z + ε of a node:
+// b(d) = −(d − d̂)² ln(d/d̂) for d < d̂, zero beyond, with its first two derivatives.
+struct SupportBarrier {
+  double gap = 0.0;     // d̂, m: the width of the layer in which contact acts
+  double offset = 0.0;  // ε, m: how far below z = 0 the singularity d = 0 lies
+
+  double distance(double z) const { return z + offset; }
+  bool active(double d) const { return d < gap; }
+  double energy(double d) const { return -(d - gap) * (d - gap) * std::log(d / gap); }
+  double d1(double d) const { return -2.0 * (d - gap) * std::log(d / gap) - (d - gap) * (d - gap) / d; }
+  double d2(double d) const {
+    const double r = (d - gap) / d;
+    return -2.0 * std::log(d / gap) - 4.0 * r + r * r;
+  }
+};
 
 }  // namespace
 
@@ -98,6 +104,7 @@ struct TissueSimulation::Impl {
   Eigen::VectorXd mass;               // lumped nodal mass, kg
   double weight = 0.0;                // N
   double gravity = 0.0;               // m/s²
+  SupportBarrier barrier;             // the support plane's barrier, see the header
   double kappa = 0.0;                 // barrier stiffness, N/m
   bool support = true;
 
@@ -190,10 +197,18 @@ struct TissueSimulation::Impl {
     gravity = tissue.gravity_m_s2;
     weight = mass.sum() * gravity;
     support = tissue.support;
-    // κ: the barrier force κ|b'(d̂/2)| carries 10× the mean bottom-node weight.
+    // d̂ from the rest bounding box (IPC's default), κ so that the barrier force κ|b'(d̂/2)|
+    // carries 10× the mean bottom-node weight.
+    Eigen::Vector3d low = rest.segment<3>(0), high = low;
+    for (int i = 1; i < n; ++i) {
+      low = low.cwiseMin(rest.segment<3>(3 * i));
+      high = high.cwiseMax(rest.segment<3>(3 * i));
+    }
+    barrier.gap = std::max(kBarrierGapPerDiagonal * (high - low).norm(), 2.0 * kBarrierOffset);
+    barrier.offset = kBarrierOffset;
     const double bottom = static_cast<double>(std::max<std::size_t>(1, mesh.bottom_nodes.size()));
     const double load = std::max(weight, mass.sum() * 9.81) / bottom;
-    kappa = 10.0 * load / std::abs(barrier_d1(0.5 * kBarrierGap));
+    kappa = 10.0 * load / std::abs(barrier.d1(0.5 * barrier.gap));
 
     kind.assign(static_cast<std::size_t>(n), kFree);
     for (int v : mesh.bottom_nodes) {
@@ -378,15 +393,15 @@ struct TissueSimulation::Impl {
         }
       }
       if (support) {
-        const double d = z + kBarrierGap;
+        const double d = barrier.distance(z);
         if (d <= 0.0) return false;
-        if (d < kBarrierGap) {
-          energy += kappa * barrier(d);
-          if (want_gradient) gradient(3 * i + 2) += kappa * barrier_d1(d);
+        if (barrier.active(d)) {
+          energy += kappa * barrier.energy(d);
+          if (want_gradient) gradient(3 * i + 2) += kappa * barrier.d1(d);
           if (want_hessian) {
             values[static_cast<std::size_t>(
                 diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])])] +=
-                kappa * barrier_d2(d);
+                kappa * barrier.d2(d);
           }
         }
       }
@@ -596,7 +611,7 @@ struct TissueSimulation::Impl {
         step_max = std::max(step_max, std::abs(s));
         // Never reach the barrier's singularity d = 0: move at most 90 % of the way there.
         if (support && dof % 3 == 2 && s < 0.0)
-          alpha_cap = std::min(alpha_cap, 0.9 * (x(dof) + kBarrierGap) / -s);
+          alpha_cap = std::min(alpha_cap, 0.9 * barrier.distance(x(dof)) / -s);
       }
       double alpha = std::min(1.0, alpha_cap);
       const bool at_floor =
@@ -960,8 +975,8 @@ std::vector<Vec3> TissueSimulation::support_forces_n() const {
   if (!s.support) return out;
   for (int i = 0; i < s.n; ++i) {
     if (s.kind[static_cast<std::size_t>(i)] != kFree) continue;
-    const double d = s.x(3 * i + 2) + kBarrierGap;
-    if (d < kBarrierGap) out[static_cast<std::size_t>(i)].z() = -s.kappa * barrier_d1(d);
+    const double d = s.barrier.distance(s.x(3 * i + 2));
+    if (s.barrier.active(d)) out[static_cast<std::size_t>(i)].z() = -s.kappa * s.barrier.d1(d);
   }
   return out;
 }

@@ -11,10 +11,17 @@
 ///
 /// Support plane (our choice, documented here): the rigid plane z = 0 is an IPC log barrier
 /// (Li et al. 2020, "Incremental Potential Contact", Eq. 6) b(d) = −(d − d̂)² ln(d/d̂) for
-/// d < d̂, zero beyond, acting on d = z + d̂ with d̂ = 5 µm. The barrier is zero in the rest
-/// state (bottom nodes at z = 0 have d = d̂), so resting tissue sinks into the top 5 µm at
-/// most and no node ever goes below z = −5 µm: the line search caps every step so that d stays
-/// positive. κ is set so that the barrier carries 10× the mean bottom-node weight at d = d̂/2.
+/// d < d̂, zero beyond, acting on d = z + ε. d̂ is IPC's default, 1e-3 of the rest mesh's
+/// bounding-box diagonal (0.156 mm on the default 100 × 120 × 5 mm tissue); ε = 5 µm puts the
+/// barrier's singularity just below the plane, so no node ever goes below z = −5 µm (the line
+/// search caps every step so that d stays positive). κ is set so that the barrier carries 10×
+/// the mean bottom-node weight at d = d̂/2. Resting tissue therefore floats in the contact
+/// layer, within d̂ of the plane (bottom nodes at 0.10–0.14 mm on the default tissue), as IPC's
+/// contacts do. A 5 µm layer (d̂ = ε, the first choice) made the barrier's stiffness change by
+/// orders of magnitude as a node lifted off by a few µm, so the lagged factor stopped being a
+/// good preconditioner and Newton converged slowly along the lift-off front (1.7
+/// factorisations and 6 Newton iterations per tick against 0.3 and 3.8 measured with IPC's d̂;
+/// BENCHMARKS.md, issue 3).
 
 #include "core/config.hpp"
 #include "core/observation.hpp"
