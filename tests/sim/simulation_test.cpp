@@ -11,6 +11,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -96,6 +98,28 @@ TEST(StaticBalance, SupportAndApReactionsSumToTheWeight) {
   EXPECT_NEAR(support + aps, weight, 0.005 * weight) << "support " << support << " N, APs " << aps << " N";
   EXPECT_GT(support, 0.5 * weight);  // most of it rests on the support
   EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm);
+}
+
+TEST(StaticBalance, RestingTissueLiesInTheContactLayer) {
+  // The support barrier acts within d̂ = 1e-3 of the rest bounding-box diagonal of the plane
+  // (simulation.hpp): resting tissue floats in that layer, never below z = −5 µm.
+  Config c;
+  c.solver.threads = 1;
+  const TetMesh mesh = make_box_mesh(c.tissue);
+  const double gap_mm = 1e-3 * std::sqrt(100.0 * 100.0 + 120.0 * 120.0 + 5.0 * 5.0);
+  TissueSimulation s(c, mesh, {{Vec3(-35, -45, 0), 5.0}, {Vec3(35, 45, 0), 5.0}});
+  ASSERT_TRUE(s.step({Vec3::Zero(), Vec3::Zero()}).solved);
+  const auto p = s.positions_mm();
+  double low = 1e300, high = -1e300;
+  for (int v : mesh.bottom_nodes) {
+    if (std::find(s.attachment_nodes().begin(), s.attachment_nodes().end(), v) != s.attachment_nodes().end())
+      continue;
+    low = std::min(low, p[static_cast<std::size_t>(v)].z());
+    high = std::max(high, p[static_cast<std::size_t>(v)].z());
+  }
+  EXPECT_GE(low, -0.005);
+  EXPECT_LT(high, gap_mm);
+  EXPECT_GT(high, 0.0) << "the barrier carries the tissue above the plane";
 }
 
 TEST(StaticBalance, HangingFromOneGraspToolForceEqualsTheWeight) {
