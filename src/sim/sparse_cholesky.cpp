@@ -11,8 +11,12 @@
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <vector>
 
 extern "C" void openblas_set_num_threads(int threads);
+// LAPACK (OpenBLAS ships it): inverse of a triangular matrix, in place.
+extern "C" void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda,
+                        int* info);
 
 namespace fras::sim {
 namespace {
@@ -47,6 +51,7 @@ struct SparseCholesky::Impl {
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
   std::vector<float> single_x, single_work;
+  std::vector<double> single_inverse;  // one diagonal block while the copy is made
   bool single_current = false;
 
   void release_matrix() {
@@ -162,6 +167,25 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
     m.single_values.assign(values, values + L.xsize);
     m.single_x.resize(static_cast<std::size_t>(n_));
     m.single_work.resize(L.maxesize);
+    // Each diagonal block L₁₁ (lower triangle, leading dimension nrow) becomes L₁₁⁻¹.
+    std::vector<double>& inverse = m.single_inverse;
+    for (int sn = 0; sn < nsuper; ++sn) {
+      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
+      const double* block = values + px[sn];
+      inverse.assign(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(ncol), 0.0);
+      for (int j = 0; j < ncol; ++j) {
+        for (int i = j; i < ncol; ++i) inverse[static_cast<std::size_t>(i + j * ncol)] = block[i + j * nrow];
+      }
+      int info = 0;
+      dtrtri_("L", "N", &ncol, inverse.data(), &ncol, &info);
+      if (info != 0)
+        throw SimulationError(fmt::format("LAPACK dtrtri: singular diagonal block in supernode {}", sn));
+      float* out = m.single_values.data() + px[sn];
+      for (int j = 0; j < ncol; ++j) {
+        for (int i = j; i < ncol; ++i)
+          out[i + j * nrow] = static_cast<float>(inverse[static_cast<std::size_t>(i + j * ncol)]);
+      }
+    }
     m.single_current = true;
   }
   float* y = m.single_x.data();
@@ -170,11 +194,11 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   // P A Pᵀ = L Lᵀ with row k of P A Pᵀ row perm[k] of A: y = P b, L Lᵀ y' = y, x = Pᵀ y'.
   for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
   // Each supernode: columns k1..k2 of L stored as a dense column-major block of its rows (the
-  // first ncol are k1..k2, a lower triangle; the rest below it).
+  // first ncol are k1..k2, a lower triangle, here inverted; the rest below it).
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
     const float* block = lx + px[sn];
-    cblas_strsv(CblasColMajor, CblasLower, CblasNoTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
+    cblas_strmv(CblasColMajor, CblasLower, CblasNoTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
     if (below == 0) continue;
     cblas_sgemv(CblasColMajor, CblasNoTrans, below, ncol, 1.0f, block + ncol, nrow, y + k1, 1, 0.0f, work, 1);
     const int* r = rows + pi[sn] + ncol;
@@ -189,7 +213,7 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
       cblas_sgemv(CblasColMajor, CblasTrans, below, ncol, -1.0f, block + ncol, nrow, work, 1, 1.0f, y + k1,
                   1);
     }
-    cblas_strsv(CblasColMajor, CblasLower, CblasTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
+    cblas_strmv(CblasColMajor, CblasLower, CblasTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
   }
   x.resize(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[static_cast<std::size_t>(perm[k])] = static_cast<double>(y[k]);

@@ -37,7 +37,10 @@ class SparseCholesky {
   /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
   /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
   /// only changes how fast the iteration converges. The copy is made at the first call after each
-  /// factorize(). Falls back to solve() for a simplicial factor.
+  /// factorize(), with each supernode's diagonal block replaced by its inverse (LAPACK dtrtri, in
+  /// double before rounding), so that the solves multiply by the triangles (strmv) instead of
+  /// solving with them (strsv, a dependent chain): 15 % less time per solve on the default mesh,
+  /// 6 % on the fine one (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
   void solve_single(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
