@@ -63,6 +63,19 @@ constexpr double kMaxExpansion = 64.0;  // longest step, in projected-Newton ste
 constexpr Ordering kDefaultOrdering = Ordering::least_fill;
 constexpr Factorization kDefaultFactorization = Factorization::automatic;
 constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
+// Lazy exact Hessian (Newton with a slightly inexact Jacobian): an element whose deformation
+// gradient moved by at most kHessianReuse (each entry) since its Hessian was last computed keeps
+// that Hessian in the assembled matrix. The Hessian of every material here is smooth in F, so the
+// reused entries are off by ~1e-3 relative, two orders under the PCG forcing term kPcgTolerance;
+// the gradient, the energy and the convergence test are always exact. On the bench's lift 65 %
+// (default mesh) and 67 % (fine) of the element Hessians are reused, Newton iterations per tick
+// unchanged (3.9, 3.5); at 3e-3 the fine mesh took 3.75, at 1e-2 the default 4.0 (BENCHMARKS.md).
+// Elements compressed below kHessianReuseMinJ (the collapse barrier's range and beyond) are
+// always recomputed; the per-thread sums are rebuilt from zero every kHessianRebuild assemblies
+// and after every pattern change, so round-off from the incremental updates cannot accumulate.
+constexpr double kHessianReuse = 1e-3;
+constexpr double kHessianReuseMinJ = 0.5;
+constexpr int kHessianRebuild = 100;
 
 enum NodeKind : std::uint8_t { kFree = 0, kAttached = 1, kGraspPsm1 = 2, kGraspPsm2 = 3 };
 
@@ -144,6 +157,13 @@ struct TissueSimulation::Impl {
   int threads = 1;
   std::unique_ptr<tbb::task_arena> arena;
   std::vector<std::vector<double>> thread_values;
+  // Exact Hessian reuse (see kHessianReuse): per scatter entry the value its element last added,
+  // per tet the F it was computed at, per thread the sum of its elements' entries.
+  std::vector<double> element_entries;
+  std::vector<Mat3> element_f;
+  std::vector<std::vector<double>> hessian_sum;
+  bool hessian_cache_valid = false;
+  int hessian_cache_uses = 0;  // lazy assemblies since the sums were last rebuilt from zero
   std::vector<Eigen::VectorXd> thread_gradient;
   std::vector<double> thread_energy;
   std::vector<char> thread_valid;
@@ -228,6 +248,8 @@ struct TissueSimulation::Impl {
     if (threads > 1) arena = std::make_unique<tbb::task_arena>(threads);
     set_blas_threads(solver.threads > 0 ? solver.threads : threads);
     thread_values.resize(static_cast<std::size_t>(threads));
+    hessian_sum.resize(static_cast<std::size_t>(threads));
+    element_f.assign(mesh.tets.size(), Mat3::Zero());
     thread_gradient.assign(static_cast<std::size_t>(threads), Eigen::VectorXd::Zero(3 * n));
     thread_energy.assign(static_cast<std::size_t>(threads), 0.0);
     thread_valid.assign(static_cast<std::size_t>(threads), 1);
@@ -301,25 +323,40 @@ struct TissueSimulation::Impl {
     for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
     values.assign(row_index.size(), 0.0);
     for (auto& v : thread_values) v.assign(row_index.size(), 0.0);
+    for (auto& v : hessian_sum) v.assign(row_index.size(), 0.0);
+    element_entries.assign(scatter_position.size(), 0.0);
+    hessian_cache_valid = false;
     if (nf > 0) cholesky->analyze(nf, col_ptr, row_index);
     factor_valid = false;
     pattern_dirty = false;
     ++pattern_version;
   }
 
-  /// Energy (J), gradient over all dofs (N) and the projected Hessian on the free dofs into
-  /// `values`. Returns false (and stops early) if an element is inverted or a free node reached
-  /// the support barrier's singularity.
+  /// Energy (J), gradient over all dofs (N) and the Hessian on the free dofs into `values`:
+  /// projected per element, or the exact one, assembled lazily (kHessianReuse). Returns false
+  /// (and stops early) if an element is inverted or a free node reached the support barrier's
+  /// singularity.
   bool assemble(const Eigen::VectorXd& at, bool want_gradient, bool want_hessian, double& energy,
                 bool project_hessian = true) {
     const auto ntets = static_cast<std::ptrdiff_t>(mesh.tets.size());
+    // The exact Hessian is assembled lazily (kHessianReuse); the projected one in full.
+    const bool lazy = want_hessian && !project_hessian;
+    if (lazy && (!hessian_cache_valid || hessian_cache_uses >= kHessianRebuild)) {
+      for (auto& v : hessian_sum) std::fill(v.begin(), v.end(), 0.0);
+      std::fill(element_entries.begin(), element_entries.end(), 0.0);
+      hessian_cache_valid = false;
+      hessian_cache_uses = 0;
+    }
+    const bool reuse_allowed = lazy && hessian_cache_valid;
     const auto body = [&](int t) {
       const std::ptrdiff_t begin = ntets * t / threads, end = ntets * (t + 1) / threads;
       double local_energy = 0.0;
       Eigen::VectorXd& g = t == 0 ? gradient : thread_gradient[static_cast<std::size_t>(t)];
-      std::vector<double>& h = t == 0 ? values : thread_values[static_cast<std::size_t>(t)];
+      std::vector<double>& h = lazy     ? hessian_sum[static_cast<std::size_t>(t)]
+                               : t == 0 ? values
+                                        : thread_values[static_cast<std::size_t>(t)];
       if (want_gradient) g.setZero();
-      if (want_hessian) std::fill(h.begin(), h.end(), 0.0);
+      if (want_hessian && !lazy) std::fill(h.begin(), h.end(), 0.0);
       Vec12 element_gradient;
       Mat12 element_hessian;
       for (std::ptrdiff_t e = begin; e < end; ++e) {
@@ -332,19 +369,33 @@ struct TissueSimulation::Impl {
           return;
         }
         double element_energy = 0.0;
+        bool element_wants_hessian = want_hessian;
+        if (lazy) {
+          const Mat3 f = deformation_gradient(geo, p);
+          Mat3& cached = element_f[static_cast<std::size_t>(e)];
+          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse &&
+              f.determinant() > kHessianReuseMinJ) {
+            element_wants_hessian = false;
+          } else {
+            cached = f;
+          }
+        }
         material->element(geo, p, &element_energy, want_gradient ? &element_gradient : nullptr,
-                          want_hessian ? &element_hessian : nullptr, project_hessian);
+                          element_wants_hessian ? &element_hessian : nullptr, project_hessian);
         local_energy += element_energy;
         if (want_gradient) {
           for (int a = 0; a < 4; ++a)
             g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
         }
-        if (want_hessian) {
+        if (element_wants_hessian) {
+          // Lazily: replace what this element added before (its entries), else add.
           const double* k = element_hessian.data();
           for (auto i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e)]),
                     end_i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e) + 1]);
                i < end_i; ++i) {
-            h[static_cast<std::size_t>(scatter_position[i])] += k[scatter_local[i]];
+            const double entry = k[scatter_local[i]];
+            h[static_cast<std::size_t>(scatter_position[i])] += lazy ? entry - element_entries[i] : entry;
+            if (lazy) element_entries[i] = entry;
           }
         }
       }
@@ -368,9 +419,18 @@ struct TissueSimulation::Impl {
     }
     energy = 0.0;
     for (int t = 0; t < threads; ++t) energy += thread_energy[static_cast<std::size_t>(t)];
+    if (lazy) {
+      hessian_cache_valid = true;
+      ++hessian_cache_uses;
+      values = hessian_sum[0];
+      for (int t = 1; t < threads; ++t) {
+        const auto& h = hessian_sum[static_cast<std::size_t>(t)];
+        for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
+      }
+    }
     for (int t = 1; t < threads; ++t) {
       if (want_gradient) gradient += thread_gradient[static_cast<std::size_t>(t)];
-      if (want_hessian) {
+      if (want_hessian && !lazy) {
         const auto& h = thread_values[static_cast<std::size_t>(t)];
         for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
       }

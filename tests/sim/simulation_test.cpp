@@ -195,6 +195,31 @@ TEST(Step, UnchangedTickReturnsThePreviousSolutionAtOnce) {
   EXPECT_FALSE(s.last_result().solved);
 }
 
+TEST(Step, MidLiftTicksConvergeInAFewNewtonIterations) {
+  // The solver's quality, not its speed: on the bench's lift (1 mm per tick, centre grasp, APs
+  // far away) inexact Newton with the lagged factor, PCG and the lazily assembled Hessian takes
+  // ~4 iterations and ~0.4 factorisations per tick. A Newton matrix that is not (close to) the
+  // Hessian, or a preconditioner that is not its factor, shows here as many more.
+  Config c;
+  c.solver.threads = 1;
+  TissueSimulation s(c, make_box_mesh(c.tissue),
+                     {{Vec3(-35, -45, 0), 5.0}, {Vec3(35, 45, 0), 5.0}, {Vec3(-35, 45, 0), 5.0}});
+  s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  int iterations = 0, factorizations = 0, ticks = 0;
+  for (int h = 1; h <= 15; ++h) {
+    const TickResult r = s.step({Vec3(0, 0, 5 + h), Vec3(0, 0, 5)});
+    ASSERT_TRUE(r.solved) << "lift " << h << " mm";
+    EXPECT_EQ(r.halvings, 0) << "lift " << h << " mm";
+    if (h <= 5) continue;  // the first ticks build the predictor's history
+    iterations += r.newton_iterations;
+    factorizations += r.factorizations;
+    ++ticks;
+  }
+  EXPECT_LE(iterations, 5 * ticks);
+  EXPECT_LE(factorizations, ticks);
+}
+
 TEST(Step, LargeIncrementIsHalvedOrFailsNamingTheTick) {
   // A 12 mm sideways jump of the grasp in one tick (elements are 5 mm) inverts the elements
   // next to the grasped nodes unless the increment is split.
