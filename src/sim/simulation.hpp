@@ -19,8 +19,8 @@
 /// layer, within d̂ of the plane (bottom nodes at 0.10–0.14 mm on the default tissue), as IPC's
 /// contacts do. A 5 µm layer (d̂ = ε, the first choice) made the barrier's stiffness change by
 /// orders of magnitude as a node lifted off by a few µm, so the lagged factor stopped being a
-/// good preconditioner and Newton converged slowly along the lift-off front (1.7
-/// factorisations and 6 Newton iterations per tick against 0.3 and 3.8 measured with IPC's d̂;
+/// good preconditioner and Newton converged slowly along the lift-off front (on the bench's
+/// lift 5.0 Newton iterations and 1.4 factorisations per tick, against 3.8 and 0.4 with IPC's d̂;
 /// BENCHMARKS.md, issue 3).
 
 #include "core/config.hpp"
