@@ -583,8 +583,15 @@ struct TissueSimulation::Impl {
     bool exact = !factor_projected && factor_shift == 0.0;  // the current factor is of the exact Hessian
     bool skip_exact = false;  // the exact Hessian failed at the last refactorisation
     double previous_residual = std::numeric_limits<double>::infinity();
+    // `energy` and `gradient` already hold x's: the line search evaluated them at the step it took.
+    bool gradient_at_x = false;
     for (int it = 0;; ++it) {
-      if (!assemble(x, true, refactor, energy, skip_exact)) return false;
+      if (!gradient_at_x) {
+        if (!assemble(x, true, refactor, energy, skip_exact)) return false;
+      } else if (refactor && !assemble(x, false, true, energy, skip_exact)) {
+        return false;
+      }
+      gradient_at_x = false;
       residual = free_residual();
       if (!std::isfinite(residual)) return false;
       if (residual <= solver.tolerance || nf == 0) return true;
@@ -681,26 +688,28 @@ struct TissueSimulation::Impl {
         refactor = true;
         refactor_next = false;
         previous_residual = std::numeric_limits<double>::infinity();
+        gradient_at_x = true;  // x did not move
         continue;
       }
       if (descent >= 0.0) return at_floor;  // the factor is of a definite matrix: round-off only
       const double slack = 1e-13 * (std::abs(energy) + weight * 1e-3);
       const double min_step = refactor ? kMinStep : 1e-3;  // a poor lagged step: refactor instead
-      bool accepted = false;
+      bool accepted = false, expanded_step = false;
+      double trial_energy = 0.0;
       while (alpha >= min_step) {
         trial = x;
         for (int p = 0; p < nf; ++p)
           trial(free_dofs[static_cast<std::size_t>(p)]) += alpha * step[static_cast<std::size_t>(p)];
-        double trial_energy = 0.0;
-        if (assemble(trial, false, false, trial_energy) &&
-            trial_energy <= energy + kArmijo * alpha * descent + slack) {
+        // With the gradient: a step taken needs it at the top of the next iteration anyway.
+        const bool evaluated = assemble(trial, true, false, trial_energy);
+        if (evaluated && trial_energy <= energy + kArmijo * alpha * descent + slack) {
           accepted = true;
           break;
         }
         // Near convergence the energy decrease drowns in round-off; then a step that lowers the
-        // free-node residual is accepted instead (the gradient is recomputed at the top).
-        if (-alpha * descent < 1e-10 * (std::abs(energy) + weight * 1e-3) &&
-            assemble(trial, true, false, trial_energy) && free_residual() < residual) {
+        // free-node residual is accepted instead.
+        if (evaluated && -alpha * descent < 1e-10 * (std::abs(energy) + weight * 1e-3) &&
+            free_residual() < residual) {
           accepted = true;
           break;
         }
@@ -720,8 +729,7 @@ struct TissueSimulation::Impl {
         // (compressed, buckling regions) and then walks a long descent path in short steps
         // (seen: 0.05 mm per iteration for 30 iterations at 27 mm lift next to an AP). While
         // doubling the step keeps lowering the energy, take the longer step.
-        double best_energy = 0.0;
-        assemble(trial, false, false, best_energy);
+        double best_energy = trial_energy;
         for (double longer = 2.0; longer <= kMaxExpansion && longer <= alpha_cap; longer *= 2.0) {
           expanded = x;
           for (int p = 0; p < nf; ++p)
@@ -731,12 +739,15 @@ struct TissueSimulation::Impl {
           best_energy = expanded_energy;
           trial.swap(expanded);
           alpha = longer;
+          expanded_step = true;
         }
       }
       x.swap(trial);
+      gradient_at_x = !expanded_step;
+      if (gradient_at_x) energy = trial_energy;
       if (at_floor && alpha == 1.0) {
         // Converged on the step: the gradient at the new x is the reported residual.
-        if (!assemble(x, true, false, energy)) return false;
+        if (!gradient_at_x && !assemble(x, true, false, energy)) return false;
         residual = free_residual();
         return std::isfinite(residual) && residual <= kFloorFactor * solver.tolerance;
       }
