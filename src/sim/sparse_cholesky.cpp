@@ -50,8 +50,8 @@ struct SparseCholesky::Impl {
   cholmod_dense* work_e = nullptr;
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
-  std::vector<float> single_x, single_work;
-  std::vector<double> single_inverse;  // one diagonal block while the copy is made
+  std::vector<float> single_x, single_work, single_gather;
+  std::vector<double> single_block;  // one supernode in double while the copy is made
   bool single_current = false;
 
   void release_matrix() {
@@ -163,57 +163,61 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   const int* rows = static_cast<const int*>(L.s);
   const int* perm = static_cast<const int*>(L.Perm);
   if (!m.single_current) {
+    // Each supernode's block [L₁₁; L₂₁] (nrow × ncol, column-major, leading dimension nrow)
+    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (dtrtri, dtrmm in double, then rounded), the upper triangle of
+    // L₁₁⁻¹ written as zeros, so that each triangular solve is one dense gemv per supernode.
     const double* values = static_cast<const double*>(L.x);
-    m.single_values.assign(values, values + L.xsize);
+    m.single_values.assign(L.xsize, 0.0f);
     m.single_x.resize(static_cast<std::size_t>(n_));
-    m.single_work.resize(L.maxesize);
-    // Each diagonal block L₁₁ (lower triangle, leading dimension nrow) becomes L₁₁⁻¹.
-    std::vector<double>& inverse = m.single_inverse;
+    std::size_t max_rows = 0;
+    std::vector<double>& block = m.single_block;
     for (int sn = 0; sn < nsuper; ++sn) {
-      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
-      const double* block = values + px[sn];
-      inverse.assign(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(ncol), 0.0);
+      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+      max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
+      const double* source = values + px[sn];
+      block.assign(static_cast<std::size_t>(nrow) * static_cast<std::size_t>(ncol), 0.0);
       for (int j = 0; j < ncol; ++j) {
-        for (int i = j; i < ncol; ++i) inverse[static_cast<std::size_t>(i + j * ncol)] = block[i + j * nrow];
+        for (int i = j; i < nrow; ++i)
+          block[static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow)] =
+              source[i + j * nrow];
       }
       int info = 0;
-      dtrtri_("L", "N", &ncol, inverse.data(), &ncol, &info);
+      dtrtri_("L", "N", &ncol, block.data(), &nrow, &info);
       if (info != 0)
         throw SimulationError(fmt::format("LAPACK dtrtri: singular diagonal block in supernode {}", sn));
-      float* out = m.single_values.data() + px[sn];
-      for (int j = 0; j < ncol; ++j) {
-        for (int i = j; i < ncol; ++i)
-          out[i + j * nrow] = static_cast<float>(inverse[static_cast<std::size_t>(i + j * ncol)]);
+      if (below > 0) {
+        cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, below, ncol, 1.0,
+                    block.data(), nrow, block.data() + ncol, nrow);
       }
+      float* out = m.single_values.data() + px[sn];
+      for (std::size_t k = 0; k < block.size(); ++k) out[k] = static_cast<float>(block[k]);
     }
+    m.single_work.resize(max_rows);
+    m.single_gather.resize(max_rows);
     m.single_current = true;
   }
   float* y = m.single_x.data();
   float* work = m.single_work.data();
+  float* gather = m.single_gather.data();
   const float* lx = m.single_values.data();
   // P A Pᵀ = L Lᵀ with row k of P A Pᵀ row perm[k] of A: y = P b, L Lᵀ y' = y, x = Pᵀ y'.
   for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
-  // Each supernode: columns k1..k2 of L stored as a dense column-major block of its rows (the
-  // first ncol are k1..k2, a lower triangle, here inverted; the rest below it).
+  // Supernode columns k1..k1+ncol, rows: those columns, then `below` rows listed in L.s.
+  // Forward (L z = y): z₁ = L₁₁⁻¹ y₁ and y₂ −= L₂₁ z₁ = (L₂₁ L₁₁⁻¹) y₁, i.e. B y₁.
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    const float* block = lx + px[sn];
-    cblas_strmv(CblasColMajor, CblasLower, CblasNoTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
-    if (below == 0) continue;
-    cblas_sgemv(CblasColMajor, CblasNoTrans, below, ncol, 1.0f, block + ncol, nrow, y + k1, 1, 0.0f, work, 1);
+    cblas_sgemv(CblasColMajor, CblasNoTrans, nrow, ncol, 1.0f, lx + px[sn], nrow, y + k1, 1, 0.0f, work, 1);
+    std::copy(work, work + ncol, y + k1);
     const int* r = rows + pi[sn] + ncol;
-    for (int i = 0; i < below; ++i) y[r[i]] -= work[i];
+    for (int i = 0; i < below; ++i) y[r[i]] -= work[ncol + i];
   }
+  // Backward (Lᵀ x = z): x₁ = L₁₁⁻ᵀ (z₁ − L₂₁ᵀ x₂) = Bᵀ [z₁; −x₂].
   for (int sn = nsuper - 1; sn >= 0; --sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    const float* block = lx + px[sn];
-    if (below > 0) {
-      const int* r = rows + pi[sn] + ncol;
-      for (int i = 0; i < below; ++i) work[i] = y[r[i]];
-      cblas_sgemv(CblasColMajor, CblasTrans, below, ncol, -1.0f, block + ncol, nrow, work, 1, 1.0f, y + k1,
-                  1);
-    }
-    cblas_strmv(CblasColMajor, CblasLower, CblasTrans, CblasNonUnit, ncol, block, nrow, y + k1, 1);
+    std::copy(y + k1, y + k1 + ncol, gather);
+    const int* r = rows + pi[sn] + ncol;
+    for (int i = 0; i < below; ++i) gather[ncol + i] = -y[r[i]];
+    cblas_sgemv(CblasColMajor, CblasTrans, nrow, ncol, 1.0f, lx + px[sn], nrow, gather, 1, 0.0f, y + k1, 1);
   }
   x.resize(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[static_cast<std::size_t>(perm[k])] = static_cast<double>(y[k]);

@@ -37,10 +37,12 @@ class SparseCholesky {
   /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
   /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
   /// only changes how fast the iteration converges. The copy is made at the first call after each
-  /// factorize(), with each supernode's diagonal block replaced by its inverse (LAPACK dtrtri, in
-  /// double before rounding), so that the solves multiply by the triangles (strmv) instead of
-  /// solving with them (strsv, a dependent chain): 15 % less time per solve on the default mesh,
-  /// 6 % on the fine one (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
+  /// factorize(), with each supernode's block [L₁₁; L₂₁] replaced by [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (LAPACK
+  /// dtrtri and BLAS dtrmm in double, then rounded), so that each triangular solve is one dense
+  /// sgemv per supernode, forward and backward, instead of a triangular kernel (strsv or strmv,
+  /// poorly vectorised at these sizes) and an sgemv: 0.16–0.22 against 0.24–0.39 ms per solve with
+  /// strmv on the default mesh, 1.5–2.1 against 2.5–3.4 ms on the fine one (BENCHMARKS.md). Falls
+  /// back to solve() for a simplicial factor.
   void solve_single(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
