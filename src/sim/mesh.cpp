@@ -16,6 +16,17 @@ double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
   return (b - a).dot((c - a).cross(d - a)) / 6.0;
 }
 
+RestBounds rest_bounds(const TetMesh& mesh) {
+  RestBounds box;
+  if (mesh.rest_mm.empty()) return box;
+  box.low_mm = box.high_mm = mesh.rest_mm.front();
+  for (const auto& p : mesh.rest_mm) {
+    box.low_mm = box.low_mm.cwiseMin(p);
+    box.high_mm = box.high_mm.cwiseMax(p);
+  }
+  return box;
+}
+
 TetMesh make_box_mesh(const TissueConfig& tissue) {
   for (int axis = 0; axis < 3; ++axis) {
     if (!(tissue.size_mm[axis] > 0.0)) {

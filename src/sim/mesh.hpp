@@ -23,6 +23,15 @@ struct TetMesh {
   int tet_count() const { return static_cast<int>(tets.size()); }
 };
 
+/// Axis-aligned bounding box of a mesh's rest positions, mm.
+struct RestBounds {
+  Vec3 low_mm = Vec3::Zero();
+  Vec3 high_mm = Vec3::Zero();
+};
+
+/// The bounding box of mesh.rest_mm (all zero for a mesh without nodes).
+RestBounds rest_bounds(const TetMesh& mesh);
+
 /// Signed volume of tetrahedron (a, b, c, d) in the units of the points cubed; positive when
 /// (b−a, c−a, d−a) is right-handed.
 double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);

@@ -683,11 +683,8 @@ void write_msh(const TetMesh& mesh, const std::filesystem::path& path, bool bina
   }
   out << "$EndMeshFormat\n$PhysicalNames\n3\n2 2 \"top\"\n2 3 \"bottom\"\n3 1 "
          "\"tissue\"\n$EndPhysicalNames\n";
-  Vec3 lo = mesh.rest_mm.front(), hi = lo;
-  for (const auto& p : mesh.rest_mm) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  const RestBounds extent = rest_bounds(mesh);
+  const Vec3 &lo = extent.low_mm, &hi = extent.high_mm;
   // Entities: surfaces 1 (top, physical 2) and 2 (bottom, physical 3), volume 1 (physical 1).
   out << "$Entities\n";
   if (binary) {

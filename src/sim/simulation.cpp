@@ -182,6 +182,7 @@ struct TissueSimulation::Impl {
   Eigen::VectorXd gradient;     // 3n, ∂E/∂x at the last assembly, N
   std::vector<Vec3> reactions;  // N
   std::vector<Vec3> rest_mm;
+  RestBounds bounds;  // of rest_mm
   TickResult result;
   int tick = 0;
 
@@ -219,12 +220,9 @@ struct TissueSimulation::Impl {
     support = tissue.support;
     // d̂ from the rest bounding box (IPC's default), κ so that the barrier force κ|b'(d̂/2)|
     // carries 10× the mean bottom-node weight.
-    Eigen::Vector3d low = rest.segment<3>(0), high = low;
-    for (int i = 1; i < n; ++i) {
-      low = low.cwiseMin(rest.segment<3>(3 * i));
-      high = high.cwiseMax(rest.segment<3>(3 * i));
-    }
-    barrier.gap = std::max(kBarrierGapPerDiagonal * (high - low).norm(), 2.0 * kBarrierOffset);
+    bounds = rest_bounds(mesh);
+    barrier.gap = std::max(kBarrierGapPerDiagonal * (bounds.high_mm - bounds.low_mm).norm() * kMm,
+                           2.0 * kBarrierOffset);
     barrier.offset = kBarrierOffset;
     const double bottom = static_cast<double>(std::max<std::size_t>(1, mesh.bottom_nodes.size()));
     const double load = std::max(weight, mass.sum() * 9.81) / bottom;
@@ -1069,15 +1067,10 @@ TissueObservation TissueSimulation::observe(const Vec3& roi_mm) const {
     o.grasped_nodes[static_cast<std::size_t>(arm)] =
         static_cast<int>(s.grasped[static_cast<std::size_t>(arm)].size());
   }
-  Vec3 lo = s.rest_mm.front(), hi = lo;
-  for (const auto& p : s.rest_mm) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  o.x_min_mm = lo.x();
-  o.x_max_mm = hi.x();
-  o.y_min_mm = lo.y();
-  o.y_max_mm = hi.y();
+  o.x_min_mm = s.bounds.low_mm.x();
+  o.x_max_mm = s.bounds.high_mm.x();
+  o.y_min_mm = s.bounds.low_mm.y();
+  o.y_max_mm = s.bounds.high_mm.y();
   return o;
 }
 
