@@ -22,11 +22,16 @@ arm(psm1). arm(psm2).
 
 % --- Initial state: the fluents at t = 0 are the observation ------------------------------------
 closed_gripper(A,0) :- closed_gripper(A), arm(A).
-at(A,B,0) :- at(A,B), arm(A), block(B).
-in_hand(A,B,0) :- in_hand(A,B), arm(A), block(B).
 max_height(A,0) :- max_height(A), arm(A).
 moved(A,0) :- moved(A), arm(A).
 visible_roi(0) :- visible_roi.
+% The paper's at(A,B,t) and in_hand(A,B,t) for the blocks of the observation, per arm: the tissue
+% held at the observed grasp point, with what the recovery rules ask of that point (close to APs,
+% over the ROI), and the tool tip over the block above the ROI (situation awareness marks one).
+in_hand_held(A,0) :- in_hand(A,B), arm(A), block(B).
+held_near_ap(A) :- in_hand(A,B), fixed(B).
+held_over_roi(A) :- in_hand(A,B), above_roi(B).
+at_roi(A,0) :- at(A,R), arm(A), above_roi(R).
 
 % --- Admissible grasp points ---------------------------------------------------------------------
 % A grasp that the force limit stopped (max_height with the tissue in hand) is released by the

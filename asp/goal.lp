@@ -26,14 +26,13 @@
 #program base.
 % The plan as the surgeon reads it: the actions, the recovery decided, or why there is none. The
 % grasp point's actions are shown as target(A,B) with reach_target(A,T), grasp_target(A,T) and
-% pull_target(A,T), which read reach(A,B,T), grasp(A,B,T) and pull(A,B,T).
+% pull_target(A,T), which read reach(A,B,T), grasp(A,B,T) and pull(A,B,T); those of the grasp held
+% since the observation are shown with the steps (actions.lp).
 #show target/2.
 #show reach_target/2.
 #show grasp_target/2.
 #show pull_target/2.
-#show pull/3.
-#show move/3.
 #show release/2.
 #show no_plan/1.
-#show lateral(A,R) : lateral(A,R,0).
+#show lateral(A,R) : lateral(A,0), above_roi(R).
 #show regrasp(A) : regrasp(A,0).

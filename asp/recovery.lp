@@ -10,7 +10,7 @@ reach_ok(A,t) :- target_arm(A), not at_target(A,t), not closed_gripper(A2,t) : a
 grasp_ok(A,t) :- at_target(A,t), not closed_gripper(A,t).
 % Pull the grasped tissue up while the force limit has not stopped the arm.
 pull_target_ok(A,t) :- in_hand_target(A,t), not max_height(A,t), not visible_roi(t).
-pull_ok(A,B,t) :- in_hand(A,B,t), not max_height(A,t), not visible_roi(t).
+pull_held_ok(A,t) :- in_hand_held(A,t), not max_height(A,t), not visible_roi(t).
 
 % --- Recovery (B): lateral move ------------------------------------------------------------------
 % The pull stopped at the force limit (max_height), the grasp is away from the APs and the ROI is
@@ -18,18 +18,17 @@ pull_ok(A,B,t) :- in_hand(A,B,t), not max_height(A,t), not visible_roi(t).
 % tool is already there (the move was done, or the grasp itself is over the ROI). One lateral move
 % per grasp: after a move that ended (or that the force limit stopped) with the ROI still hidden,
 % the arm re-grasps instead.
-lateral_grasp(A,t) :- in_hand(A,B,t), max_height(A,t), not fixed(B), not visible_roi(t), not moved(A,t).
-lateral(A,R,t) :- lateral_grasp(A,t), above_roi(R), not in_hand(A,R,t), not at(A,R,t).
-lateral_possible(A,t) :- lateral(A,R,t).
+lateral_grasp(A,t) :- in_hand_held(A,t), max_height(A,t), not held_near_ap(A), not visible_roi(t), not moved(A,t).
+lateral(A,t) :- lateral_grasp(A,t), not held_over_roi(A), not at_roi(A,t).
 
 % --- Recovery (C) and the other cases: release and grasp elsewhere -------------------------------
 % The force limit stopped the arm and no lateral move is left (the grasp is near an AP, or the
 % move was already done): release; the new grasp point is then chosen with the full objective,
 % never a failed block nor the one just released (admissible/2).
-regrasp(A,t) :- in_hand(A,B,t), max_height(A,t), not lateral_possible(A,t), not visible_roi(t).
+regrasp(A,t) :- in_hand_held(A,t), max_height(A,t), not lateral(A,t), not visible_roi(t).
 release_ok(A,t) :- regrasp(A,t).
 % A jaw closed on nothing is opened before grasping anew.
-holding(A,t) :- in_hand(A,B,t).
+holding(A,t) :- in_hand_held(A,t).
 holding(A,t) :- in_hand_target(A,t).
 release_ok(A,t) :- closed_gripper(A,t), not holding(A,t), not visible_roi(t).
 
@@ -39,7 +38,7 @@ release_ok(A,t) :- closed_gripper(A,t), not holding(A,t), not visible_roi(t).
 % current grasp can neither be pulled nor moved, and no admissible grasp point is left. Then the
 % plan is empty and says why.
 progress_possible :- visible_roi(0).
-progress_possible :- pull_ok(A,B,0).
-progress_possible :- lateral(A,R,0).
+progress_possible :- pull_held_ok(A,0).
+progress_possible :- lateral(A,0).
 progress_possible :- admissible(A,B).
 no_plan(no_admissible_grasp) :- not progress_possible.

@@ -5,8 +5,9 @@
 
 % --- Observed context: external atoms for the current step --------------------------------------
 % Situation awareness (Alg. 2) sets them on the long-lived solver of an episode. Declared over every
-% block they make every fluent possible everywhere, which multiplies the ground program: this is
-% why the default re-plan mode is a fresh solver over the observed facts (BENCHMARKS.md).
+% block, with the distances digit by digit, they multiply the atoms of the ground program and every
+% solve call pays for them: this is why the default re-plan mode is a fresh solver over the
+% observed facts (BENCHMARKS.md).
 #program reuse.
 #external reachable(A,B) : arm(A), block(B).  % the arm nearest in |y| can reach the block point
 #external fixed(B) : block(B).                 % B is close to attachment points (APs)

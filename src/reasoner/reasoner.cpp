@@ -41,7 +41,8 @@ double ms_since(Clock::time_point start) {
 
 /// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI, and
 /// asp/reuse.lp (the observation as externals) only serves the long-lived Control of mode reuse: a
-/// fresh Control would pay for its statements at every plan without grounding them.
+/// fresh Control would pay for its statements at every plan without grounding them. asp/prepared.lp
+/// (the externals that let the steps be ground before the observation) is loaded on its own.
 std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding,
                                             ReplanMode mode) {
   if (encoding == Encoding::paper) return {dir / "baseline" / "paper.lp"};
@@ -243,14 +244,33 @@ class ModelCollector : public Clingo::SolveEventHandler {
   int models_ = 0;
 };
 
-std::optional<Action> action_of(Clingo::Symbol s, const std::array<std::optional<BlockId>, 2>& target) {
+/// The blocks that fras's actions on an arm's grasp point, on the grasp held since the observation
+/// and on the ROI leave implicit (asp/actions.lp): reach_target(A,T) with target(A,B) is
+/// reach(A,B,T), pull_held(A,T) pulls the block in_hand(A,B) of the observation, move_to_roi(A,T)
+/// moves over the block above the ROI.
+struct ImplicitBlocks {
+  std::array<std::optional<BlockId>, 2> target;
+  std::array<std::optional<BlockId>, 2> held;
+  std::optional<BlockId> roi;
+};
+
+/// An action atom of the answer set. fras's encoding shows the CLI reader pull/3 and move/3 beside
+/// pull_held/2 and move_to_roi/2 where it can: the driver reads the latter only (`fras_encoding`).
+std::optional<Action> action_of(Clingo::Symbol s, const ImplicitBlocks& blocks, bool fras_encoding) {
   if (s.type() != Clingo::SymbolType::Function) return std::nullopt;
   const std::string_view name = s.name();
   const auto args = s.arguments();
   Action a;
   if (name == "release" && args.size() == 2) {
     a.kind = ActionKind::release;
+  } else if (args.size() == 2 && (name == "pull_held" || name == "move_to_roi")) {
+    const std::optional<Arm> arm = arm_of(args[0]);
+    if (!arm) return std::nullopt;
+    a.kind = name == "pull_held" ? ActionKind::pull : ActionKind::move;
+    a.block = name == "pull_held" ? blocks.held[arm_index(*arm)] : blocks.roi;
+    if (!a.block) return std::nullopt;
   } else if (args.size() == 3 && (name == "reach" || name == "grasp" || name == "pull" || name == "move")) {
+    if (fras_encoding) return std::nullopt;
     a.kind = name == "reach"   ? ActionKind::reach
              : name == "grasp" ? ActionKind::grasp
              : name == "pull"  ? ActionKind::pull
@@ -261,7 +281,7 @@ std::optional<Action> action_of(Clingo::Symbol s, const std::array<std::optional
     a.kind = name == "reach_target"   ? ActionKind::reach
              : name == "grasp_target" ? ActionKind::grasp
                                       : ActionKind::pull;
-    if (const std::optional<Arm> arm = arm_of(args[0])) a.block = target[arm_index(*arm)];
+    if (const std::optional<Arm> arm = arm_of(args[0])) a.block = blocks.target[arm_index(*arm)];
     if (!a.block) return std::nullopt;
   } else {
     return std::nullopt;
@@ -491,9 +511,9 @@ class Watchdog {
 };
 
 /// Builds the fresh Control of the next plan in its own thread, after each plan (while the arms
-/// move): a Control with the knowledge base added and rewritten, ready for the observation. The
-/// build takes clingo_mutex() like every use of clingo, so it never runs during a plan; a plan that
-/// finds none ready builds its own.
+/// move): a Control with the knowledge base added and its steps ground, ready for the observation
+/// (Impl::prepared_control). The build takes clingo_mutex() like every use of clingo, so it never
+/// runs during a plan; a plan that finds none ready builds its own.
 class Prepared {
  public:
   explicit Prepared(std::function<std::unique_ptr<Clingo::Control>()> build)
@@ -593,23 +613,52 @@ struct Reasoner::Impl {
 
   /// The rules of observation_rules(), parsed once too (fras's encoding).
   std::vector<Clingo::AST::Statement> observation;
+  /// asp/prepared.lp, parsed once: the externals through which the steps are ground first.
+  std::vector<Clingo::AST::Statement> interface;
   /// The Control of the next plan from an observation (fras, fresh mode, prepare_ahead).
   std::unique_ptr<Prepared> prepared;
 
-  void add_kb(Clingo::Control& ctl, bool with_observation) const {
-    ctl.with_builder([this, with_observation](Clingo::ProgramBuilder& builder) {
+  void add_kb(Clingo::Control& ctl, bool with_observation, bool with_interface = false) const {
+    ctl.with_builder([&](Clingo::ProgramBuilder& builder) {
       for (const Clingo::AST::Statement& statement : kb) builder.add(statement);
-      if (!with_observation) return;
-      for (const Clingo::AST::Statement& statement : observation) builder.add(statement);
+      if (with_observation) {
+        for (const Clingo::AST::Statement& statement : observation) builder.add(statement);
+      }
+      if (with_interface) {
+        for (const Clingo::AST::Statement& statement : interface) builder.add(statement);
+      }
     });
   }
-  /// A fresh Control for an observation: the knowledge base and the observation rules added, and
-  /// rewritten (a ground call without parts), so that a plan only grounds and solves. The caller
-  /// holds clingo_mutex().
+  /// A fresh Control for an observation, built in the plan's call: the knowledge base and the
+  /// observation rules added and rewritten (a ground call without parts); the plan grounds base,
+  /// check(0) and its steps in one call. The caller holds clingo_mutex().
   std::unique_ptr<Clingo::Control> observation_control() const {
     std::unique_ptr<Clingo::Control> ctl = make_control();
     add_kb(*ctl, true);
     ctl->ground({});
+    return ctl;
+  }
+  /// The steps a prepared Control holds: the longest recovery (release, reach, grasp, pull).
+  int prepared_horizon() const { return std::min(4, config.max_horizon); }
+  /// The Control prepared ahead (in the background, while the arms move): on top of
+  /// observation_control(), check(0) and the steps 1..prepared_horizon() ground through the
+  /// externals of asp/prepared.lp (no step names a block, so none needs the observation), and one
+  /// solve with every step blocked, so that clasp has taken in that part of the program. The plan
+  /// then grounds base alone with the observation: a fifth fewer instructions per re-plan than a
+  /// Control that grounds everything in the call (BENCHMARKS.md). The caller holds clingo_mutex().
+  std::unique_ptr<Clingo::Control> prepared_control() const {
+    std::unique_ptr<Clingo::Control> ctl = make_control();
+    add_kb(*ctl, true, true);
+    const int steps = prepared_horizon();
+    std::vector<Clingo::Part> parts{{"interface", {}}, {"check", {&step_number(0), 1}}};
+    add_steps(parts, 1, steps);
+    ctl->ground(parts);
+    for (int t = 0; t <= steps; ++t) {
+      ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}), Clingo::TruthValue::False);
+      if (t >= 1)
+        ctl->assign_external(Clingo::Function("blocked", {Clingo::Number(t)}), Clingo::TruthValue::True);
+    }
+    ctl->solve(Clingo::SymbolicLiteralSpan{}, nullptr, false, false).get();
     return ctl;
   }
   std::vector<std::string> control_args;
@@ -632,7 +681,8 @@ struct Reasoner::Impl {
   /// 18% of the plan). fras's encoding grounds the steps the observed state needs: 3 with no jaw
   /// closed (reach, grasp, pull); 4 for a grasp that the force limit stopped with no lateral move
   /// left or a jaw closed on nothing (release first; the conditions of asp/recovery.lp); else 1
-  /// (a pull or a lateral move). The reused Control grounds the 4 steps of the longest recovery once.
+  /// (a pull or a lateral move). The reused Control grounds the 4 steps of the longest recovery once,
+  /// and so does a Control prepared ahead (prepared_horizon()), before the observation.
   /// Only a grounding schedule: the horizon still grows one step at a time from 0, the steps beyond
   /// it switched off by blocked(t), and one more step is ground whenever the horizon passes them.
   /// The paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
@@ -692,6 +742,16 @@ struct Reasoner::Impl {
   }
 
   void check_view(const ContextView& view) const {
+    const BlockView* roi = nullptr;
+    for (const BlockView& b : view.blocks) {
+      if (!b.above_roi) continue;
+      if (roi) {
+        throw InputError(
+            fmt::format("context: blocks {} and {} are both above_roi; expected one block above the ROI",
+                        block_label(roi->id), block_label(b.id)));
+      }
+      roi = &b;
+    }
     for (const BlockView& b : view.blocks) {
       if (b.roi_distance_mm > 511 || b.ap_distance_sum_mm > 65535 || b.clearance_mm > 255) {
         throw InputError(
@@ -747,8 +807,10 @@ struct Reasoner::Impl {
       true_externals = atoms;
     } else {
       const auto g0 = Clock::now();
+      bool ahead = false;  // a Control prepared ahead: check(0) and the steps are ground
       if (obs) {
         if (prepared) fresh = prepared->take();
+        ahead = fresh != nullptr;
         if (!fresh) fresh = observation_control();
       } else {
         fresh = make_control();
@@ -760,9 +822,14 @@ struct Reasoner::Impl {
           facts->find("ap_distance_sum(") == std::string::npos) {
         ctl->add("base", {}, ap_sum_facts(view).c_str());
       }
-      grounded_horizon = first_horizon(view);
-      std::vector<Clingo::Part> parts{{"base", {}}, {"check", {&step_number(0), 1}}};
-      add_steps(parts, 1, grounded_horizon);
+      std::vector<Clingo::Part> parts{{"base", {}}};
+      if (ahead) {
+        grounded_horizon = prepared_horizon();
+      } else {
+        grounded_horizon = first_horizon(view);
+        parts.emplace_back("check", Clingo::SymbolSpan{&step_number(0), 1});
+        add_steps(parts, 1, grounded_horizon);
+      }
       if (obs) {
         ctl->ground(parts, [obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
                                  Clingo::SymbolSpanCallback report) { obs->serve(name, report); });
@@ -817,18 +884,33 @@ struct Reasoner::Impl {
                     : fmt::format("no plan reaches a visible ROI within {} steps", config.max_horizon);
     } else {
       const auto symbols = collector.symbols();
-      // The grasp point's actions: reach_target(A,T) with target(A,B) is reach(A,B,T) (asp/actions.lp).
-      std::array<std::optional<BlockId>, 2> target;
+      ImplicitBlocks blocks;
       for (const Clingo::Symbol& s : symbols) {
         if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "target" &&
             s.arguments().size() == 2) {
           if (const std::optional<Arm> arm = arm_of(s.arguments()[0]))
-            target[arm_index(*arm)] = block_of(s.arguments()[1]);
+            blocks.target[arm_index(*arm)] = block_of(s.arguments()[1]);
         }
       }
+      for (Arm arm : kArms) blocks.held[arm_index(arm)] = view.arms[arm_index(arm)].in_hand;
+      for (const BlockView& b : view.blocks) {
+        if (b.above_roi) blocks.roi = b.id;
+      }
+      const bool fras_encoding = encoding == Encoding::fras;
       for (const Clingo::Symbol& s : symbols) {
-        plan.atoms.push_back(s.to_string());
-        if (std::optional<Action> a = action_of(s, target)) plan.actions.push_back(*a);
+        const std::optional<Action> a = action_of(s, blocks, fras_encoding);
+        if (a) plan.actions.push_back(*a);
+        // The answer set in the paper's actions: pull_held(A,T) as pull(A,B,T), move_to_roi(A,T)
+        // as move(A,R,T) (whether or not the Control could also show those).
+        const std::string_view name = s.type() == Clingo::SymbolType::Function ? s.name() : "";
+        const bool implicit = fras_encoding && (name == "pull_held" || name == "move_to_roi");
+        const bool shown_explicit =
+            fras_encoding && s.arguments().size() == 3 && (name == "pull" || name == "move");
+        if (implicit && a) {
+          plan.atoms.push_back(action_atom(*a));
+        } else if (!shown_explicit) {
+          plan.atoms.push_back(s.to_string());
+        }
         if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "no_plan") {
           plan.status = PlanStatus::no_plan;
           plan.reason =
@@ -869,9 +951,11 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   impl_->config = config;
   impl_->encoding = encoding;
   impl_->mode = encoding == Encoding::paper ? ReplanMode::fresh : mode;
+  const bool ahead = config.prepare_ahead && encoding == Encoding::fras && impl_->mode == ReplanMode::fresh;
   {
     const std::lock_guard<std::mutex> lock(clingo_mutex());
     impl_->kb = parse_kb(kb_files(asp_dir, encoding, impl_->mode));
+    if (ahead) impl_->interface = parse_kb({asp_dir / "prepared.lp"});
     if (encoding == Encoding::fras) {
       const std::string rules = observation_rules();
       Clingo::parse_program(rules.c_str(), [this](const Clingo::AST::Statement& statement) {
@@ -883,9 +967,8 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   // reporting every better model, so an interrupted solve still has the best plan found.
   impl_->control_args = {"--warn=none", "--opt-mode=opt", "-c",
                          fmt::format("objective={}", to_string(config.objective))};
-  if (config.prepare_ahead && encoding == Encoding::fras && impl_->mode == ReplanMode::fresh) {
-    impl_->prepared =
-        std::make_unique<Prepared>([impl = impl_.get()] { return impl->observation_control(); });
+  if (ahead) {
+    impl_->prepared = std::make_unique<Prepared>([impl = impl_.get()] { return impl->prepared_control(); });
   }
 }
 

@@ -21,9 +21,10 @@ enum class Encoding { fras, paper };
 /// reuse — one Control per episode (per grid size): base ground once, step(t) parts kept, the
 ///   context set by assigning externals, steps beyond the horizon switched off by blocked(t).
 /// Both give the same plan; the default, fresh, is the faster one measured (BENCHMARKS.md): the
-/// externals over every block make every fluent possible everywhere, and the reused program is
-/// several times larger than a fresh one holding only the observed facts. The paper's
-/// encoding always runs fresh (its block positions are not externals).
+/// reused program holds externals over every block (the observation, and the distances digit by
+/// digit), several times the atoms of a fresh one holding only the observed facts, and every solve
+/// call pays for them. The paper's encoding always runs fresh (its block positions are not
+/// externals).
 enum class ReplanMode { fresh, reuse };
 inline constexpr ReplanMode kDefaultReplanMode = ReplanMode::fresh;
 
@@ -68,8 +69,9 @@ class Reasoner {
   Plan plan_asp(const std::string& facts);
 
   /// Returns once the Control of the next plan is prepared. With reasoner.prepare_ahead (fresh
-  /// re-plan mode, fras's encoding), a Control holding the loaded knowledge base is built in a
-  /// background thread after each plan, while the arms move; the next plan then only grounds and
+  /// re-plan mode, fras's encoding), a Control holding the loaded knowledge base, with check(0) and
+  /// the first 4 steps already ground (asp/prepared.lp), is built in a background thread after each
+  /// plan, while the arms move; the next plan then grounds only base with the observation and
   /// solves (a plan that finds none ready builds its own). plan-bench calls this before timing a
   /// re-plan, as an episode's motion gives that time; without prepare_ahead it returns at once.
   void await_prepared();

@@ -320,6 +320,18 @@ TEST(Reasoner, BadInputThrowsInputError) {
   EXPECT_THROW(reasoner.plan_asp("grid(2). block(b(1,1))."), InputError);
   EXPECT_THROW(reasoner.plan_asp("grid(2"), InputError);
   EXPECT_THROW(encoding_from_string("clingo"), InputError);
+  // The knowledge base moves laterally over the one block above the ROI (asp/actions.lp).
+  Context two_rois = random_context(5, 0.3, 3);
+  int rois = 0;
+  for (BlockFacts& b : two_rois.blocks) {
+    if (rois < 2 && (b.above_roi || !b.fixed)) b.above_roi = true, ++rois;
+  }
+  try {
+    reasoner.plan(two_rois);
+    ADD_FAILURE() << "a context with two blocks above the ROI was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected one block above the ROI"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Reasoner, KnowledgeBaseThatDoesNotParseIsInputError) {
