@@ -173,8 +173,10 @@ TEST(Reasoner, ExternalsAreResetBetweenCalls) {
 }
 
 TEST(Reasoner, ControlPreparedAheadPlansAsOneBuiltInTheCall) {
-  // reasoner.prepare_ahead builds the next Control in the background; plans, objectives and the
-  // answer-set atoms must be those of a Control built in the call, over an episode's re-plans.
+  // reasoner.prepare_ahead builds the next Control in the background, its steps ground before the
+  // observation through the externals of asp/prepared.lp; plans, objectives and the answer-set
+  // atoms must be those of a Control built in the call, over an episode's re-plans and the other
+  // states the steps read from base (leaving out any one of those externals fails this test).
   ReasonerConfig cold_config = testing::test_config();
   cold_config.prepare_ahead = false;
   Reasoner ahead(testing::test_config(), Encoding::fras, asp_dir());
@@ -187,14 +189,43 @@ TEST(Reasoner, ControlPreparedAheadPlansAsOneBuiltInTheCall) {
     const Context b = stopped_grasp_context(c, *a.actions[0].block, a.actions[0].arm);
     const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
     const Context r = stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by);
-    for (const Context* context : {&c, &b, &r}) {
+    // Every other state the steps read from base through asp/prepared.lp's externals: the
+    // lateral move done (moved), a jaw closed on nothing, the tool already over the ROI, the ROI
+    // visible, Scenario C's first grasp (ignore_aps), no admissible grasp point left.
+    Context moved = b;
+    moved.arms[arm_index(a.actions[0].arm)].moved = true;
+    Context empty_jaw = c;
+    empty_jaw.arms[arm_index(a.actions[0].arm)].closed_gripper = true;
+    Context over_roi = b;
+    over_roi.arms[arm_index(a.actions[0].arm)].at = roi_block(c);
+    Context visible = b;
+    visible.visible_roi = true;
+    Context first_grasp = c;
+    first_grasp.ignore_aps = true;
+    Context stuck = r;
+    for (BlockFacts& block : stuck.blocks) {
+      if (block.id != near_ap) block.reachable_by.reset();
+    }
+    // The tool already at the plan's grasp point (a re-plan after the reach), and a grasp over the
+    // ROI stopped by the force limit (no lateral move to make).
+    Context reached = c;
+    reached.arms[arm_index(a.actions[0].arm)].at = a.actions[0].block;
+    const BlockId roi = *roi_block(c);
+    const Arm roi_arm = c.block(roi).reachable_by.value_or(Arm::psm1);
+    Context held_roi = stopped_grasp_context(c, roi, roi_arm);
+    held_roi.arms[arm_index(roi_arm)].at.reset();  // so that held_over_roi/1 alone says it
+    for (const Context* context :
+         std::initializer_list<const Context*>{&c, &b, &r, &moved, &empty_jaw, &over_roi, &visible,
+                                               &first_grasp, &stuck, &reached, &held_roi}) {
       ahead.await_prepared();
       const Plan p = ahead.plan(*context);
       const Plan q = cold.plan(*context);
+      EXPECT_EQ(p.status, q.status) << seed;
       EXPECT_EQ(action_atoms(p), action_atoms(q)) << seed;
       EXPECT_EQ(p.objective, q.objective) << seed;
       EXPECT_EQ(p.atoms, q.atoms) << seed;
     }
+    EXPECT_EQ(ahead.plan(stuck).status, PlanStatus::no_plan) << seed;
   }
   ahead.await_prepared();
   EXPECT_GT(ahead.last_prepare_ms(), 0.0);
