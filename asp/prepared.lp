@@ -5,6 +5,9 @@
 % declared external here so that they can be ground first; base then defines them by its rules
 % (an external defined by a rule is external no more) or leaves them false.
 % The clingo CLI (clingo asp/*.lp ctx.lp) never grounds part interface: it adds nothing there.
+% A rule added to step(t) or check(t) that reads another atom of base needs its external here, or
+% the prepared solver drops it silently (the test Reasoner.ControlPreparedAheadPlansAsOneBuiltInTheCall
+% compares it with a solver that grounds everything at once, in each state these atoms describe).
 #program interface.
 #external arm(psm1).                        % the two arms (facts of base)
 #external arm(psm2).
