@@ -51,7 +51,7 @@ struct SparseCholesky::Impl {
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
   std::vector<float> single_x, single_work, single_gather;
-  std::vector<double> single_block;  // one supernode in double while the copy is made
+  std::vector<double> single_diagonal;  // one supernode's L₁₁ in double while it is inverted
   bool single_current = false;
 
   void release_matrix() {
@@ -164,33 +164,39 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   const int* perm = static_cast<const int*>(L.Perm);
   if (!m.single_current) {
     // Each supernode's block [L₁₁; L₂₁] (nrow × ncol, column-major, leading dimension nrow)
-    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (dtrtri, dtrmm in double, then rounded), the upper triangle of
-    // L₁₁⁻¹ written as zeros, so that each triangular solve is one dense gemv per supernode.
+    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹]: L₁₁⁻¹ by dtrtri in double, then both blocks rounded to float
+    // and L₂₁ L₁₁⁻¹ by strmm (half the instructions of dtrmm, measured; the PCG iterations of the
+    // bench's lift are the same), the upper triangle of L₁₁⁻¹ written as zeros, so that each
+    // triangular solve is one dense gemv per supernode.
     const double* values = static_cast<const double*>(L.x);
-    m.single_values.assign(L.xsize, 0.0f);
+    m.single_values.resize(L.xsize);  // every entry of every supernode is written below
     m.single_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
-    std::vector<double>& block = m.single_block;
+    std::vector<double>& diagonal = m.single_diagonal;
     for (int sn = 0; sn < nsuper; ++sn) {
       const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
       max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
       const double* source = values + px[sn];
-      block.assign(static_cast<std::size_t>(nrow) * static_cast<std::size_t>(ncol), 0.0);
+      float* out = m.single_values.data() + px[sn];
+      diagonal.resize(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(ncol));
       for (int j = 0; j < ncol; ++j) {
-        for (int i = j; i < nrow; ++i)
-          block[static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * static_cast<std::size_t>(nrow)] =
-              source[i + j * nrow];
+        for (int i = j; i < ncol; ++i)
+          diagonal[static_cast<std::size_t>(i + j * ncol)] = source[i + j * nrow];
       }
       int info = 0;
-      dtrtri_("L", "N", &ncol, block.data(), &nrow, &info);
+      dtrtri_("L", "N", &ncol, diagonal.data(), &ncol, &info);
       if (info != 0)
         throw SimulationError(fmt::format("LAPACK dtrtri: singular diagonal block in supernode {}", sn));
-      if (below > 0) {
-        cblas_dtrmm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, below, ncol, 1.0,
-                    block.data(), nrow, block.data() + ncol, nrow);
+      for (int j = 0; j < ncol; ++j) {
+        for (int i = 0; i < j; ++i) out[i + j * nrow] = 0.0f;
+        for (int i = j; i < ncol; ++i)
+          out[i + j * nrow] = static_cast<float>(diagonal[static_cast<std::size_t>(i + j * ncol)]);
+        for (int i = ncol; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
       }
-      float* out = m.single_values.data() + px[sn];
-      for (std::size_t k = 0; k < block.size(); ++k) out[k] = static_cast<float>(block[k]);
+      if (below > 0) {
+        cblas_strmm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, below, ncol, 1.0f, out,
+                    nrow, out + ncol, nrow);
+      }
     }
     m.single_work.resize(max_rows);
     m.single_gather.resize(max_rows);
