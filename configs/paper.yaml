@@ -44,7 +44,7 @@ reasoner:
   max_replans: 5
   ignore_aps_first_grasp: false   # Scenario C
   max_horizon: 12
-  prepare_ahead: true        # build the next plan's clingo Control in the background after each plan
+  prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
 solver:
   tolerance: 1.0e-6          # free-node residual relative to the tissue weight
   max_newton_iterations: 30

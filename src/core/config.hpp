@@ -84,7 +84,8 @@ struct ReasonerConfig {
   bool ignore_aps_first_grasp = false;  ///< Scenario C
   int max_horizon = 12;                 ///< steps the incremental solve may grow to
   /// Build the clingo Control of the next plan in the background after each plan, while the arms
-  /// move (fresh re-plan mode, fras's encoding): a re-plan then starts from the loaded knowledge base.
+  /// move (fresh re-plan mode, fras's encoding): a re-plan then starts from the loaded knowledge base
+  /// with check(0) and the first 4 steps ground (asp/prepared.lp) and grounds only base.
   bool prepare_ahead = true;
 };
 
