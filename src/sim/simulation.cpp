@@ -480,19 +480,22 @@ struct TissueSimulation::Impl {
     return std::isfinite(energy);
   }
 
-  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values`.
+  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values`; each column's
+  /// rows are sorted, so its diagonal entry is its last (build_pattern).
   void multiply(const std::vector<double>& v, double shift, std::vector<double>& y) const {
     const std::size_t nf = free_dofs.size();
     for (std::size_t q = 0; q < nf; ++q) y[q] = shift * v[q];
     for (std::size_t q = 0; q < nf; ++q) {
       double column_dot = 0.0;
       const double vq = v[q];
-      for (int k = col_ptr[q]; k < col_ptr[q + 1]; ++k) {
+      const int diagonal = col_ptr[q + 1] - 1;
+      for (int k = col_ptr[q]; k < diagonal; ++k) {
         const auto p = static_cast<std::size_t>(row_index[static_cast<std::size_t>(k)]);
         const double a = values[static_cast<std::size_t>(k)];
         y[p] += a * vq;
-        if (p != q) column_dot += a * v[p];
+        column_dot += a * v[p];
       }
+      y[q] += values[static_cast<std::size_t>(diagonal)] * vq;
       y[q] += column_dot;
     }
   }
