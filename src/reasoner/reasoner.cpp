@@ -638,10 +638,23 @@ struct Reasoner::Impl {
     ctl->ground({});
     return ctl;
   }
-  /// The steps a prepared Control holds: the longest recovery (release, reach, grasp, pull).
-  int prepared_horizon() const { return std::min(4, config.max_horizon); }
+  /// The steps of the longest recovery (release, reach, grasp, pull) within max_horizon: what a
+  /// regrasp grounds at once, and what the reused and the prepared Controls hold.
+  int recovery_horizon() const { return std::min(4, config.max_horizon); }
+  /// The goal at `horizon` only (query/1) and the fras steps beyond it switched off (blocked/1),
+  /// over the steps ground; horizon −1 leaves every goal off and every step blocked.
+  void assign_horizon(Clingo::Control& ctl, int horizon, int grounded) const {
+    for (int t = 0; t <= grounded; ++t) {
+      ctl.assign_external(Clingo::Function("query", {Clingo::Number(t)}),
+                          t == horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
+      if (t >= 1 && encoding == Encoding::fras) {
+        ctl.assign_external(Clingo::Function("blocked", {Clingo::Number(t)}),
+                            t > horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
+      }
+    }
+  }
   /// The Control prepared ahead (in the background, while the arms move): on top of
-  /// observation_control(), check(0) and the steps 1..prepared_horizon() ground through the
+  /// observation_control(), check(0) and the steps 1..recovery_horizon() ground through the
   /// externals of asp/prepared.lp (no step names a block, so none needs the observation), and one
   /// solve with every step blocked, so that clasp has taken in that part of the program. The plan
   /// then grounds base alone with the observation: a fifth fewer instructions per re-plan than a
@@ -649,15 +662,11 @@ struct Reasoner::Impl {
   std::unique_ptr<Clingo::Control> prepared_control() const {
     std::unique_ptr<Clingo::Control> ctl = make_control();
     add_kb(*ctl, true, true);
-    const int steps = prepared_horizon();
+    const int steps = recovery_horizon();
     std::vector<Clingo::Part> parts{{"interface", {}}, {"check", {&step_number(0), 1}}};
     add_steps(parts, 1, steps);
     ctl->ground(parts);
-    for (int t = 0; t <= steps; ++t) {
-      ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}), Clingo::TruthValue::False);
-      if (t >= 1)
-        ctl->assign_external(Clingo::Function("blocked", {Clingo::Number(t)}), Clingo::TruthValue::True);
-    }
+    assign_horizon(*ctl, -1, steps);
     ctl->solve(Clingo::SymbolicLiteralSpan{}, nullptr, false, false).get();
     return ctl;
   }
@@ -682,21 +691,20 @@ struct Reasoner::Impl {
   /// closed (reach, grasp, pull); 4 for a grasp that the force limit stopped with no lateral move
   /// left or a jaw closed on nothing (release first; the conditions of asp/recovery.lp); else 1
   /// (a pull or a lateral move). The reused Control grounds the 4 steps of the longest recovery once,
-  /// and so does a Control prepared ahead (prepared_horizon()), before the observation.
+  /// and so does a Control prepared ahead, before the observation (recovery_horizon()).
   /// Only a grounding schedule: the horizon still grows one step at a time from 0, the steps beyond
   /// it switched off by blocked(t), and one more step is ground whenever the horizon passes them.
   /// The paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
   int first_horizon(const ContextView& view) const {
     if (encoding == Encoding::paper) return 0;
-    if (mode == ReplanMode::reuse) return std::min(4, config.max_horizon);
+    if (mode == ReplanMode::reuse) return recovery_horizon();
     int steps = 3;
     for (const ArmView& a : view.arms) {
       if (!a.closed_gripper) continue;
       steps = 1;
-      if (!a.in_hand) return std::min(4, config.max_horizon);
+      if (!a.in_hand) return recovery_horizon();
       const BlockView* held = view.find(*a.in_hand);
-      if (a.max_height && (a.moved || (held && (held->fixed || held->above_roi))))
-        return std::min(4, config.max_horizon);
+      if (a.max_height && (a.moved || (held && (held->fixed || held->above_roi)))) return recovery_horizon();
     }
     return view.visible_roi ? 0 : std::min(steps, config.max_horizon);
   }
@@ -824,7 +832,7 @@ struct Reasoner::Impl {
       }
       std::vector<Clingo::Part> parts{{"base", {}}};
       if (ahead) {
-        grounded_horizon = prepared_horizon();
+        grounded_horizon = recovery_horizon();
       } else {
         grounded_horizon = first_horizon(view);
         parts.emplace_back("check", Clingo::SymbolSpan{&step_number(0), 1});
@@ -858,14 +866,7 @@ struct Reasoner::Impl {
         plan.ground_ms += ms_since(g0);
         grounded_horizon = horizon;
       }
-      for (int t = 0; t <= grounded_horizon; ++t) {
-        ctl->assign_external(Clingo::Function("query", {Clingo::Number(t)}),
-                             t == horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
-        if (t >= 1 && encoding == Encoding::fras) {
-          ctl->assign_external(Clingo::Function("blocked", {Clingo::Number(t)}),
-                               t > horizon ? Clingo::TruthValue::True : Clingo::TruthValue::False);
-        }
-      }
+      assign_horizon(*ctl, horizon, grounded_horizon);
       const bool finished = Clock::now() < deadline && solve(*ctl, collector, plan, exhausted);
       if (collector.models() > 0) {
         timed_out = !finished;
@@ -893,9 +894,7 @@ struct Reasoner::Impl {
         }
       }
       for (Arm arm : kArms) blocks.held[arm_index(arm)] = view.arms[arm_index(arm)].in_hand;
-      for (const BlockView& b : view.blocks) {
-        if (b.above_roi) blocks.roi = b.id;
-      }
+      blocks.roi = view.roi_block();
       const bool fras_encoding = encoding == Encoding::fras;
       for (const Clingo::Symbol& s : symbols) {
         const std::optional<Action> a = action_of(s, blocks, fras_encoding);
@@ -905,13 +904,13 @@ struct Reasoner::Impl {
         const std::string_view name = s.type() == Clingo::SymbolType::Function ? s.name() : "";
         const bool implicit = fras_encoding && (name == "pull_held" || name == "move_to_roi");
         const bool shown_explicit =
-            fras_encoding && s.arguments().size() == 3 && (name == "pull" || name == "move");
+            fras_encoding && (name == "pull" || name == "move") && s.arguments().size() == 3;
         if (implicit && a) {
           plan.atoms.push_back(action_atom(*a));
         } else if (!shown_explicit) {
           plan.atoms.push_back(s.to_string());
         }
-        if (s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == "no_plan") {
+        if (name == "no_plan") {
           plan.status = PlanStatus::no_plan;
           plan.reason =
               "no admissible grasp point: every reachable block is fixed (close to an AP), failed or "
