@@ -51,7 +51,7 @@ struct SparseCholesky::Impl {
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
   std::vector<float> single_x, single_work, single_gather;
-  std::vector<double> single_diagonal;  // one supernode's L₁₁ in double while it is inverted
+  std::vector<float> single_diagonal;  // one supernode's L₁₁ while it is inverted
   bool single_current = false;
 
   void release_matrix() {
@@ -172,31 +172,22 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
     m.single_values.resize(L.xsize);  // every entry of every supernode is written below
     m.single_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
-    std::vector<double>& diagonal = m.single_diagonal;
+    std::vector<float>& diagonal = m.single_diagonal;
     for (int sn = 0; sn < nsuper; ++sn) {
-      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
       max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
       const double* source = values + px[sn];
       float* out = m.single_values.data() + px[sn];
+      // B = [I; L₂₁] L₁₁⁻¹: one triangular solve X L₁₁ = [I; L₂₁] in float.
       diagonal.resize(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(ncol));
       for (int j = 0; j < ncol; ++j) {
         for (int i = j; i < ncol; ++i)
-          diagonal[static_cast<std::size_t>(i + j * ncol)] = source[i + j * nrow];
-      }
-      int info = 0;
-      dtrtri_("L", "N", &ncol, diagonal.data(), &ncol, &info);
-      if (info != 0)
-        throw SimulationError(fmt::format("LAPACK dtrtri: singular diagonal block in supernode {}", sn));
-      for (int j = 0; j < ncol; ++j) {
-        for (int i = 0; i < j; ++i) out[i + j * nrow] = 0.0f;
-        for (int i = j; i < ncol; ++i)
-          out[i + j * nrow] = static_cast<float>(diagonal[static_cast<std::size_t>(i + j * ncol)]);
+          diagonal[static_cast<std::size_t>(i + j * ncol)] = static_cast<float>(source[i + j * nrow]);
+        for (int i = 0; i < ncol; ++i) out[i + j * nrow] = i == j ? 1.0f : 0.0f;
         for (int i = ncol; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
       }
-      if (below > 0) {
-        cblas_strmm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, below, ncol, 1.0f, out,
-                    nrow, out + ncol, nrow);
-      }
+      cblas_strsm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, nrow, ncol, 1.0f,
+                  diagonal.data(), ncol, out, nrow);
     }
     m.single_work.resize(max_rows);
     m.single_gather.resize(max_rows);
