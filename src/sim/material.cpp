@@ -38,6 +38,17 @@ Eigen::Matrix<double, 9, 1> vec(const Mat3& m) {
   return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m.data());
 }
 
+/// B (9×12) maps the 12 nodal coordinates to vec(F): ∂F_ij/∂x_ak = δ_ik g_a,j.
+Eigen::Matrix<double, 9, 12> strain_operator(const TetGeometry& geometry) {
+  Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
+  for (int a = 0; a < 4; ++a) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
+    }
+  }
+  return B;
+}
+
 /// cof F = ∂J/∂F, J = det F.
 Mat3 cofactor(const Mat3& F) {
   Mat3 cof;
@@ -104,7 +115,11 @@ TetGeometry tet_geometry(const TetPositions& rest) {
 
 void Material::element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
                        Mat12* hessian, bool project) const {
-  const Mat3 F = deformation_gradient(geometry, x);
+  Material::element_at(geometry, deformation_gradient(geometry, x), energy, gradient, hessian, project);
+}
+
+void Material::element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient,
+                          Mat12* hessian, bool project) const {
   const double v = geometry.volume_m3;
   if (energy) *energy = v * energy_density(F);
   if (gradient) {
@@ -112,13 +127,7 @@ void Material::element(const TetGeometry& geometry, const TetPositions& x, doubl
     for (int a = 0; a < 4; ++a) gradient->segment<3>(3 * a) = v * P * geometry.grad.col(a);
   }
   if (hessian) {
-    // B maps the 12 nodal coordinates to vec(F): ∂F_ij/∂x_ak = δ_ik g_a,j.
-    Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
-    for (int a = 0; a < 4; ++a) {
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
-      }
-    }
+    const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
     *hessian = v * B.transpose() * stress_derivative(F, project) * B;
   }
 }
@@ -171,73 +180,107 @@ Mat9 StVenantKirchhoff::collapse_hessian(const Mat3& F, bool project) const {
 
 void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions& x, double* energy,
                                 Vec12* gradient, Mat12* hessian, bool project) const {
+  element_at(geometry, deformation_gradient(geometry, x), energy, gradient, hessian, project);
+}
+
+void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& deformation, double* energy,
+                                   Vec12* gradient, Mat12* hessian, bool project) const {
+  // Scalar code on the entries (F column-major, f[i + 3 j] = F_ij; g[j + 3 a] = (g_a)_j): the
+  // Eigen expressions of the same formulas took ~2.5× the instructions per element (callgrind,
+  // BENCHMARKS.md issue 3), and this routine runs ~10 times per tet and tick.
   const double mu = lame_.mu_pa, lambda = lame_.lambda_pa, v = geometry.volume_m3;
-  const Mat3 F = deformation_gradient(geometry, x);
-  const Mat3 C = F.transpose() * F;
-  const Mat3 E = 0.5 * (C - Mat3::Identity());
-  const double trE = E.trace();
-  const Mat3 S = 2.0 * mu * E + lambda * trE * Mat3::Identity();
-  const double J = F.determinant();
+  const double* f = deformation.data();
+  const double* g = geometry.grad.data();
+  // C = FᵀF: C_jl = (column j of F) · (column l of F); E = (C − I) / 2, S = 2μE + λ tr(E) I.
+  const auto column_dot = [f](int j, int l) {
+    return f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2];
+  };
+  const double e00 = 0.5 * (column_dot(0, 0) - 1.0), e11 = 0.5 * (column_dot(1, 1) - 1.0),
+               e22 = 0.5 * (column_dot(2, 2) - 1.0);
+  const double e01 = 0.5 * column_dot(0, 1), e02 = 0.5 * column_dot(0, 2), e12 = 0.5 * column_dot(1, 2);
+  const double trE = e00 + e11 + e22;
+  const double s[9] = {2.0 * mu * e00 + lambda * trE, 2.0 * mu * e01, 2.0 * mu * e02, 2.0 * mu * e01,
+                       2.0 * mu * e11 + lambda * trE, 2.0 * mu * e12, 2.0 * mu * e02, 2.0 * mu * e12,
+                       2.0 * mu * e22 + lambda * trE};
+  const double J = f[0] * (f[4] * f[8] - f[5] * f[7]) - f[3] * (f[1] * f[8] - f[2] * f[7]) +
+                   f[6] * (f[1] * f[5] - f[2] * f[4]);
   const bool collapsing = J < kCollapseJ;
-  if (energy)
-    *energy = v * (mu * E.squaredNorm() + 0.5 * lambda * trE * trE + collapse_stiffness() * collapse(J));
-  if (!gradient && !hessian) return;
-  Mat3 P = F * S;
-  if (collapsing) P += collapse_stiffness() * collapse_d1(J) * cofactor(F);
-  const Eigen::Matrix<double, 3, 4> h = F * geometry.grad;  // h_a = F g_a
+  if (energy) {
+    const double EE = e00 * e00 + e11 * e11 + e22 * e22 + 2.0 * (e01 * e01 + e02 * e02 + e12 * e12);
+    *energy =
+        v * (mu * EE + 0.5 * lambda * trE * trE + (collapsing ? collapse_stiffness() * collapse(J) : 0.0));
+  }
   if (gradient) {
-    const Eigen::Matrix<double, 3, 4> f = P * geometry.grad;
-    for (int a = 0; a < 4; ++a) gradient->segment<3>(3 * a) = v * f.col(a);
+    // P = F S (+ κ_c c'(J) cof F), gradient_a = V P g_a.
+    double P[9];
+    for (int l = 0; l < 3; ++l) {
+      for (int i = 0; i < 3; ++i)
+        P[i + 3 * l] = f[i] * s[3 * l] + f[i + 3] * s[3 * l + 1] + f[i + 6] * s[3 * l + 2];
+    }
+    if (collapsing) {
+      const Mat3 cof = cofactor(deformation);
+      const double scale = collapse_stiffness() * collapse_d1(J);
+      for (int k = 0; k < 9; ++k) P[k] += scale * cof.data()[k];
+    }
+    double* out = gradient->data();
+    for (int a = 0; a < 4; ++a) {
+      const double* ga = g + 3 * a;
+      for (int i = 0; i < 3; ++i) out[3 * a + i] = v * (P[i] * ga[0] + P[i + 3] * ga[1] + P[i + 6] * ga[2]);
+    }
   }
   if (!hessian) return;
   if (project) {
     Eigen::SelfAdjointEigenSolver<Mat3> eig;
-    eig.computeDirect(S);
+    eig.computeDirect(Eigen::Map<const Mat3>(s));
     if (eig.eigenvalues().minCoeff() < 0.0 || collapsing) {
       // Compressed (S not PSD): the exact Hessian may be indefinite. Clamp the eigenvalues of
       // the exact 9×9 ∂P/∂F (the nearest PSD tangent in the Frobenius norm); the cheaper S₊
       // substitution in the geometric term alone is a much poorer model there and left Newton
       // converging linearly (30 iterations) on large lifts next to an AP.
-      Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
-      for (int a = 0; a < 4; ++a) {
-        for (int i = 0; i < 3; ++i) {
-          for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
-        }
-      }
-      *hessian = v * B.transpose() * stress_derivative(F, true) * B;
+      const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
+      *hessian = v * B.transpose() * stress_derivative(deformation, true) * B;
       return;
     }
   }
   // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
-  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k). Written entry by entry into
-  // both triangles: the Eigen block expressions took ~6× longer (bench/sim, issue 3).
-  const Mat3 FFt = F * F.transpose();
-  const Eigen::Matrix<double, 4, 4> gSg = geometry.grad.transpose() * S * geometry.grad;
-  const Eigen::Matrix<double, 4, 4> gg = geometry.grad.transpose() * geometry.grad;
-  Mat12& K = *hessian;
+  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k), h_a = F g_a; written entry by
+  // entry into both triangles.
+  double h[12], sg[12], fft[9];
   for (int a = 0; a < 4; ++a) {
+    const double* ga = g + 3 * a;
+    for (int i = 0; i < 3; ++i) {
+      h[3 * a + i] = f[i] * ga[0] + f[i + 3] * ga[1] + f[i + 6] * ga[2];
+      sg[3 * a + i] = s[i] * ga[0] + s[i + 3] * ga[1] + s[i + 6] * ga[2];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 3; ++i) fft[i + 3 * k] = f[i] * f[k] + f[i + 3] * f[k + 3] + f[i + 6] * f[k + 6];
+  }
+  double* K = hessian->data();  // K(r, c) = K[r + 12 c]
+  const double vl = v * lambda, vm = v * mu;
+  for (int a = 0; a < 4; ++a) {
+    const double* ga = g + 3 * a;
+    const double* ha = h + 3 * a;
     for (int b = a; b < 4; ++b) {
-      const double geometric = v * gSg(a, b), stretch = v * mu * gg(a, b);
+      const double* gb = g + 3 * b;
+      const double* hb = h + 3 * b;
+      const double geometric = v * (ga[0] * sg[3 * b] + ga[1] * sg[3 * b + 1] + ga[2] * sg[3 * b + 2]);
+      const double stretch = vm * (ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2]);
       for (int k = 0; k < 3; ++k) {
-        const double lambda_hbk = v * lambda * h(k, b), mu_hak = v * mu * h(k, a);
+        const double lambda_hbk = vl * hb[k], mu_hak = vm * ha[k];
         for (int i = 0; i < 3; ++i) {
-          double entry = lambda_hbk * h(i, a) + mu_hak * h(i, b) + stretch * FFt(i, k);
+          double entry = lambda_hbk * ha[i] + mu_hak * hb[i] + stretch * fft[i + 3 * k];
           if (i == k) entry += geometric;
-          K(3 * a + i, 3 * b + k) = entry;
-          K(3 * b + k, 3 * a + i) = entry;
+          K[(3 * a + i) + 12 * (3 * b + k)] = entry;
+          K[(3 * b + k) + 12 * (3 * a + i)] = entry;
         }
       }
     }
   }
   if (collapsing) {
-    // Rare (only nearly collapsed elements): the barrier's 9×9 Hessian through B (Material::element).
-    Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
-    for (int a = 0; a < 4; ++a) {
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
-      }
-    }
-    *hessian += v * B.transpose() * collapse_hessian(F, project) * B;
+    // Rare (only nearly collapsed elements): the barrier's 9×9 Hessian through B.
+    const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
+    *hessian += v * B.transpose() * collapse_hessian(deformation, project) * B;
   }
 }
 

@@ -58,6 +58,11 @@ class Material {
   /// be null. With `project` the Hessian is positive semi-definite (projected Newton).
   virtual void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
                        Mat12* hessian, bool project) const;
+  /// The same at a deformation gradient F already computed from the positions (the simulation
+  /// computes it once per tet for its own tests). Material's versions are the generic ones
+  /// through stress() and stress_derivative(); a material may specialise both.
+  virtual void element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient,
+                          Mat12* hessian, bool project) const;
 };
 
 /// St Venant–Kirchhoff: Ψ = μ E:E + λ/2 tr(E)², E = (FᵀF − I)/2, P = F S, S = 2μE + λ tr(E) I.
@@ -86,6 +91,8 @@ class StVenantKirchhoff final : public Material {
   Mat9 stress_derivative(const Mat3& F, bool project) const override;
   void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
                Mat12* hessian, bool project) const override;
+  void element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient, Mat12* hessian,
+                  bool project) const override;
 
  private:
   double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }

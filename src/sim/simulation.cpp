@@ -128,7 +128,12 @@ struct TissueSimulation::Impl {
   std::array<Eigen::Vector3d, 2> grasp_tip{Eigen::Vector3d::Zero(),
                                            Eigen::Vector3d::Zero()};  // m, last solved
 
-  // Newton system on the free dofs: upper triangle in CSC, scatter map per element.
+  // Newton system on the free dofs. Its pattern is the upper triangle in CSC (col_ptr, row_index:
+  // what CHOLMOD analyses and factorises, entries gathered by csc_slot); its values are stored by
+  // 3 × 3 node blocks (`values`, 9 per block, column-major in the block): the free dofs of a node
+  // are consecutive and every pair of nodes sharing a tet couples all 9 of their dof pairs, so the
+  // PCG product reads one row index per 9 entries. Block column J (free node) holds its blocks
+  // with rows I < J, then its diagonal block (of which only the upper entries are used).
   bool pattern_dirty = true;
   bool factor_valid = false;      // the factor holds a definite matrix of the current pattern
   bool factor_projected = false;  // ... of the per-element projected Hessian (else the exact one)
@@ -142,13 +147,16 @@ struct TissueSimulation::Impl {
   std::vector<int> free_index;  // per dof, −1 if Dirichlet
   std::vector<int> free_dofs;   // free dof → global dof
   std::vector<int> col_ptr, row_index;
+  std::vector<int> block_ptr, block_row;  // per free node J: blocks block_ptr[J] .. block_ptr[J + 1] − 1
+  std::vector<int> csc_slot;              // CSC entry k → its slot in `values`
+  std::vector<double> csc_values;         // `values` in CSC order, for CHOLMOD
   // Per tet, the entries of its 12×12 Hessian that land in the upper triangle: entry k of tet e
   // (scatter_begin[e] ≤ k < scatter_begin[e + 1]) adds element entry scatter_local[k] (column-major)
   // to values[scatter_position[k]]. At most 78 of the 144 per tet, no branch in the hot loop.
   std::vector<int> scatter_begin;
   std::vector<std::uint8_t> scatter_local;
   std::vector<int> scatter_position;
-  std::vector<int> diag_pos;  // per free dof
+  std::vector<int> diag_pos;  // per free dof, its slot in `values`
   std::vector<double> values;
   std::unique_ptr<SparseCholesky> cholesky =
       std::make_unique<SparseCholesky>(kDefaultOrdering, kDefaultFactorization);
@@ -295,11 +303,37 @@ struct TissueSimulation::Impl {
       row_index.insert(row_index.end(), rows.begin(), rows.end());
       col_ptr[static_cast<std::size_t>(q + 1)] = static_cast<int>(row_index.size());
     }
+    // Node blocks: block column J lists the free nodes I ≤ J that share a tet with it, sorted
+    // (so the diagonal block is last).
+    const int nodes_free = nf / 3;
+    std::vector<std::vector<int>> block_columns(static_cast<std::size_t>(nodes_free));
+    for (int q = 0; q < nf; q += 3) {
+      auto& blocks = block_columns[static_cast<std::size_t>(q / 3)];
+      for (int k = col_ptr[static_cast<std::size_t>(q + 2)]; k < col_ptr[static_cast<std::size_t>(q + 3)];
+           ++k)
+        blocks.push_back(row_index[static_cast<std::size_t>(k)] / 3);
+      blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    }
+    block_ptr.assign(static_cast<std::size_t>(nodes_free + 1), 0);
+    block_row.clear();
+    for (int J = 0; J < nodes_free; ++J) {
+      const auto& blocks = block_columns[static_cast<std::size_t>(J)];
+      block_row.insert(block_row.end(), blocks.begin(), blocks.end());
+      block_ptr[static_cast<std::size_t>(J + 1)] = static_cast<int>(block_row.size());
+    }
+    // The slot of entry (p, q), p ≤ q: block (p / 3, q / 3), entry (p mod 3, q mod 3) in it.
     const auto position = [&](int p, int q) {
-      const auto begin = row_index.begin() + col_ptr[static_cast<std::size_t>(q)];
-      const auto end = row_index.begin() + col_ptr[static_cast<std::size_t>(q + 1)];
-      return static_cast<int>(std::lower_bound(begin, end, p) - row_index.begin());
+      const auto begin = block_row.begin() + block_ptr[static_cast<std::size_t>(q / 3)];
+      const auto end = block_row.begin() + block_ptr[static_cast<std::size_t>(q / 3 + 1)];
+      const auto block = static_cast<int>(std::lower_bound(begin, end, p / 3) - block_row.begin());
+      return 9 * block + p % 3 + 3 * (q % 3);
     };
+    csc_slot.resize(row_index.size());
+    for (int q = 0; q < nf; ++q) {
+      for (int k = col_ptr[static_cast<std::size_t>(q)]; k < col_ptr[static_cast<std::size_t>(q + 1)]; ++k)
+        csc_slot[static_cast<std::size_t>(k)] = position(row_index[static_cast<std::size_t>(k)], q);
+    }
+    csc_values.assign(row_index.size(), 0.0);
     scatter_begin.assign(mesh.tets.size() + 1, 0);
     scatter_local.clear();
     scatter_position.clear();
@@ -319,9 +353,9 @@ struct TissueSimulation::Impl {
     }
     diag_pos.resize(static_cast<std::size_t>(nf));
     for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
-    values.assign(row_index.size(), 0.0);
-    for (auto& v : thread_values) v.assign(row_index.size(), 0.0);
-    for (auto& v : hessian_sum) v.assign(row_index.size(), 0.0);
+    values.assign(9 * block_row.size(), 0.0);
+    for (auto& v : thread_values) v.assign(values.size(), 0.0);
+    for (auto& v : hessian_sum) v.assign(values.size(), 0.0);
     element_entries.assign(scatter_position.size(), 0.0);
     hessian_cache_valid = false;
     if (nf > 0) cholesky->analyze(nf, col_ptr, row_index);
@@ -362,24 +396,25 @@ struct TissueSimulation::Impl {
         TetPositions p;
         for (int a = 0; a < 4; ++a) p.col(a) = at.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
         const TetGeometry& geo = geometry[static_cast<std::size_t>(e)];
-        if ((p.col(1) - p.col(0)).dot((p.col(2) - p.col(0)).cross(p.col(3) - p.col(0))) <= 0.0) {
+        // Inverted or degenerate: det F = det(x_a − x_0) / det(X_a − X_0), the rest volume > 0.
+        const Mat3 f = deformation_gradient(geo, p);
+        const double J = f.determinant();
+        if (!(J > 0.0)) {
           thread_valid[static_cast<std::size_t>(t)] = 0;
           return;
         }
         double element_energy = 0.0;
         bool element_wants_hessian = want_hessian;
         if (lazy) {
-          const Mat3 f = deformation_gradient(geo, p);
           Mat3& cached = element_f[static_cast<std::size_t>(e)];
-          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse &&
-              f.determinant() > kHessianReuseMinJ) {
+          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse && J > kHessianReuseMinJ) {
             element_wants_hessian = false;
           } else {
             cached = f;
           }
         }
-        material->element(geo, p, &element_energy, want_gradient ? &element_gradient : nullptr,
-                          element_wants_hessian ? &element_hessian : nullptr, project_hessian);
+        material->element_at(geo, f, &element_energy, want_gradient ? &element_gradient : nullptr,
+                             element_wants_hessian ? &element_hessian : nullptr, project_hessian);
         local_energy += element_energy;
         if (want_gradient) {
           for (int a = 0; a < 4; ++a)
@@ -480,24 +515,41 @@ struct TissueSimulation::Impl {
     return std::isfinite(energy);
   }
 
-  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values`; each column's
-  /// rows are sorted, so its diagonal entry is its last (build_pattern).
+  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values` (node
+  /// blocks, see build_pattern): each off-diagonal block A_IJ adds A_IJ v_J to y_I and A_IJᵀ v_I to
+  /// y_J; the diagonal block is read from its upper entries.
   void multiply(const std::vector<double>& v, double shift, std::vector<double>& y) const {
     const std::size_t nf = free_dofs.size();
     for (std::size_t q = 0; q < nf; ++q) y[q] = shift * v[q];
-    for (std::size_t q = 0; q < nf; ++q) {
-      double column_dot = 0.0;
-      const double vq = v[q];
-      const int diagonal = col_ptr[q + 1] - 1;
-      for (int k = col_ptr[q]; k < diagonal; ++k) {
-        const auto p = static_cast<std::size_t>(row_index[static_cast<std::size_t>(k)]);
-        const double a = values[static_cast<std::size_t>(k)];
-        y[p] += a * vq;
-        column_dot += a * v[p];
+    const double* a = values.data();
+    for (std::size_t J = 0; J + 1 < block_ptr.size(); ++J) {
+      const double v0 = v[3 * J], v1 = v[3 * J + 1], v2 = v[3 * J + 2];
+      double t0 = 0.0, t1 = 0.0, t2 = 0.0;  // Σ_I A_IJᵀ v_I
+      const int diagonal = block_ptr[J + 1] - 1;
+      for (int k = block_ptr[J]; k < diagonal; ++k) {
+        const double* b = a + 9 * static_cast<std::size_t>(k);
+        const auto I = 3 * static_cast<std::size_t>(block_row[static_cast<std::size_t>(k)]);
+        const double u0 = v[I], u1 = v[I + 1], u2 = v[I + 2];
+        y[I] += b[0] * v0 + b[3] * v1 + b[6] * v2;
+        y[I + 1] += b[1] * v0 + b[4] * v1 + b[7] * v2;
+        y[I + 2] += b[2] * v0 + b[5] * v1 + b[8] * v2;
+        t0 += b[0] * u0 + b[1] * u1 + b[2] * u2;
+        t1 += b[3] * u0 + b[4] * u1 + b[5] * u2;
+        t2 += b[6] * u0 + b[7] * u1 + b[8] * u2;
       }
-      y[q] += values[static_cast<std::size_t>(diagonal)] * vq;
-      y[q] += column_dot;
+      const double* d =
+          a + 9 * static_cast<std::size_t>(diagonal);  // upper: d[0], d[3], d[4], d[6], d[7], d[8]
+      y[3 * J] += d[0] * v0 + d[3] * v1 + d[6] * v2 + t0;
+      y[3 * J + 1] += d[3] * v0 + d[4] * v1 + d[7] * v2 + t1;
+      y[3 * J + 2] += d[6] * v0 + d[7] * v1 + d[8] * v2 + t2;
     }
+  }
+
+  /// Numeric factorisation of the matrix in `values` (gathered into CSC order for CHOLMOD).
+  bool factorize_values() {
+    for (std::size_t k = 0; k < csc_slot.size(); ++k)
+      csc_values[k] = values[static_cast<std::size_t>(csc_slot[k])];
+    return cholesky->factorize(csc_values);
   }
 
   /// Solves (A + factor_shift I) step = rhs for the matrix in `values` by conjugate gradients
@@ -629,7 +681,7 @@ struct TissueSimulation::Impl {
         if (assembled != static_cast<int>(skip_exact) && !assemble(x, false, true, energy, skip_exact))
           return false;
         exact = !skip_exact;
-        factor_valid = cholesky->factorize(values);
+        factor_valid = factorize_values();
         ++factorizations;
         factor_projected = skip_exact;
         factor_shift = 0.0;
@@ -651,7 +703,7 @@ struct TissueSimulation::Impl {
           for (double tau = 1e-4 * median; tau <= 1.01 * median && !factor_valid; tau *= 100.0) {
             for (int q : diag_pos) values[static_cast<std::size_t>(q)] += tau - applied;
             applied = tau;
-            factor_valid = cholesky->factorize(values);
+            factor_valid = factorize_values();
             ++factorizations;
           }
           factor_shift = applied;
@@ -660,7 +712,7 @@ struct TissueSimulation::Impl {
         if (!factor_valid && !skip_exact) {
           projected = true;
           if (!assemble(x, true, true, energy, true)) return false;
-          factor_valid = cholesky->factorize(values);
+          factor_valid = factorize_values();
           ++factorizations;
           factor_projected = true;
           factor_shift = 0.0;
@@ -1084,7 +1136,7 @@ double TissueSimulation::time_factorization_ms() {
   if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
   const double start = now_ms();
   // The timed factor replaces the lagged one that newton() would precondition with next.
-  s.factor_valid = s.cholesky->factorize(s.values);
+  s.factor_valid = s.factorize_values();
   s.factor_projected = true;
   s.factor_shift = 0.0;
   const double elapsed = now_ms() - start;

@@ -82,9 +82,13 @@ TEST_P(MaterialDerivatives, GradientAndHessianMatchCentralDifferences) {
     EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm() + 1e-12)
         << GetParam().name << " trial " << trial;
     EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm()) << GetParam().name << " trial " << trial;
-    // The generic B^T (dP/dF) B path agrees with any specialised element routine.
+    // The generic path (V Ψ, V P g_a, Bᵀ (∂P/∂F) B) agrees with any specialised element routine.
+    double generic_energy = 0.0;
+    Vec12 generic_gradient;
     Mat12 generic;
-    material->Material::element(geometry, x, nullptr, nullptr, &generic, false);
+    material->Material::element(geometry, x, &generic_energy, &generic_gradient, &generic, false);
+    EXPECT_NEAR(energy, generic_energy, 1e-12 * std::abs(generic_energy)) << GetParam().name;
+    EXPECT_LE((gradient - generic_gradient).norm(), 1e-12 * generic_gradient.norm()) << GetParam().name;
     EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm()) << GetParam().name;
   }
   EXPECT_GT(compressed, 3) << "the random deformations must include compression";
@@ -180,8 +184,12 @@ TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences
     const CentralDifferences fd = central_differences(stvk, geometry, x, 1e-9);
     EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
     EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
+    double generic_energy = 0.0;
+    Vec12 generic_gradient;
     Mat12 generic;
-    stvk.Material::element(geometry, x, nullptr, nullptr, &generic, false);
+    stvk.Material::element(geometry, x, &generic_energy, &generic_gradient, &generic, false);
+    EXPECT_NEAR(energy, generic_energy, 1e-12 * std::abs(generic_energy));
+    EXPECT_LE((gradient - generic_gradient).norm(), 1e-12 * generic_gradient.norm());
     EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm());
     EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
               -1e-9 * projected.norm());
