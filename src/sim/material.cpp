@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstring>
 
 namespace fras::sim {
 namespace {
@@ -129,6 +130,209 @@ void Material::element_at(const TetGeometry& geometry, const Mat3& F, double* en
   if (hessian) {
     const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
     *hessian = v * B.transpose() * stress_derivative(F, project) * B;
+  }
+}
+
+namespace {
+
+/// F = Σ_a x_a g_aᵀ and det F of every lane.
+void lanes_deformation(TetLanes& lanes) {
+  const LaneGeometry& g = *lanes.geometry;
+  for (int t = 0; t < kLanes; ++t) {
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        double sum = 0.0;
+        for (int a = 0; a < 4; ++a) sum += lanes.x[3 * a + i][t] * g.grad[3 * a + j][t];
+        lanes.f[i + 3 * j][t] = sum;
+      }
+    }
+    const auto& f = lanes.f;
+    lanes.J[t] = f[0][t] * (f[4][t] * f[8][t] - f[5][t] * f[7][t]) -
+                 f[3][t] * (f[1][t] * f[8][t] - f[2][t] * f[7][t]) +
+                 f[6][t] * (f[1][t] * f[5][t] - f[2][t] * f[4][t]);
+  }
+}
+
+TetGeometry lane_geometry(const LaneGeometry& g, int t) {
+  TetGeometry geometry;
+  for (int k = 0; k < 12; ++k) geometry.grad(k % 3, k / 3) = g.grad[k][t];
+  geometry.volume_m3 = g.volume[t];
+  return geometry;
+}
+
+Mat3 lane_f(const double (&f)[9][kLanes], int t) {
+  Mat3 F;
+  for (int k = 0; k < 9; ++k) F.data()[k] = f[k][t];
+  return F;
+}
+
+}  // namespace
+
+void Material::element_lanes(TetLanes& lanes, bool want_gradient) const {
+  lanes_deformation(lanes);
+  for (int t = 0; t < kLanes; ++t) {
+    if (!(lanes.J[t] > 0.0)) continue;
+    Vec12 gradient;
+    element_at(lane_geometry(*lanes.geometry, t), lane_f(lanes.f, t), &lanes.energy[t],
+               want_gradient ? &gradient : nullptr, nullptr, false);
+    if (want_gradient) {
+      for (int k = 0; k < 12; ++k) lanes.gradient[k][t] = gradient(k);
+    }
+  }
+}
+
+void Material::hessian_lanes(HessianLanes& lanes) const {
+  for (int t = 0; t < kLanes; ++t) {
+    Mat12 hessian;
+    element_at(lane_geometry(lanes.geometry, t), lane_f(lanes.f, t), nullptr, nullptr, &hessian, false);
+    for (int k = 0; k < 144; ++k) lanes.k[k][t] = hessian.data()[k];
+  }
+}
+
+namespace {
+
+// The lanes as one vector (GCC/Clang vector extension; SSE2 pairs on baseline x86-64, one AVX2
+// register in the x86-64-v3 clone below).
+using Lanes = double __attribute__((vector_size(8 * kLanes)));
+// By reference: a vector passed by value would change the ABI between the clones.
+void load(Lanes& v, const double* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+void store(double* p, const Lanes& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+/// StVK's F, J, elastic energy density terms and P = F S on all lanes (no collapse barrier:
+/// StVenantKirchhoff::element_lanes adds it on the lanes that need it).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_lanes(TetLanes& lanes, double mu,
+                                                                            double lambda,
+                                                                            bool want_gradient) {
+  const LaneGeometry& geometry = *lanes.geometry;
+  Lanes g[12], x[12], f[9];
+  for (int k = 0; k < 12; ++k) {
+    load(g[k], geometry.grad[k]);
+    load(x[k], lanes.x[k]);
+  }
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      f[i + 3 * j] = x[i] * g[j] + x[3 + i] * g[3 + j] + x[6 + i] * g[6 + j] + x[9 + i] * g[9 + j];
+      store(lanes.f[i + 3 * j], f[i + 3 * j]);
+    }
+  }
+  store(lanes.J, f[0] * (f[4] * f[8] - f[5] * f[7]) - f[3] * (f[1] * f[8] - f[2] * f[7]) +
+                     f[6] * (f[1] * f[5] - f[2] * f[4]));
+  // C = FᵀF: C_jl = (column j of F) · (column l of F).
+  Lanes c[6];  // C00, C11, C22, C01, C02, C12
+  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  for (int k = 0; k < 6; ++k) {
+    const int j = pairs[k][0], l = pairs[k][1];
+    c[k] = f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2];
+  }
+  const Lanes e00 = 0.5 * (c[0] - 1.0), e11 = 0.5 * (c[1] - 1.0), e22 = 0.5 * (c[2] - 1.0);
+  const Lanes e01 = 0.5 * c[3], e02 = 0.5 * c[4], e12 = 0.5 * c[5];
+  const Lanes trE = e00 + e11 + e22;
+  Lanes volume;
+  load(volume, geometry.volume);
+  const Lanes EE = e00 * e00 + e11 * e11 + e22 * e22 + 2.0 * (e01 * e01 + e02 * e02 + e12 * e12);
+  store(lanes.energy, volume * (mu * EE + 0.5 * lambda * trE * trE));
+  if (!want_gradient) return;
+  const Lanes s[9] = {2.0 * mu * e00 + lambda * trE, 2.0 * mu * e01, 2.0 * mu * e02, 2.0 * mu * e01,
+                      2.0 * mu * e11 + lambda * trE, 2.0 * mu * e12, 2.0 * mu * e02, 2.0 * mu * e12,
+                      2.0 * mu * e22 + lambda * trE};
+  Lanes P[9];
+  for (int l = 0; l < 3; ++l) {
+    for (int i = 0; i < 3; ++i)
+      P[i + 3 * l] = f[i] * s[3 * l] + f[i + 3] * s[3 * l + 1] + f[i + 6] * s[3 * l + 2];
+  }
+  for (int a = 0; a < 4; ++a) {
+    for (int i = 0; i < 3; ++i) {
+      store(lanes.gradient[3 * a + i],
+            volume * (P[i] * g[3 * a] + P[i + 3] * g[3 * a + 1] + P[i + 6] * g[3 * a + 2]));
+    }
+  }
+}
+
+/// StVK's exact element Hessian without the collapse barrier on all lanes (the formula of
+/// StVenantKirchhoff::element_at).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_hessian_lanes(HessianLanes& lanes,
+                                                                                    double mu,
+                                                                                    double lambda) {
+  Lanes g[12], f[9], volume;
+  for (int k = 0; k < 12; ++k) load(g[k], lanes.geometry.grad[k]);
+  for (int k = 0; k < 9; ++k) load(f[k], lanes.f[k]);
+  load(volume, lanes.geometry.volume);
+  Lanes c[6];  // C = FᵀF: C00, C11, C22, C01, C02, C12
+  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  for (int k = 0; k < 6; ++k) {
+    const int j = pairs[k][0], l = pairs[k][1];
+    c[k] = f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2];
+  }
+  const Lanes trE = 0.5 * (c[0] + c[1] + c[2] - 3.0);
+  const Lanes s[9] = {mu * (c[0] - 1.0) + lambda * trE, mu * c[3], mu * c[4], mu * c[3],
+                      mu * (c[1] - 1.0) + lambda * trE, mu * c[5], mu * c[4], mu * c[5],
+                      mu * (c[2] - 1.0) + lambda * trE};
+  Lanes h[12], sg[12], fft[9];
+  for (int a = 0; a < 4; ++a) {
+    for (int i = 0; i < 3; ++i) {
+      h[3 * a + i] = f[i] * g[3 * a] + f[i + 3] * g[3 * a + 1] + f[i + 6] * g[3 * a + 2];
+      sg[3 * a + i] = s[i] * g[3 * a] + s[i + 3] * g[3 * a + 1] + s[i + 6] * g[3 * a + 2];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 3; ++i) fft[i + 3 * k] = f[i] * f[k] + f[i + 3] * f[k + 3] + f[i + 6] * f[k + 6];
+  }
+  const Lanes vl = volume * lambda, vm = volume * mu;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = a; b < 4; ++b) {
+      const Lanes geometric =
+          volume * (g[3 * a] * sg[3 * b] + g[3 * a + 1] * sg[3 * b + 1] + g[3 * a + 2] * sg[3 * b + 2]);
+      const Lanes stretch =
+          vm * (g[3 * a] * g[3 * b] + g[3 * a + 1] * g[3 * b + 1] + g[3 * a + 2] * g[3 * b + 2]);
+      for (int k = 0; k < 3; ++k) {
+        const Lanes lambda_hbk = vl * h[3 * b + k], mu_hak = vm * h[3 * a + k];
+        for (int i = 0; i < 3; ++i) {
+          Lanes entry = lambda_hbk * h[3 * a + i] + mu_hak * h[3 * b + i] + stretch * fft[i + 3 * k];
+          if (i == k) entry += geometric;
+          store(lanes.k[(3 * a + i) + 12 * (3 * b + k)], entry);
+          store(lanes.k[(3 * b + k) + 12 * (3 * a + i)], entry);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void StVenantKirchhoff::hessian_lanes(HessianLanes& lanes) const {
+  stvk_hessian_lanes(lanes, lame_.mu_pa, lame_.lambda_pa);
+  for (int t = 0; t < kLanes; ++t) {
+    const Mat3 F = lane_f(lanes.f, t);
+    if (F.determinant() >= kCollapseJ) continue;
+    // Nearly collapsed (rare): the whole Hessian with the barrier's part, from element_at.
+    Mat12 hessian;
+    element_at(lane_geometry(lanes.geometry, t), F, nullptr, nullptr, &hessian, false);
+    for (int k = 0; k < 144; ++k) lanes.k[k][t] = hessian.data()[k];
+  }
+}
+
+void StVenantKirchhoff::element_lanes(TetLanes& lanes, bool want_gradient) const {
+  stvk_lanes(lanes, lame_.mu_pa, lame_.lambda_pa, want_gradient);
+  for (int t = 0; t < kLanes; ++t) {
+    const double J = lanes.J[t];
+    if (!(J > 0.0) || J >= kCollapseJ) continue;
+    // Nearly collapsed (rare): the barrier κ_c c(J), its gradient κ_c c'(J) V cof(F) g_a.
+    const double v = lanes.geometry->volume[t];
+    lanes.energy[t] += v * collapse_stiffness() * collapse(J);
+    if (!want_gradient) continue;
+    const Mat3 cof = cofactor(lane_f(lanes.f, t));
+    const double scale = v * collapse_stiffness() * collapse_d1(J);
+    for (int a = 0; a < 4; ++a) {
+      for (int i = 0; i < 3; ++i) {
+        double sum = 0.0;
+        for (int j = 0; j < 3; ++j) sum += cof(i, j) * lanes.geometry->grad[3 * a + j][t];
+        lanes.gradient[3 * a + i][t] += scale * sum;
+      }
+    }
   }
 }
 

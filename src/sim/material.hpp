@@ -44,6 +44,28 @@ inline Mat3 deformation_gradient(const TetGeometry& geometry, const TetPositions
   return x * geometry.grad.transpose();
 }
 
+/// Four tets side by side (structure of arrays, lane t = tet t) for the element kernels that
+/// run on all lanes at once: the simulation's energy and gradient passes (simulation.cpp).
+constexpr int kLanes = 4;
+struct LaneGeometry {
+  alignas(32) double grad[12][kLanes];  // (g_a)_j at 3a + j
+  alignas(32) double volume[kLanes];    // m³
+};
+struct TetLanes {
+  const LaneGeometry* geometry = nullptr;
+  alignas(32) double x[12][kLanes];  // in: node positions, m, (x_a)_i at 3a + i
+  alignas(32) double f[9][kLanes];   // out: F, F_ij at i + 3j
+  alignas(32) double J[kLanes];      // out: det F
+  alignas(32) double energy[kLanes];
+  alignas(32) double gradient[12][kLanes];  // out (when asked for): N, 3a + i
+};
+
+struct HessianLanes {
+  LaneGeometry geometry;              // in
+  alignas(32) double f[9][kLanes];    // in: F, F_ij at i + 3j (det F > 0)
+  alignas(32) double k[144][kLanes];  // out: the exact element Hessian, K(r, c) at r + 12c, N/m
+};
+
 class Material {
  public:
   virtual ~Material() = default;
@@ -63,6 +85,13 @@ class Material {
   /// through stress() and stress_derivative(); a material may specialise both.
   virtual void element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient,
                           Mat12* hessian, bool project) const;
+  /// F, det F, the energy and (with `want_gradient`) the gradient of four tets. Lanes with
+  /// det F ≤ 0 (inverted) get undefined energy and gradient. Material's version runs element_at
+  /// on each lane.
+  virtual void element_lanes(TetLanes& lanes, bool want_gradient) const;
+  /// The exact (unprojected) element Hessian of four tets. Material's version runs element_at on
+  /// each lane.
+  virtual void hessian_lanes(HessianLanes& lanes) const;
 };
 
 /// St Venant–Kirchhoff: Ψ = μ E:E + λ/2 tr(E)², E = (FᵀF − I)/2, P = F S, S = 2μE + λ tr(E) I.
@@ -93,6 +122,8 @@ class StVenantKirchhoff final : public Material {
                Mat12* hessian, bool project) const override;
   void element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient, Mat12* hessian,
                   bool project) const override;
+  void element_lanes(TetLanes& lanes, bool want_gradient) const override;
+  void hessian_lanes(HessianLanes& lanes) const override;
 
  private:
   double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }

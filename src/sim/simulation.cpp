@@ -110,15 +110,16 @@ struct TissueSimulation::Impl {
   std::vector<AttachmentDisc> discs;
   std::unique_ptr<Material> material;
 
-  int n = 0;                          // nodes
-  std::vector<TetGeometry> geometry;  // per tet
-  Eigen::VectorXd x;                  // current positions, m, 3n
-  Eigen::VectorXd rest;               // rest positions, m
-  Eigen::VectorXd mass;               // lumped nodal mass, kg
-  double weight = 0.0;                // N
-  double gravity = 0.0;               // m/s²
-  SupportBarrier barrier;             // the support plane's barrier, see the header
-  double kappa = 0.0;                 // barrier stiffness, N/m
+  int n = 0;                                // nodes
+  std::vector<TetGeometry> geometry;        // per tet
+  std::vector<LaneGeometry> lane_geometry;  // the same, tets kLanes g .. kLanes g + kLanes − 1 in group g
+  Eigen::VectorXd x;                        // current positions, m, 3n
+  Eigen::VectorXd rest;                     // rest positions, m
+  Eigen::VectorXd mass;                     // lumped nodal mass, kg
+  double weight = 0.0;                      // N
+  double gravity = 0.0;                     // m/s²
+  SupportBarrier barrier;                   // the support plane's barrier, see the header
+  double kappa = 0.0;                       // barrier stiffness, N/m
   bool support = true;
 
   std::vector<std::uint8_t> kind;
@@ -187,6 +188,7 @@ struct TissueSimulation::Impl {
   double inertia_weight = 0.0;     // 1/Δt² of the current sub-step (dynamic)
 
   bool stalled = false;         // the last newton() ran out of iterations from a valid state
+  double state_energy = 0.0;    // J, of the state evaluate_state() last accepted
   Eigen::VectorXd gradient;     // 3n, ∂E/∂x at the last assembly, N
   std::vector<Vec3> reactions;  // N
   std::vector<Vec3> rest_mm;
@@ -222,6 +224,15 @@ struct TissueSimulation::Impl {
       for (int a = 0; a < 4; ++a) p.col(a) = rest.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
       geometry.push_back(tet_geometry(p));
       for (int v : tet) mass(v) += 0.25 * tissue.density_kg_m3 * geometry.back().volume_m3;
+    }
+    // The last group's spare lanes repeat its last tet.
+    lane_geometry.resize((geometry.size() + kLanes - 1) / kLanes);
+    for (std::size_t group = 0; group < lane_geometry.size(); ++group) {
+      for (std::size_t l = 0; l < static_cast<std::size_t>(kLanes); ++l) {
+        const TetGeometry& g = geometry[std::min(kLanes * group + l, geometry.size() - 1)];
+        for (int k = 0; k < 12; ++k) lane_geometry[group].grad[k][l] = g.grad(k % 3, k / 3);
+        lane_geometry[group].volume[l] = g.volume_m3;
+      }
     }
     gravity = tissue.gravity_m_s2;
     weight = mass.sum() * gravity;
@@ -380,8 +391,11 @@ struct TissueSimulation::Impl {
       hessian_cache_uses = 0;
     }
     const bool reuse_allowed = lazy && hessian_cache_valid;
+    // Tets in groups of kLanes (lane_geometry): F, energy and gradient for a whole group at once
+    // (Material::element_lanes), then per tet the checks, the scatter and any Hessian.
+    const auto groups = static_cast<std::ptrdiff_t>(lane_geometry.size());
     const auto body = [&](int t) {
-      const std::ptrdiff_t begin = ntets * t / threads, end = ntets * (t + 1) / threads;
+      const std::ptrdiff_t begin = groups * t / threads, end = groups * (t + 1) / threads;
       double local_energy = 0.0;
       Eigen::VectorXd& g = t == 0 ? gradient : thread_gradient[static_cast<std::size_t>(t)];
       std::vector<double>& h = lazy     ? hessian_sum[static_cast<std::size_t>(t)]
@@ -389,49 +403,87 @@ struct TissueSimulation::Impl {
                                         : thread_values[static_cast<std::size_t>(t)];
       if (want_gradient) g.setZero();
       if (want_hessian && !lazy) std::fill(h.begin(), h.end(), 0.0);
-      Vec12 element_gradient;
       Mat12 element_hessian;
-      for (std::ptrdiff_t e = begin; e < end; ++e) {
-        const auto& tet = mesh.tets[static_cast<std::size_t>(e)];
-        TetPositions p;
-        for (int a = 0; a < 4; ++a) p.col(a) = at.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
-        const TetGeometry& geo = geometry[static_cast<std::size_t>(e)];
-        // Inverted or degenerate: det F = det(x_a − x_0) / det(X_a − X_0), the rest volume > 0.
-        const Mat3 f = deformation_gradient(geo, p);
-        const double J = f.determinant();
-        if (!(J > 0.0)) {
-          thread_valid[static_cast<std::size_t>(t)] = 0;
-          return;
+      TetLanes lanes;
+      // The exact Hessians to recompute (lazy), kLanes at a time (Material::hessian_lanes).
+      HessianLanes pending;
+      std::array<std::ptrdiff_t, kLanes> pending_tets{};
+      int pending_count = 0;
+      const auto scatter = [&](std::ptrdiff_t e, const auto& entry_of) {
+        // Lazily: replace what this element added before (its entries), else add.
+        for (auto i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e)]),
+                  end_i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e) + 1]);
+             i < end_i; ++i) {
+          const double entry = entry_of(scatter_local[i]);
+          h[static_cast<std::size_t>(scatter_position[i])] += lazy ? entry - element_entries[i] : entry;
+          if (lazy) element_entries[i] = entry;
         }
-        double element_energy = 0.0;
-        bool element_wants_hessian = want_hessian;
-        if (lazy) {
+      };
+      const auto flush_pending = [&] {
+        // Spare lanes repeat the first pending tet (their Hessians are not used).
+        for (int l = pending_count; l < kLanes; ++l) {
+          for (int k = 0; k < 12; ++k) pending.geometry.grad[k][l] = pending.geometry.grad[k][0];
+          pending.geometry.volume[l] = pending.geometry.volume[0];
+          for (int k = 0; k < 9; ++k) pending.f[k][l] = pending.f[k][0];
+        }
+        material->hessian_lanes(pending);
+        for (int l = 0; l < pending_count; ++l)
+          scatter(pending_tets[static_cast<std::size_t>(l)], [&](int k) { return pending.k[k][l]; });
+        pending_count = 0;
+      };
+      for (std::ptrdiff_t group = begin; group < end; ++group) {
+        const std::ptrdiff_t first = group * kLanes;
+        const int count = static_cast<int>(std::min<std::ptrdiff_t>(kLanes, ntets - first));
+        lanes.geometry = &lane_geometry[static_cast<std::size_t>(group)];
+        for (int l = 0; l < kLanes; ++l) {
+          // The last group's spare lanes repeat its last tet (their results are not used).
+          const auto& tet = mesh.tets[static_cast<std::size_t>(first + std::min(l, count - 1))];
+          for (int a = 0; a < 4; ++a) {
+            const double* node = at.data() + 3 * tet[static_cast<std::size_t>(a)];
+            for (int i = 0; i < 3; ++i) lanes.x[3 * a + i][l] = node[i];
+          }
+        }
+        material->element_lanes(lanes, want_gradient);
+        for (int l = 0; l < count; ++l) {
+          const std::ptrdiff_t e = first + l;
+          const auto& tet = mesh.tets[static_cast<std::size_t>(e)];
+          // Inverted or degenerate: det F = det(x_a − x_0) / det(X_a − X_0), the rest volume > 0.
+          const double J = lanes.J[l];
+          if (!(J > 0.0)) {
+            // The pending tets' F is already cached: their Hessians must be too (kHessianReuse).
+            if (pending_count > 0) flush_pending();
+            thread_valid[static_cast<std::size_t>(t)] = 0;
+            return;
+          }
+          local_energy += lanes.energy[l];
+          if (want_gradient) {
+            for (int a = 0; a < 4; ++a) {
+              double* node = g.data() + 3 * tet[static_cast<std::size_t>(a)];
+              for (int i = 0; i < 3; ++i) node[i] += lanes.gradient[3 * a + i][l];
+            }
+          }
+          if (!want_hessian) continue;
+          Mat3 f;
+          for (int k = 0; k < 9; ++k) f.data()[k] = lanes.f[k][l];
+          if (!lazy) {
+            material->element_at(geometry[static_cast<std::size_t>(e)], f, nullptr, nullptr, &element_hessian,
+                                 project_hessian);
+            scatter(e, [&](int k) { return element_hessian.data()[k]; });
+            continue;
+          }
           Mat3& cached = element_f[static_cast<std::size_t>(e)];
-          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse && J > kHessianReuseMinJ) {
-            element_wants_hessian = false;
-          } else {
-            cached = f;
-          }
-        }
-        material->element_at(geo, f, &element_energy, want_gradient ? &element_gradient : nullptr,
-                             element_wants_hessian ? &element_hessian : nullptr, project_hessian);
-        local_energy += element_energy;
-        if (want_gradient) {
-          for (int a = 0; a < 4; ++a)
-            g.segment<3>(3 * tet[static_cast<std::size_t>(a)]) += element_gradient.segment<3>(3 * a);
-        }
-        if (element_wants_hessian) {
-          // Lazily: replace what this element added before (its entries), else add.
-          const double* k = element_hessian.data();
-          for (auto i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e)]),
-                    end_i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e) + 1]);
-               i < end_i; ++i) {
-            const double entry = k[scatter_local[i]];
-            h[static_cast<std::size_t>(scatter_position[i])] += lazy ? entry - element_entries[i] : entry;
-            if (lazy) element_entries[i] = entry;
-          }
+          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse && J > kHessianReuseMinJ)
+            continue;
+          cached = f;
+          const LaneGeometry& source = lane_geometry[static_cast<std::size_t>(group)];
+          for (int k = 0; k < 12; ++k) pending.geometry.grad[k][pending_count] = source.grad[k][l];
+          pending.geometry.volume[pending_count] = source.volume[l];
+          for (int k = 0; k < 9; ++k) pending.f[k][pending_count] = lanes.f[k][l];
+          pending_tets[static_cast<std::size_t>(pending_count)] = e;
+          if (++pending_count == kLanes) flush_pending();
         }
       }
+      if (pending_count > 0) flush_pending();
       thread_energy[static_cast<std::size_t>(t)] = local_energy;
       thread_valid[static_cast<std::size_t>(t)] = 1;
     };
@@ -624,20 +676,23 @@ struct TissueSimulation::Impl {
   /// Convergence (see kStepTolerance): residual ≤ solver.tolerance, or, once the residual is
   /// within kFloorFactor of it, a full Newton step from a fresh factorisation that moves no free
   /// node by more than kStepTolerance (the residual is then at its round-off floor).
+  ///
+  /// Starts from the energy and gradient that evaluate_state(x) left (step() checks every start).
   bool newton(int& iterations, double& residual) {
     stalled = false;
     const int nf = static_cast<int>(free_dofs.size());
     std::vector<double> rhs(static_cast<std::size_t>(nf)), step(static_cast<std::size_t>(nf));
     Eigen::VectorXd trial(3 * n), expanded(3 * n);
     std::vector<double> diagonal;
-    double energy = 0.0;
+    double energy = state_energy;
     bool refactor = !factor_valid;
     bool refactor_next = false;  // a truncated PCG step was taken: refactorise at the next iterate
     bool exact = !factor_projected && factor_shift == 0.0;  // the current factor is of the exact Hessian
     bool skip_exact = false;  // the exact Hessian failed at the last refactorisation
     double previous_residual = std::numeric_limits<double>::infinity();
-    // `energy` and `gradient` already hold x's: the line search evaluated them at the step it took.
-    bool gradient_at_x = false;
+    // `energy` and `gradient` already hold x's: evaluate_state(x) at the start, later the line
+    // search at the step it took.
+    bool gradient_at_x = true;
     for (int it = 0;; ++it) {
       if (!gradient_at_x) {
         if (!assemble(x, true, refactor, energy, skip_exact)) return false;
@@ -821,10 +876,9 @@ struct TissueSimulation::Impl {
     for (int v : ap_nodes) x.segment<3>(3 * v) = rest.segment<3>(3 * v);
   }
 
-  bool valid_state(const Eigen::VectorXd& at) {
-    double energy = 0.0;
-    return assemble(at, false, false, energy);
-  }
+  /// Whether `at` is a valid state (no inverted element, no free node at the support barrier's
+  /// singularity); if so its energy is in state_energy and its gradient in `gradient`.
+  bool evaluate_state(const Eigen::VectorXd& at) { return assemble(at, true, false, state_energy); }
 
   void compute_reactions() {
     // At equilibrium the free-node gradient vanishes; at a Dirichlet node the constraint must
@@ -993,12 +1047,12 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
     // With no tool increment (settling under gravity), the halvings ramp gravity instead.
     s.gravity_scale = moved ? 1.0 : next;
     bool ok = true;
-    if (!s.valid_state(s.x)) {
+    if (!s.evaluate_state(s.x)) {
       if (predicted || resumed) {
         s.x = x_before;
         s.set_dirichlet_targets(tips);
       }
-      ok = s.valid_state(s.x);
+      ok = s.evaluate_state(s.x);
     }
     const bool solved_from_valid = ok;
     if (ok) ok = s.newton(out.newton_iterations, residual);

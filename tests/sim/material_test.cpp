@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
 
+#include <array>
 #include <random>
 
 namespace fras::sim {
@@ -131,6 +132,65 @@ TEST_P(MaterialDerivatives, SmallStrainLimitIsLinearElasticity) {
   const double linear =
       lame.mu_pa * (eps.array() * eps.array()).sum() + 0.5 * lame.lambda_pa * eps.trace() * eps.trace();
   EXPECT_NEAR(material->energy_density(Mat3::Identity() + eps), linear, 1e-4 * linear) << GetParam().name;
+}
+
+// The four-lane kernels (the simulation's passes) give each lane what element_at gives its tet:
+// four different rest shapes and deformations side by side, one lane nearly collapsed (StVK's
+// barrier acts there) and, in one group, an inverted lane whose results must not leak into the
+// others.
+TEST_P(MaterialDerivatives, LaneKernelsAgreeWithTheElementRoutine) {
+  const auto material = make_material(GetParam().model, lame_from_young(3e3, 0.45));
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> scale(0.5, 2.0);
+  for (int round = 0; round < 6; ++round) {
+    std::array<TetGeometry, kLanes> geometry;
+    std::array<TetPositions, kLanes> x;
+    LaneGeometry lanes_geometry;
+    TetLanes lanes;
+    lanes.geometry = &lanes_geometry;
+    for (int t = 0; t < kLanes; ++t) {
+      const TetPositions rest = rest_tet() * scale(rng);
+      geometry[static_cast<std::size_t>(t)] = tet_geometry(rest);
+      x[static_cast<std::size_t>(t)] = random_deformation(rng, rest);
+      if (t == 2 && round % 2 == 0) {
+        Mat3 collapse = Mat3::Identity();
+        collapse.diagonal() << 2.7, 0.3, 0.15;  // J = 0.12 < Ĵ
+        x[static_cast<std::size_t>(t)] = collapse * rest;
+      }
+      if (t == 3 && round == 5) x[static_cast<std::size_t>(t)].col(3) = x[static_cast<std::size_t>(t)].col(0);
+      for (int k = 0; k < 12; ++k) {
+        lanes_geometry.grad[k][t] = geometry[static_cast<std::size_t>(t)].grad(k % 3, k / 3);
+        lanes.x[k][t] = x[static_cast<std::size_t>(t)](k % 3, k / 3);
+      }
+      lanes_geometry.volume[t] = geometry[static_cast<std::size_t>(t)].volume_m3;
+    }
+    material->element_lanes(lanes, true);
+    HessianLanes hessian_lanes;
+    hessian_lanes.geometry = lanes_geometry;
+    for (int t = 0; t < kLanes; ++t) {
+      for (int k = 0; k < 9; ++k) hessian_lanes.f[k][t] = lanes.f[k][t];
+    }
+    material->hessian_lanes(hessian_lanes);
+    for (int t = 0; t < kLanes; ++t) {
+      const auto& g = geometry[static_cast<std::size_t>(t)];
+      const Mat3 F = deformation_gradient(g, x[static_cast<std::size_t>(t)]);
+      Mat3 lane_f;
+      for (int k = 0; k < 9; ++k) lane_f.data()[k] = lanes.f[k][t];
+      EXPECT_LE((lane_f - F).norm(), 1e-12 * F.norm()) << GetParam().name << " lane " << t;
+      EXPECT_NEAR(lanes.J[t], F.determinant(), 1e-12) << GetParam().name << " lane " << t;
+      if (!(F.determinant() > 0.0)) continue;  // inverted: energy and gradient undefined
+      double energy = 0.0;
+      Vec12 gradient, lane_gradient;
+      Mat12 hessian, lane_hessian;
+      material->element_at(g, F, &energy, &gradient, &hessian, false);
+      for (int k = 0; k < 12; ++k) lane_gradient(k) = lanes.gradient[k][t];
+      for (int k = 0; k < 144; ++k) lane_hessian.data()[k] = hessian_lanes.k[k][t];
+      EXPECT_NEAR(lanes.energy[t], energy, 1e-12 * std::abs(energy)) << GetParam().name << " lane " << t;
+      EXPECT_LE((lane_gradient - gradient).norm(), 1e-12 * gradient.norm())
+          << GetParam().name << " lane " << t;
+      EXPECT_LE((lane_hessian - hessian).norm(), 1e-12 * hessian.norm()) << GetParam().name << " lane " << t;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialDerivatives,
