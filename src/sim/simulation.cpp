@@ -100,6 +100,37 @@ struct SupportBarrier {
   }
 };
 
+/// y = (A + diag(nodal) + shift I) v for the symmetric matrix A of `blocks` free nodes stored by
+/// 3 × 3 node blocks (TissueSimulation::Impl::build_pattern): each off-diagonal block A_IJ adds
+/// A_IJ v_J to y_I and A_IJᵀ v_I to y_J; the diagonal block is read from its upper entries. An
+/// x86-64-v3 clone (FMA).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void block_multiply(
+    int blocks, const int* block_ptr, const int* block_row, const double* a, const double* nodal,
+    const double* v, double shift, double* y) {
+  for (int q = 0; q < 3 * blocks; ++q) y[q] = (nodal[q] + shift) * v[q];
+  for (int J = 0; J < blocks; ++J) {
+    const double v0 = v[3 * J], v1 = v[3 * J + 1], v2 = v[3 * J + 2];
+    double t0 = 0.0, t1 = 0.0, t2 = 0.0;  // Σ_I A_IJᵀ v_I
+    const int diagonal = block_ptr[J + 1] - 1;
+    for (int k = block_ptr[J]; k < diagonal; ++k) {
+      const double* b = a + 9 * static_cast<std::ptrdiff_t>(k);
+      const std::ptrdiff_t I = 3 * static_cast<std::ptrdiff_t>(block_row[k]);
+      const double u0 = v[I], u1 = v[I + 1], u2 = v[I + 2];
+      y[I] += b[0] * v0 + b[3] * v1 + b[6] * v2;
+      y[I + 1] += b[1] * v0 + b[4] * v1 + b[7] * v2;
+      y[I + 2] += b[2] * v0 + b[5] * v1 + b[8] * v2;
+      t0 += b[0] * u0 + b[1] * u1 + b[2] * u2;
+      t1 += b[3] * u0 + b[4] * u1 + b[5] * u2;
+      t2 += b[6] * u0 + b[7] * u1 + b[8] * u2;
+    }
+    const double* d =
+        a + 9 * static_cast<std::ptrdiff_t>(diagonal);  // upper: d[0], d[3], d[4], d[6], d[7], d[8]
+    y[3 * J] += d[0] * v0 + d[3] * v1 + d[6] * v2 + t0;
+    y[3 * J + 1] += d[3] * v0 + d[4] * v1 + d[7] * v2 + t1;
+    y[3 * J + 2] += d[6] * v0 + d[7] * v1 + d[8] * v2 + t2;
+  }
+}
+
 }  // namespace
 
 struct TissueSimulation::Impl {
@@ -159,6 +190,11 @@ struct TissueSimulation::Impl {
   std::vector<int> scatter_position;
   std::vector<int> diag_pos;  // per free dof, its slot in `values`
   std::vector<double> values;
+  // The matrix is *elastic + diag(nodal): the element sums (`values`, or with one thread and the
+  // lazy exact Hessian its running sums hessian_sum[0] themselves, not copied) plus the nodal
+  // terms (regularisation, support barrier, inertia) on the diagonal, per free dof.
+  const std::vector<double>* elastic = &values;
+  std::vector<double> nodal;
   std::unique_ptr<SparseCholesky> cholesky =
       std::make_unique<SparseCholesky>(kDefaultOrdering, kDefaultFactorization);
 
@@ -365,6 +401,8 @@ struct TissueSimulation::Impl {
     diag_pos.resize(static_cast<std::size_t>(nf));
     for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
     values.assign(9 * block_row.size(), 0.0);
+    elastic = &values;
+    nodal.assign(static_cast<std::size_t>(nf), 0.0);
     for (auto& v : thread_values) v.assign(values.size(), 0.0);
     for (auto& v : hessian_sum) v.assign(values.size(), 0.0);
     element_entries.assign(scatter_position.size(), 0.0);
@@ -504,13 +542,16 @@ struct TissueSimulation::Impl {
     }
     energy = 0.0;
     for (int t = 0; t < threads; ++t) energy += thread_energy[static_cast<std::size_t>(t)];
+    if (want_hessian) elastic = lazy && threads == 1 ? &hessian_sum[0] : &values;
     if (lazy) {
       hessian_cache_valid = true;
       ++hessian_cache_uses;
-      values = hessian_sum[0];
-      for (int t = 1; t < threads; ++t) {
-        const auto& h = hessian_sum[static_cast<std::size_t>(t)];
-        for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
+      if (threads > 1) {
+        values = hessian_sum[0];
+        for (int t = 1; t < threads; ++t) {
+          const auto& h = hessian_sum[static_cast<std::size_t>(t)];
+          for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
+        }
       }
     }
     for (int t = 1; t < threads; ++t) {
@@ -521,6 +562,7 @@ struct TissueSimulation::Impl {
       }
     }
     // Nodal terms: gravity m g z, the support barrier (free nodes), inertia (dynamic).
+    if (want_hessian) std::fill(nodal.begin(), nodal.end(), 0.0);
     for (int i = 0; i < n; ++i) {
       const double z = at(3 * i + 2);
       energy += mass(i) * gravity * gravity_scale * z;
@@ -531,11 +573,9 @@ struct TissueSimulation::Impl {
         // elastic stiffness): keeps the Newton matrix definite when the tissue can slide on the
         // frictionless support without APs. It changes the search direction, not the
         // equilibrium (the gradient is untouched).
-        for (int k = 0; k < 3; ++k) {
-          values[static_cast<std::size_t>(
-              diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
+        for (int k = 0; k < 3; ++k)
+          nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])] +=
               mass(i) * kRegularisation;
-        }
       }
       if (support) {
         const double d = barrier.distance(z);
@@ -543,11 +583,9 @@ struct TissueSimulation::Impl {
         if (barrier.active(d)) {
           energy += kappa * barrier.energy(d);
           if (want_gradient) gradient(3 * i + 2) += kappa * barrier.d1(d);
-          if (want_hessian) {
-            values[static_cast<std::size_t>(
-                diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])])] +=
+          if (want_hessian)
+            nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + 2)])] +=
                 kappa * barrier.d2(d);
-          }
         }
       }
       if (solver.dynamic) {
@@ -556,51 +594,33 @@ struct TissueSimulation::Impl {
         energy += w * dx.squaredNorm();
         if (want_gradient) gradient.segment<3>(3 * i) += 2.0 * w * dx;
         if (want_hessian) {
-          for (int k = 0; k < 3; ++k) {
-            values[static_cast<std::size_t>(
-                diag_pos[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])])] +=
-                2.0 * w;
-          }
+          for (int k = 0; k < 3; ++k)
+            nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])] += 2.0 * w;
         }
       }
     }
     return std::isfinite(energy);
   }
 
-  /// y = (A + shift I) v for the symmetric matrix whose upper triangle is in `values` (node
-  /// blocks, see build_pattern): each off-diagonal block A_IJ adds A_IJ v_J to y_I and A_IJᵀ v_I to
-  /// y_J; the diagonal block is read from its upper entries.
+  /// y = (A + shift I) v for the matrix A (*elastic + diag(nodal)).
   void multiply(const std::vector<double>& v, double shift, std::vector<double>& y) const {
-    const std::size_t nf = free_dofs.size();
-    for (std::size_t q = 0; q < nf; ++q) y[q] = shift * v[q];
-    const double* a = values.data();
-    for (std::size_t J = 0; J + 1 < block_ptr.size(); ++J) {
-      const double v0 = v[3 * J], v1 = v[3 * J + 1], v2 = v[3 * J + 2];
-      double t0 = 0.0, t1 = 0.0, t2 = 0.0;  // Σ_I A_IJᵀ v_I
-      const int diagonal = block_ptr[J + 1] - 1;
-      for (int k = block_ptr[J]; k < diagonal; ++k) {
-        const double* b = a + 9 * static_cast<std::size_t>(k);
-        const auto I = 3 * static_cast<std::size_t>(block_row[static_cast<std::size_t>(k)]);
-        const double u0 = v[I], u1 = v[I + 1], u2 = v[I + 2];
-        y[I] += b[0] * v0 + b[3] * v1 + b[6] * v2;
-        y[I + 1] += b[1] * v0 + b[4] * v1 + b[7] * v2;
-        y[I + 2] += b[2] * v0 + b[5] * v1 + b[8] * v2;
-        t0 += b[0] * u0 + b[1] * u1 + b[2] * u2;
-        t1 += b[3] * u0 + b[4] * u1 + b[5] * u2;
-        t2 += b[6] * u0 + b[7] * u1 + b[8] * u2;
-      }
-      const double* d =
-          a + 9 * static_cast<std::size_t>(diagonal);  // upper: d[0], d[3], d[4], d[6], d[7], d[8]
-      y[3 * J] += d[0] * v0 + d[3] * v1 + d[6] * v2 + t0;
-      y[3 * J + 1] += d[3] * v0 + d[4] * v1 + d[7] * v2 + t1;
-      y[3 * J + 2] += d[6] * v0 + d[7] * v1 + d[8] * v2 + t2;
-    }
+    block_multiply(static_cast<int>(block_ptr.size()) - 1, block_ptr.data(), block_row.data(),
+                   elastic->data(), nodal.data(), v.data(), shift, y.data());
   }
 
-  /// Numeric factorisation of the matrix in `values` (gathered into CSC order for CHOLMOD).
-  bool factorize_values() {
+  /// Entry (p, p) of the matrix.
+  double diagonal_entry(std::size_t p) const {
+    return (*elastic)[static_cast<std::size_t>(diag_pos[p])] + nodal[p];
+  }
+
+  /// Numeric factorisation of the matrix + shift I, gathered into CSC order for CHOLMOD (each
+  /// column's diagonal entry is its last).
+  bool factorize_values(double shift = 0.0) {
+    const std::vector<double>& a = *elastic;
     for (std::size_t k = 0; k < csc_slot.size(); ++k)
-      csc_values[k] = values[static_cast<std::size_t>(csc_slot[k])];
+      csc_values[k] = a[static_cast<std::size_t>(csc_slot[k])];
+    for (std::size_t p = 0; p < nodal.size(); ++p)
+      csc_values[static_cast<std::size_t>(col_ptr[p + 1] - 1)] += nodal[p] + shift;
     return cholesky->factorize(csc_values);
   }
 
@@ -748,17 +768,15 @@ struct TissueSimulation::Impl {
           // step follows it instead of creeping (0.001 mm per iteration seen).
           // The median, not the mean: the support barrier's diagonal is ~100× the elastic one.
           diagonal.resize(diag_pos.size());
-          for (std::size_t k = 0; k < diag_pos.size(); ++k)
-            diagonal[k] = values[static_cast<std::size_t>(diag_pos[k])];
+          for (std::size_t k = 0; k < diag_pos.size(); ++k) diagonal[k] = diagonal_entry(k);
           std::nth_element(diagonal.begin(),
                            diagonal.begin() + static_cast<std::ptrdiff_t>(diagonal.size() / 2),
                            diagonal.end());
           const double median = diagonal[diagonal.size() / 2];
           double applied = 0.0;
           for (double tau = 1e-4 * median; tau <= 1.01 * median && !factor_valid; tau *= 100.0) {
-            for (int q : diag_pos) values[static_cast<std::size_t>(q)] += tau - applied;
             applied = tau;
-            factor_valid = factorize_values();
+            factor_valid = factorize_values(applied);
             ++factorizations;
           }
           factor_shift = applied;
