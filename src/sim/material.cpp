@@ -185,7 +185,7 @@ void Material::hessian_lanes(HessianLanes& lanes) const {
   for (int t = 0; t < kLanes; ++t) {
     Mat12 hessian;
     element_at(lane_geometry(lanes.geometry, t), lane_f(lanes.f, t), nullptr, nullptr, &hessian, false);
-    for (int k = 0; k < 144; ++k) lanes.k[k][t] = hessian.data()[k];
+    for (int k = 0; k < kPairEntries; ++k) lanes.k[k][t] = pair_entry(hessian, k);
   }
 }
 
@@ -282,20 +282,19 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_hessian_la
     for (int i = 0; i < 3; ++i) fft[i + 3 * k] = f[i] * f[k] + f[i + 3] * f[k + 3] + f[i + 6] * f[k + 6];
   }
   const Lanes vl = volume * lambda, vm = volume * mu;
-  for (int a = 0; a < 4; ++a) {
-    for (int b = a; b < 4; ++b) {
-      const Lanes geometric =
-          volume * (g[3 * a] * sg[3 * b] + g[3 * a + 1] * sg[3 * b + 1] + g[3 * a + 2] * sg[3 * b + 2]);
-      const Lanes stretch =
-          vm * (g[3 * a] * g[3 * b] + g[3 * a + 1] * g[3 * b + 1] + g[3 * a + 2] * g[3 * b + 2]);
-      for (int k = 0; k < 3; ++k) {
-        const Lanes lambda_hbk = vl * h[3 * b + k], mu_hak = vm * h[3 * a + k];
-        for (int i = 0; i < 3; ++i) {
-          Lanes entry = lambda_hbk * h[3 * a + i] + mu_hak * h[3 * b + i] + stretch * fft[i + 3 * k];
-          if (i == k) entry += geometric;
-          store(lanes.k[(3 * a + i) + 12 * (3 * b + k)], entry);
-          store(lanes.k[(3 * b + k) + 12 * (3 * a + i)], entry);
-        }
+  for (int pair = 0; pair < kNodePairs; ++pair) {
+    const int a = kNodePair[static_cast<std::size_t>(pair)][0],
+              b = kNodePair[static_cast<std::size_t>(pair)][1];
+    const Lanes geometric =
+        volume * (g[3 * a] * sg[3 * b] + g[3 * a + 1] * sg[3 * b + 1] + g[3 * a + 2] * sg[3 * b + 2]);
+    const Lanes stretch =
+        vm * (g[3 * a] * g[3 * b] + g[3 * a + 1] * g[3 * b + 1] + g[3 * a + 2] * g[3 * b + 2]);
+    for (int k = 0; k < 3; ++k) {
+      const Lanes lambda_hbk = vl * h[3 * b + k], mu_hak = vm * h[3 * a + k];
+      for (int i = 0; i < 3; ++i) {
+        Lanes entry = lambda_hbk * h[3 * a + i] + mu_hak * h[3 * b + i] + stretch * fft[i + 3 * k];
+        if (i == k) entry += geometric;
+        store(lanes.k[9 * pair + i + 3 * k], entry);
       }
     }
   }
@@ -311,7 +310,7 @@ void StVenantKirchhoff::hessian_lanes(HessianLanes& lanes) const {
     // Nearly collapsed (rare): the whole Hessian with the barrier's part, from element_at.
     Mat12 hessian;
     element_at(lane_geometry(lanes.geometry, t), F, nullptr, nullptr, &hessian, false);
-    for (int k = 0; k < 144; ++k) lanes.k[k][t] = hessian.data()[k];
+    for (int k = 0; k < kPairEntries; ++k) lanes.k[k][t] = pair_entry(hessian, k);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <memory>
 
 namespace fras::sim {
@@ -60,10 +61,26 @@ struct TetLanes {
   alignas(32) double gradient[12][kLanes];  // out (when asked for): N, 3a + i
 };
 
+/// The element Hessian by node pairs: the 10 pairs a ≤ b in the order (0,0) (0,1) (0,2) (0,3)
+/// (1,1) (1,2) (1,3) (2,2) (2,3) (3,3); block p holds K_ab(i, k) = K(3a + i, 3b + k) at 9p + i + 3k
+/// (the rest of the symmetric 12 × 12 matrix follows). The simulation adds block p to the Newton
+/// matrix's node block of the pair as it is or transposed.
+constexpr int kNodePairs = 10;
+constexpr int kPairEntries = 9 * kNodePairs;
+/// Node pair p's nodes (a, b), a ≤ b.
+constexpr std::array<std::array<int, 2>, kNodePairs> kNodePair = {
+    {{0, 0}, {0, 1}, {0, 2}, {0, 3}, {1, 1}, {1, 2}, {1, 3}, {2, 2}, {2, 3}, {3, 3}}};
+/// Entry 9p + i + 3k of the node-pair blocks of K.
+inline double pair_entry(const Mat12& K, int entry) {
+  const int p = entry / 9, i = entry % 3, k = entry % 9 / 3;
+  return K(3 * kNodePair[static_cast<std::size_t>(p)][0] + i,
+           3 * kNodePair[static_cast<std::size_t>(p)][1] + k);
+}
+
 struct HessianLanes {
-  LaneGeometry geometry;              // in
-  alignas(32) double f[9][kLanes];    // in: F, F_ij at i + 3j (det F > 0)
-  alignas(32) double k[144][kLanes];  // out: the exact element Hessian, K(r, c) at r + 12c, N/m
+  LaneGeometry geometry;                       // in
+  alignas(32) double f[9][kLanes];             // in: F, F_ij at i + 3j (det F > 0)
+  alignas(32) double k[kPairEntries][kLanes];  // out: the exact element Hessian by node pairs, N/m
 };
 
 class Material {

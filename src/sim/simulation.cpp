@@ -182,12 +182,11 @@ struct TissueSimulation::Impl {
   std::vector<int> block_ptr, block_row;  // per free node J: blocks block_ptr[J] .. block_ptr[J + 1] − 1
   std::vector<int> csc_slot;              // CSC entry k → its slot in `values`
   std::vector<double> csc_values;         // `values` in CSC order, for CHOLMOD
-  // Per tet, the entries of its 12×12 Hessian that land in the upper triangle: entry k of tet e
-  // (scatter_begin[e] ≤ k < scatter_begin[e + 1]) adds element entry scatter_local[k] (column-major)
-  // to values[scatter_position[k]]. At most 78 of the 144 per tet, no branch in the hot loop.
-  std::vector<int> scatter_begin;
-  std::vector<std::uint8_t> scatter_local;
-  std::vector<int> scatter_position;
+  // Per tet and node pair p (kNodePair), the first slot in `values` of the node block its block of
+  // the element Hessian adds to (−1: a Dirichlet node), and whether it adds transposed (its first
+  // node is the block's column).
+  std::vector<int> pair_slot;
+  std::vector<std::uint8_t> pair_transposed;
   std::vector<int> diag_pos;  // per free dof, its slot in `values`
   std::vector<double> values;
   // The matrix is *elastic + diag(nodal): the element sums (`values`, or with one thread and the
@@ -381,22 +380,16 @@ struct TissueSimulation::Impl {
         csc_slot[static_cast<std::size_t>(k)] = position(row_index[static_cast<std::size_t>(k)], q);
     }
     csc_values.assign(row_index.size(), 0.0);
-    scatter_begin.assign(mesh.tets.size() + 1, 0);
-    scatter_local.clear();
-    scatter_position.clear();
+    pair_slot.assign(kNodePairs * mesh.tets.size(), -1);
+    pair_transposed.assign(kNodePairs * mesh.tets.size(), 0);
     for (std::size_t e = 0; e < mesh.tets.size(); ++e) {
-      for (int a = 0; a < 12; ++a) {
-        const int p = local_free(mesh.tets[e], a);
-        if (p < 0) continue;
-        for (int b = 0; b < 12; ++b) {
-          const int q = local_free(mesh.tets[e], b);
-          if (q < p) continue;
-          // Symmetric element matrix: column-major entry 12 a + b is (b, a) = (a, b).
-          scatter_local.push_back(static_cast<std::uint8_t>(12 * a + b));
-          scatter_position.push_back(position(p, q));
-        }
+      for (int pair = 0; pair < kNodePairs; ++pair) {
+        const int p = local_free(mesh.tets[e], 3 * kNodePair[static_cast<std::size_t>(pair)][0]);
+        const int q = local_free(mesh.tets[e], 3 * kNodePair[static_cast<std::size_t>(pair)][1]);
+        if (p < 0 || q < 0) continue;
+        pair_slot[kNodePairs * e + static_cast<std::size_t>(pair)] = position(std::min(p, q), std::max(p, q));
+        pair_transposed[kNodePairs * e + static_cast<std::size_t>(pair)] = p > q ? 1 : 0;
       }
-      scatter_begin[e + 1] = static_cast<int>(scatter_position.size());
     }
     diag_pos.resize(static_cast<std::size_t>(nf));
     for (int p = 0; p < nf; ++p) diag_pos[static_cast<std::size_t>(p)] = position(p, p);
@@ -405,7 +398,7 @@ struct TissueSimulation::Impl {
     nodal.assign(static_cast<std::size_t>(nf), 0.0);
     for (auto& v : thread_values) v.assign(values.size(), 0.0);
     for (auto& v : hessian_sum) v.assign(values.size(), 0.0);
-    element_entries.assign(scatter_position.size(), 0.0);
+    element_entries.assign(kPairEntries * mesh.tets.size(), 0.0);
     hessian_cache_valid = false;
     if (nf > 0) cholesky->analyze(nf, col_ptr, row_index);
     factor_valid = false;
@@ -447,14 +440,23 @@ struct TissueSimulation::Impl {
       HessianLanes pending;
       std::array<std::ptrdiff_t, kLanes> pending_tets{};
       int pending_count = 0;
+      // Adds the element Hessian (entry_of(m): entry m of its node-pair blocks) to the node blocks;
+      // lazily, replaces what the element added before (element_entries) instead.
       const auto scatter = [&](std::ptrdiff_t e, const auto& entry_of) {
-        // Lazily: replace what this element added before (its entries), else add.
-        for (auto i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e)]),
-                  end_i = static_cast<std::size_t>(scatter_begin[static_cast<std::size_t>(e) + 1]);
-             i < end_i; ++i) {
-          const double entry = entry_of(scatter_local[i]);
-          h[static_cast<std::size_t>(scatter_position[i])] += lazy ? entry - element_entries[i] : entry;
-          if (lazy) element_entries[i] = entry;
+        static constexpr std::array<int, 9> kTranspose = {0, 3, 6, 1, 4, 7, 2, 5, 8};
+        for (int pair = 0; pair < kNodePairs; ++pair) {
+          const auto index = kNodePairs * static_cast<std::size_t>(e) + static_cast<std::size_t>(pair);
+          const int slot = pair_slot[index];
+          if (slot < 0) continue;
+          double* block = h.data() + slot;
+          double* added = element_entries.data() + 9 * index;
+          const bool transposed = pair_transposed[index] != 0;
+          for (int r = 0; r < 9; ++r) {
+            const double entry =
+                entry_of(9 * pair + (transposed ? kTranspose[static_cast<std::size_t>(r)] : r));
+            block[r] += lazy ? entry - added[r] : entry;
+            if (lazy) added[r] = entry;
+          }
         }
       };
       const auto flush_pending = [&] {
@@ -506,7 +508,7 @@ struct TissueSimulation::Impl {
           if (!lazy) {
             material->element_at(geometry[static_cast<std::size_t>(e)], f, nullptr, nullptr, &element_hessian,
                                  project_hessian);
-            scatter(e, [&](int k) { return element_hessian.data()[k]; });
+            scatter(e, [&](int m) { return pair_entry(element_hessian, m); });
             continue;
           }
           Mat3& cached = element_f[static_cast<std::size_t>(e)];

@@ -181,10 +181,19 @@ TEST_P(MaterialDerivatives, LaneKernelsAgreeWithTheElementRoutine) {
       if (!(F.determinant() > 0.0)) continue;  // inverted: energy and gradient undefined
       double energy = 0.0;
       Vec12 gradient, lane_gradient;
-      Mat12 hessian, lane_hessian;
+      Mat12 hessian, lane_hessian = Mat12::Zero();
       material->element_at(g, F, &energy, &gradient, &hessian, false);
       for (int k = 0; k < 12; ++k) lane_gradient(k) = lanes.gradient[k][t];
-      for (int k = 0; k < 144; ++k) lane_hessian.data()[k] = hessian_lanes.k[k][t];
+      for (int p = 0; p < kNodePairs; ++p) {  // the node-pair blocks make up the whole matrix
+        const int a = kNodePair[static_cast<std::size_t>(p)][0],
+                  b = kNodePair[static_cast<std::size_t>(p)][1];
+        for (int k = 0; k < 3; ++k) {
+          for (int i = 0; i < 3; ++i) {
+            lane_hessian(3 * a + i, 3 * b + k) = hessian_lanes.k[9 * p + i + 3 * k][t];
+            lane_hessian(3 * b + k, 3 * a + i) = hessian_lanes.k[9 * p + i + 3 * k][t];
+          }
+        }
+      }
       EXPECT_NEAR(lanes.energy[t], energy, 1e-12 * std::abs(energy)) << GetParam().name << " lane " << t;
       EXPECT_LE((lane_gradient - gradient).norm(), 1e-12 * gradient.norm())
           << GetParam().name << " lane " << t;
