@@ -1,0 +1,70 @@
+// The sim_bench lift (default tissue, solver.threads = 1, grasp at the centre, three APs far from
+// it) tick by tick, for instruction counts that do not drift with the box's speed as wall-clock
+// time does: lifts to 10 mm, then runs TICKS ticks of 1 mm and prints each tick's Newton
+// iterations, factorisations, wall time and tool force. Under callgrind only those ticks are
+// counted (issue 3, BENCHMARKS.md):
+//   valgrind --tool=callgrind --collect-atstart=no build/<dir>/bench/sim/sim_ticks 5 10
+// Arguments: element size in mm (default 5), ticks (default 10).
+
+#include "sim/mesh.hpp"
+#include "sim/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define FRAS_TOGGLE_COLLECT() CALLGRIND_TOGGLE_COLLECT
+#else
+#define FRAS_TOGGLE_COLLECT() \
+  do {                        \
+  } while (false)
+#endif
+
+int main(int argc, char** argv) try {
+  using namespace fras;
+  double element_mm = 5.0;
+  int ticks = 10;
+  try {
+    std::size_t used = 0;
+    if (argc > 1 &&
+        (element_mm = std::stod(argv[1], &used), used != std::string(argv[1]).size() || !(element_mm > 0.0)))
+      throw std::invalid_argument(argv[1]);
+    if (argc > 2 && (ticks = std::stoi(argv[2], &used), used != std::string(argv[2]).size() || ticks < 1))
+      throw std::invalid_argument(argv[2]);
+  } catch (const std::logic_error&) {
+    fmt::print(stderr, "sim_ticks: expected [ELEMENT_MM > 0] [TICKS >= 1], got '{}'\n",
+               argc > 2 ? fmt::format("{} {}", argv[1], argv[2]) : argv[1]);
+    return 2;
+  }
+  Config c;
+  c.tissue.element_mm = element_mm;
+  c.solver.threads = 1;
+  sim::TissueSimulation s(c, sim::make_box_mesh(c.tissue),
+                          {{Vec3(-35, -45, 0), 5}, {Vec3(35, 45, 0), 5}, {Vec3(-35, 45, 0), 5}});
+  s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+  s.grasp(Arm::psm1, Vec3(0, 0, 5));
+  for (int h = 1; h <= 5; ++h) s.step({Vec3(0, 0, 5 + h), Vec3(0, 0, 5)});
+  double total_ms = 0.0;
+  FRAS_TOGGLE_COLLECT();
+  for (int k = 1; k <= ticks; ++k) {
+    const auto start = std::chrono::steady_clock::now();
+    const sim::TickResult r = s.step({Vec3(0, 0, 10 + k), Vec3(0, 0, 5)});
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    total_ms += ms;
+    fmt::print(
+        "tick {} lift {} mm: {} Newton iterations, {} factorisations, {:.2f} ms, tool force {:.15g} N\n", k,
+        10 + k, r.newton_iterations, r.factorizations, ms, r.tool_force_n[0]);
+  }
+  FRAS_TOGGLE_COLLECT();
+  fmt::print("{} mm mesh, {} tets: {:.2f} ms per tick\n", element_mm, s.mesh().tet_count(), total_ms / ticks);
+  return 0;
+} catch (const std::exception& e) {
+  fmt::print(stderr, "sim_ticks: error: {}\n", e.what());
+  return 1;
+}
