@@ -37,8 +37,8 @@ class SparseCholesky {
   /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
   /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
   /// only changes how fast the iteration converges. The copy is made at the first call after each
-  /// factorize(), with each supernode's block [L₁₁; L₂₁] replaced by [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (LAPACK
-  /// dtrtri and BLAS dtrmm in double, then rounded), so that each triangular solve is one dense
+  /// factorize(), with each supernode's block [L₁₁; L₂₁] replaced by [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (one BLAS
+  /// strsm on the rounded blocks, X L₁₁ = [I; L₂₁]), so that each triangular solve is one dense
   /// sgemv per supernode, forward and backward, instead of a triangular kernel (strsv or strmv,
   /// poorly vectorised at these sizes) and an sgemv: 0.16–0.22 against 0.24–0.39 ms per solve with
   /// strmv on the default mesh, 1.5–2.1 against 2.5–3.4 ms on the fine one (BENCHMARKS.md). Falls
