@@ -9,14 +9,12 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <vector>
 
 extern "C" void openblas_set_num_threads(int threads);
-// LAPACK (OpenBLAS ships it): inverse of a triangular matrix, in place.
-extern "C" void dtrtri_(const char* uplo, const char* diag, const int* n, double* a, const int* lda,
-                        int* info);
 
 namespace fras::sim {
 namespace {
@@ -51,7 +49,7 @@ struct SparseCholesky::Impl {
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
   std::vector<float> single_x, single_work, single_gather;
-  std::vector<float> single_diagonal;  // one supernode's L₁₁ while it is inverted
+  std::vector<float> single_diagonal;  // one supernode's L₁₁ in float, for strsm
   bool single_current = false;
 
   void release_matrix() {
@@ -164,10 +162,10 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   const int* perm = static_cast<const int*>(L.Perm);
   if (!m.single_current) {
     // Each supernode's block [L₁₁; L₂₁] (nrow × ncol, column-major, leading dimension nrow)
-    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹]: L₁₁⁻¹ by dtrtri in double, then both blocks rounded to float
-    // and L₂₁ L₁₁⁻¹ by strmm (half the instructions of dtrmm, measured; the PCG iterations of the
-    // bench's lift are the same), the upper triangle of L₁₁⁻¹ written as zeros, so that each
-    // triangular solve is one dense gemv per supernode.
+    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹], the upper triangle of L₁₁⁻¹ zero, so that each triangular
+    // solve is one dense gemv per supernode: B = [I; L₂₁] L₁₁⁻¹, one strsm X L₁₁ = [I; L₂₁] on the
+    // blocks rounded to float (fewer instructions than dtrtri in double and strmm, the same PCG
+    // iterations on the bench's lift; BENCHMARKS.md).
     const double* values = static_cast<const double*>(L.x);
     m.single_values.resize(L.xsize);  // every entry of every supernode is written below
     m.single_x.resize(static_cast<std::size_t>(n_));
@@ -185,6 +183,12 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
           diagonal[static_cast<std::size_t>(i + j * ncol)] = static_cast<float>(source[i + j * nrow]);
         for (int i = 0; i < ncol; ++i) out[i + j * nrow] = i == j ? 1.0f : 0.0f;
         for (int i = ncol; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
+      }
+      for (int j = 0; j < ncol; ++j) {
+        const float pivot = diagonal[static_cast<std::size_t>(j + j * ncol)];
+        if (!(pivot > 0.0f && std::isfinite(pivot)))
+          throw SimulationError(
+              fmt::format("single-precision factor: pivot {} of supernode {} is {}", j, sn, pivot));
       }
       cblas_strsm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, nrow, ncol, 1.0f,
                   diagonal.data(), ncol, out, nrow);
