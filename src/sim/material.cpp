@@ -135,45 +135,72 @@ void Material::element_at(const TetGeometry& geometry, const Mat3& F, double* en
 
 namespace {
 
-/// F = Σ_a x_a g_aᵀ and det F of every lane.
-void lanes_deformation(TetLanes& lanes) {
-  const LaneGeometry& g = *lanes.geometry;
-  for (int t = 0; t < kLanes; ++t) {
-    for (int j = 0; j < 3; ++j) {
-      for (int i = 0; i < 3; ++i) {
-        double sum = 0.0;
-        for (int a = 0; a < 4; ++a) sum += lanes.x[3 * a + i][t] * g.grad[3 * a + j][t];
-        lanes.f[i + 3 * j][t] = sum;
-      }
-    }
-    const auto& f = lanes.f;
-    lanes.J[t] = f[0][t] * (f[4][t] * f[8][t] - f[5][t] * f[7][t]) -
-                 f[3][t] * (f[1][t] * f[8][t] - f[2][t] * f[7][t]) +
-                 f[6][t] * (f[1][t] * f[5][t] - f[2][t] * f[4][t]);
-  }
-}
-
-TetGeometry lane_geometry(const LaneGeometry& g, int t) {
-  TetGeometry geometry;
-  for (int k = 0; k < 12; ++k) geometry.grad(k % 3, k / 3) = g.grad[k][t];
-  geometry.volume_m3 = g.volume[t];
-  return geometry;
-}
-
 Mat3 lane_f(const double (&f)[9][kLanes], int t) {
   Mat3 F;
   for (int k = 0; k < 9; ++k) F.data()[k] = f[k][t];
   return F;
 }
 
+// The lanes as one vector (GCC/Clang vector extension; SSE2 pairs on baseline x86-64, one AVX2
+// register in the x86-64-v3 clones below, into which the helpers are inlined).
+using Lanes = double __attribute__((vector_size(8 * kLanes)));
+// By reference: a vector passed by value would change the ABI between the clones.
+[[gnu::always_inline]] inline void load(Lanes& v, const double* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+[[gnu::always_inline]] inline void store(double* p, const Lanes& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+/// F = Σ_a x_a g_aᵀ of every lane (g: the lanes' shape gradients), also written to lanes.f, and
+/// det F to lanes.J.
+[[gnu::always_inline]] inline void lanes_deformation(TetLanes& lanes, const Lanes (&g)[12], Lanes (&f)[9]) {
+  Lanes x[12];
+  for (int k = 0; k < 12; ++k) load(x[k], lanes.x[k]);
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      f[i + 3 * j] = x[i] * g[j] + x[3 + i] * g[3 + j] + x[6 + i] * g[6 + j] + x[9 + i] * g[9 + j];
+      store(lanes.f[i + 3 * j], f[i + 3 * j]);
+    }
+  }
+  store(lanes.J, f[0] * (f[4] * f[8] - f[5] * f[7]) - f[3] * (f[1] * f[8] - f[2] * f[7]) +
+                     f[6] * (f[1] * f[5] - f[2] * f[4]));
+}
+
+[[gnu::always_inline]] inline void load_grad(Lanes (&g)[12], const LaneGeometry& geometry) {
+  for (int k = 0; k < 12; ++k) load(g[k], geometry.grad[k]);
+}
+
+/// StVK's E = (FᵀF − I) / 2 as (E00, E11, E22, E01, E02, E12), tr E, and S = 2μE + λ tr(E) I
+/// (column-major) of every lane.
+[[gnu::always_inline]] inline void stvk_strain_stress(const Lanes (&f)[9], double mu, double lambda,
+                                                      Lanes (&e)[6], Lanes& trE, Lanes (&s)[9]) {
+  // C_jl = (column j of F) · (column l of F).
+  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  for (int k = 0; k < 6; ++k) {
+    const int j = pairs[k][0], l = pairs[k][1];
+    e[k] = 0.5 * (f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2]);
+  }
+  for (int k = 0; k < 3; ++k) e[k] -= 0.5;
+  trE = e[0] + e[1] + e[2];
+  s[0] = 2.0 * mu * e[0] + lambda * trE;
+  s[4] = 2.0 * mu * e[1] + lambda * trE;
+  s[8] = 2.0 * mu * e[2] + lambda * trE;
+  s[1] = s[3] = 2.0 * mu * e[3];
+  s[2] = s[6] = 2.0 * mu * e[4];
+  s[5] = s[7] = 2.0 * mu * e[5];
+}
+
 }  // namespace
 
 void Material::element_lanes(TetLanes& lanes, bool want_gradient) const {
-  lanes_deformation(lanes);
+  Lanes g[12], f[9];
+  load_grad(g, *lanes.geometry);
+  lanes_deformation(lanes, g, f);
   for (int t = 0; t < kLanes; ++t) {
     if (!(lanes.J[t] > 0.0)) continue;
     Vec12 gradient;
-    element_at(lane_geometry(*lanes.geometry, t), lane_f(lanes.f, t), &lanes.energy[t],
+    element_at(lanes.geometry->tet(t), lane_f(lanes.f, t), &lanes.energy[t],
                want_gradient ? &gradient : nullptr, nullptr, false);
     if (want_gradient) {
       for (int k = 0; k < 12; ++k) lanes.gradient[k][t] = gradient(k);
@@ -184,61 +211,27 @@ void Material::element_lanes(TetLanes& lanes, bool want_gradient) const {
 void Material::hessian_lanes(HessianLanes& lanes) const {
   for (int t = 0; t < kLanes; ++t) {
     Mat12 hessian;
-    element_at(lane_geometry(lanes.geometry, t), lane_f(lanes.f, t), nullptr, nullptr, &hessian, false);
+    element_at(lanes.geometry.tet(t), lane_f(lanes.f, t), nullptr, nullptr, &hessian, false);
     for (int k = 0; k < kPairEntries; ++k) lanes.k[k][t] = pair_entry(hessian, k);
   }
 }
 
 namespace {
 
-// The lanes as one vector (GCC/Clang vector extension; SSE2 pairs on baseline x86-64, one AVX2
-// register in the x86-64-v3 clone below).
-using Lanes = double __attribute__((vector_size(8 * kLanes)));
-// By reference: a vector passed by value would change the ABI between the clones.
-void load(Lanes& v, const double* p) {
-  std::memcpy(&v, p, sizeof v);
-}
-void store(double* p, const Lanes& v) {
-  std::memcpy(p, &v, sizeof v);
-}
-
-/// StVK's F, J, elastic energy density terms and P = F S on all lanes (no collapse barrier:
+/// StVK's F, J, elastic energy and gradient V P g_a, P = F S, on all lanes (no collapse barrier:
 /// StVenantKirchhoff::element_lanes adds it on the lanes that need it).
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_lanes(TetLanes& lanes, double mu,
                                                                             double lambda,
                                                                             bool want_gradient) {
   const LaneGeometry& geometry = *lanes.geometry;
-  Lanes g[12], x[12], f[9];
-  for (int k = 0; k < 12; ++k) {
-    load(g[k], geometry.grad[k]);
-    load(x[k], lanes.x[k]);
-  }
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      f[i + 3 * j] = x[i] * g[j] + x[3 + i] * g[3 + j] + x[6 + i] * g[6 + j] + x[9 + i] * g[9 + j];
-      store(lanes.f[i + 3 * j], f[i + 3 * j]);
-    }
-  }
-  store(lanes.J, f[0] * (f[4] * f[8] - f[5] * f[7]) - f[3] * (f[1] * f[8] - f[2] * f[7]) +
-                     f[6] * (f[1] * f[5] - f[2] * f[4]));
-  // C = FᵀF: C_jl = (column j of F) · (column l of F).
-  Lanes c[6];  // C00, C11, C22, C01, C02, C12
-  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-  for (int k = 0; k < 6; ++k) {
-    const int j = pairs[k][0], l = pairs[k][1];
-    c[k] = f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2];
-  }
-  const Lanes e00 = 0.5 * (c[0] - 1.0), e11 = 0.5 * (c[1] - 1.0), e22 = 0.5 * (c[2] - 1.0);
-  const Lanes e01 = 0.5 * c[3], e02 = 0.5 * c[4], e12 = 0.5 * c[5];
-  const Lanes trE = e00 + e11 + e22;
-  Lanes volume;
+  Lanes g[12], f[9], e[6], trE, s[9], volume;
+  load_grad(g, geometry);
+  lanes_deformation(lanes, g, f);
+  stvk_strain_stress(f, mu, lambda, e, trE, s);
   load(volume, geometry.volume);
-  const Lanes EE = e00 * e00 + e11 * e11 + e22 * e22 + 2.0 * (e01 * e01 + e02 * e02 + e12 * e12);
+  const Lanes EE = e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + 2.0 * (e[3] * e[3] + e[4] * e[4] + e[5] * e[5]);
   store(lanes.energy, volume * (mu * EE + 0.5 * lambda * trE * trE));
   if (!want_gradient) return;
-  const Lanes s[9] = {2.0 * mu * e00 + lambda * trE, 2.0 * mu * e01, 2.0 * mu * e02, 2.0 * mu * e01,
-                      2.0 * mu * e11 + lambda * trE, 2.0 * mu * e12, 2.0 * mu * e02, 2.0 * mu * e12,
-                      2.0 * mu * e22 + lambda * trE};
   Lanes P[9];
   for (int l = 0; l < 3; ++l) {
     for (int i = 0; i < 3; ++i)
@@ -257,20 +250,11 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_lanes(TetL
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void stvk_hessian_lanes(HessianLanes& lanes,
                                                                                     double mu,
                                                                                     double lambda) {
-  Lanes g[12], f[9], volume;
-  for (int k = 0; k < 12; ++k) load(g[k], lanes.geometry.grad[k]);
+  Lanes g[12], f[9], e[6], trE, s[9], volume;
+  load_grad(g, lanes.geometry);
   for (int k = 0; k < 9; ++k) load(f[k], lanes.f[k]);
   load(volume, lanes.geometry.volume);
-  Lanes c[6];  // C = FᵀF: C00, C11, C22, C01, C02, C12
-  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
-  for (int k = 0; k < 6; ++k) {
-    const int j = pairs[k][0], l = pairs[k][1];
-    c[k] = f[3 * j] * f[3 * l] + f[3 * j + 1] * f[3 * l + 1] + f[3 * j + 2] * f[3 * l + 2];
-  }
-  const Lanes trE = 0.5 * (c[0] + c[1] + c[2] - 3.0);
-  const Lanes s[9] = {mu * (c[0] - 1.0) + lambda * trE, mu * c[3], mu * c[4], mu * c[3],
-                      mu * (c[1] - 1.0) + lambda * trE, mu * c[5], mu * c[4], mu * c[5],
-                      mu * (c[2] - 1.0) + lambda * trE};
+  stvk_strain_stress(f, mu, lambda, e, trE, s);
   Lanes h[12], sg[12], fft[9];
   for (int a = 0; a < 4; ++a) {
     for (int i = 0; i < 3; ++i) {
@@ -309,7 +293,7 @@ void StVenantKirchhoff::hessian_lanes(HessianLanes& lanes) const {
     if (F.determinant() >= kCollapseJ) continue;
     // Nearly collapsed (rare): the whole Hessian with the barrier's part, from element_at.
     Mat12 hessian;
-    element_at(lane_geometry(lanes.geometry, t), F, nullptr, nullptr, &hessian, false);
+    element_at(lanes.geometry.tet(t), F, nullptr, nullptr, &hessian, false);
     for (int k = 0; k < kPairEntries; ++k) lanes.k[k][t] = pair_entry(hessian, k);
   }
 }

@@ -51,6 +51,17 @@ constexpr int kLanes = 4;
 struct LaneGeometry {
   alignas(32) double grad[12][kLanes];  // (g_a)_j at 3a + j
   alignas(32) double volume[kLanes];    // m³
+
+  TetGeometry tet(int lane) const {
+    TetGeometry g;
+    for (int k = 0; k < 12; ++k) g.grad(k % 3, k / 3) = grad[k][lane];
+    g.volume_m3 = volume[lane];
+    return g;
+  }
+  void set(int lane, const TetGeometry& g) {
+    for (int k = 0; k < 12; ++k) grad[k][lane] = g.grad(k % 3, k / 3);
+    volume[lane] = g.volume_m3;
+  }
 };
 struct TetLanes {
   const LaneGeometry* geometry = nullptr;

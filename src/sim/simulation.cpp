@@ -142,8 +142,7 @@ struct TissueSimulation::Impl {
   std::unique_ptr<Material> material;
 
   int n = 0;                                // nodes
-  std::vector<TetGeometry> geometry;        // per tet
-  std::vector<LaneGeometry> lane_geometry;  // the same, tets kLanes g .. kLanes g + kLanes − 1 in group g
+  std::vector<LaneGeometry> lane_geometry;  // per tet: tet e is lane e mod kLanes of group e / kLanes
   Eigen::VectorXd x;                        // current positions, m, 3n
   Eigen::VectorXd rest;                     // rest positions, m
   Eigen::VectorXd mass;                     // lumped nodal mass, kg
@@ -253,22 +252,19 @@ struct TissueSimulation::Impl {
     for (int i = 0; i < n; ++i) rest.segment<3>(3 * i) = mesh.rest_mm[static_cast<std::size_t>(i)] * kMm;
     x = rest;
     mass = Eigen::VectorXd::Zero(n);
-    geometry.reserve(mesh.tets.size());
-    for (const auto& tet : mesh.tets) {
+    const std::size_t ntets = mesh.tets.size();
+    lane_geometry.resize((ntets + kLanes - 1) / kLanes);
+    for (std::size_t e = 0; e < ntets; ++e) {
+      const auto& tet = mesh.tets[e];
       TetPositions p;
       for (int a = 0; a < 4; ++a) p.col(a) = rest.segment<3>(3 * tet[static_cast<std::size_t>(a)]);
-      geometry.push_back(tet_geometry(p));
-      for (int v : tet) mass(v) += 0.25 * tissue.density_kg_m3 * geometry.back().volume_m3;
+      const TetGeometry g = tet_geometry(p);
+      for (int v : tet) mass(v) += 0.25 * tissue.density_kg_m3 * g.volume_m3;
+      lane_geometry[e / kLanes].set(static_cast<int>(e % kLanes), g);
     }
-    // The last group's spare lanes repeat its last tet.
-    lane_geometry.resize((geometry.size() + kLanes - 1) / kLanes);
-    for (std::size_t group = 0; group < lane_geometry.size(); ++group) {
-      for (std::size_t l = 0; l < static_cast<std::size_t>(kLanes); ++l) {
-        const TetGeometry& g = geometry[std::min(kLanes * group + l, geometry.size() - 1)];
-        for (int k = 0; k < 12; ++k) lane_geometry[group].grad[k][l] = g.grad(k % 3, k / 3);
-        lane_geometry[group].volume[l] = g.volume_m3;
-      }
-    }
+    // The last group's spare lanes repeat its last tet (validate_mesh: at least one tet).
+    const int used = static_cast<int>((ntets - 1) % kLanes) + 1;
+    for (int l = used; l < kLanes; ++l) lane_geometry.back().set(l, lane_geometry.back().tet(used - 1));
     gravity = tissue.gravity_m_s2;
     weight = mass.sum() * gravity;
     support = tissue.support;
@@ -406,7 +402,7 @@ struct TissueSimulation::Impl {
     ++pattern_version;
   }
 
-  /// Energy (J), gradient over all dofs (N) and the Hessian on the free dofs into `values`:
+  /// Energy (J), gradient over all dofs (N) and the Hessian on the free dofs (*elastic + diag(nodal)):
   /// projected per element, or the exact one, assembled lazily (kHessianReuse). Returns false
   /// (and stops early) if an element is inverted or a free node reached the support barrier's
   /// singularity.
@@ -462,8 +458,7 @@ struct TissueSimulation::Impl {
       const auto flush_pending = [&] {
         // Spare lanes repeat the first pending tet (their Hessians are not used).
         for (int l = pending_count; l < kLanes; ++l) {
-          for (int k = 0; k < 12; ++k) pending.geometry.grad[k][l] = pending.geometry.grad[k][0];
-          pending.geometry.volume[l] = pending.geometry.volume[0];
+          pending.geometry.set(l, pending.geometry.tet(0));
           for (int k = 0; k < 9; ++k) pending.f[k][l] = pending.f[k][0];
         }
         material->hessian_lanes(pending);
@@ -506,7 +501,7 @@ struct TissueSimulation::Impl {
           Mat3 f;
           for (int k = 0; k < 9; ++k) f.data()[k] = lanes.f[k][l];
           if (!lazy) {
-            material->element_at(geometry[static_cast<std::size_t>(e)], f, nullptr, nullptr, &element_hessian,
+            material->element_at(lanes.geometry->tet(l), f, nullptr, nullptr, &element_hessian,
                                  project_hessian);
             scatter(e, [&](int m) { return pair_entry(element_hessian, m); });
             continue;
@@ -515,9 +510,7 @@ struct TissueSimulation::Impl {
           if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse && J > kHessianReuseMinJ)
             continue;
           cached = f;
-          const LaneGeometry& source = lane_geometry[static_cast<std::size_t>(group)];
-          for (int k = 0; k < 12; ++k) pending.geometry.grad[k][pending_count] = source.grad[k][l];
-          pending.geometry.volume[pending_count] = source.volume[l];
+          pending.geometry.set(pending_count, lanes.geometry->tet(l));
           for (int k = 0; k < 9; ++k) pending.f[k][pending_count] = lanes.f[k][l];
           pending_tets[static_cast<std::size_t>(pending_count)] = e;
           if (++pending_count == kLanes) flush_pending();
@@ -626,7 +619,7 @@ struct TissueSimulation::Impl {
     return cholesky->factorize(csc_values);
   }
 
-  /// Solves (A + factor_shift I) step = rhs for the matrix in `values` by conjugate gradients
+  /// Solves (A + factor_shift I) step = rhs for the matrix A (see multiply()) by conjugate gradients
   /// preconditioned with the current (lagged) factor (Nocedal & Wright, Alg. 5.3), stopping at
   /// kPcgTolerance or after kPcgMaxIterations. Every iterate is a descent direction while the
   /// curvature along the search directions stays positive (Steihaug 1983).
