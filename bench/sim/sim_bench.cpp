@@ -3,8 +3,7 @@
 // (2.5 mm, 2 layers, 23 040 tets); issue 3, benchmark. Single-threaded (solver.threads = 1).
 // Run: build/<dir>/bench/sim/sim_bench --benchmark_counters_tabular=true
 
-#include "sim/mesh.hpp"
-#include "sim/simulation.hpp"
+#include "lift.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -12,27 +11,11 @@ namespace {
 
 using namespace fras;
 
-constexpr double kMidLift_mm = 5.0;  // ticks measured from 6 to 10 mm lift
-
-sim::TissueSimulation lifted(double element_mm, sim::Ordering ordering, sim::Factorization kind) {
-  Config c;
-  c.tissue.element_mm = element_mm;
-  c.solver.threads = 1;
-  // APs well away from the grasp (the campaign's typical far-from-AP pull).
-  sim::TissueSimulation s(c, sim::make_box_mesh(c.tissue),
-                          {{Vec3(-35, -45, 0), 5}, {Vec3(35, 45, 0), 5}, {Vec3(-35, 45, 0), 5}});
-  s.set_linear_solver(ordering, kind);
-  s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
-  s.grasp(Arm::psm1, Vec3(0, 0, 5));
-  for (int h = 1; h <= static_cast<int>(kMidLift_mm); ++h) s.step({Vec3(0, 0, 5 + h), Vec3(0, 0, 5)});
-  return s;
-}
-
 void BM_Tick(benchmark::State& state) {
   const double element_mm = static_cast<double>(state.range(0)) / 10.0;
-  auto s = lifted(element_mm, static_cast<sim::Ordering>(state.range(1)),
-                  static_cast<sim::Factorization>(state.range(2)));
-  double height = 5 + kMidLift_mm;
+  auto s = bench::lifted(element_mm, static_cast<sim::Ordering>(state.range(1)),
+                         static_cast<sim::Factorization>(state.range(2)));
+  double height = bench::kLiftStartMm;
   long iterations = 0, factorizations = 0;
   for (auto _ : state) {
     height += 1.0;

@@ -6,8 +6,7 @@
 //   valgrind --tool=callgrind --collect-atstart=no build/<dir>/bench/sim/sim_ticks 5 10
 // Arguments: element size in mm (default 5), ticks (default 10).
 
-#include "sim/mesh.hpp"
-#include "sim/simulation.hpp"
+#include "lift.hpp"
 
 #include <fmt/format.h>
 
@@ -41,19 +40,12 @@ int main(int argc, char** argv) try {
                argc > 2 ? fmt::format("{} {}", argv[1], argv[2]) : argv[1]);
     return 2;
   }
-  Config c;
-  c.tissue.element_mm = element_mm;
-  c.solver.threads = 1;
-  sim::TissueSimulation s(c, sim::make_box_mesh(c.tissue),
-                          {{Vec3(-35, -45, 0), 5}, {Vec3(35, 45, 0), 5}, {Vec3(-35, 45, 0), 5}});
-  s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
-  s.grasp(Arm::psm1, Vec3(0, 0, 5));
-  for (int h = 1; h <= 5; ++h) s.step({Vec3(0, 0, 5 + h), Vec3(0, 0, 5)});
+  sim::TissueSimulation s = bench::lifted(element_mm);
   double total_ms = 0.0;
   FRAS_TOGGLE_COLLECT();
   for (int k = 1; k <= ticks; ++k) {
     const auto start = std::chrono::steady_clock::now();
-    const sim::TickResult r = s.step({Vec3(0, 0, 10 + k), Vec3(0, 0, 5)});
+    const sim::TickResult r = s.step({Vec3(0, 0, bench::kLiftStartMm + k), Vec3(0, 0, 5)});
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
