@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <thread>
 
@@ -207,6 +208,18 @@ struct TissueSimulation::Impl {
   std::vector<std::vector<double>> hessian_sum;
   bool hessian_cache_valid = false;
   int hessian_cache_uses = 0;  // lazy assemblies since the sums were last rebuilt from zero
+  // The deformation of the positions the elements were last evaluated at (deformation_at): per
+  // tet group its F, det F and elastic energy. A Hessian-only assembly at those positions (the next
+  // Newton iterate is the line search's accepted trial, and the first one the predictor's checked
+  // state) takes them instead of evaluating every element again; any other positions miss.
+  struct LaneDeformation {
+    alignas(32) double f[9][kLanes];
+    alignas(32) double J[kLanes];
+    alignas(32) double energy[kLanes];
+  };
+  std::vector<LaneDeformation> deformation;
+  Eigen::VectorXd deformation_at;
+  bool deformation_valid = false;
   std::vector<Eigen::VectorXd> thread_gradient;
   std::vector<double> thread_energy;
   std::vector<char> thread_valid;
@@ -298,6 +311,7 @@ struct TissueSimulation::Impl {
     thread_values.resize(static_cast<std::size_t>(threads));
     hessian_sum.resize(static_cast<std::size_t>(threads));
     element_f.assign(mesh.tets.size(), Mat3::Zero());
+    deformation.resize(lane_geometry.size());
     thread_gradient.assign(static_cast<std::size_t>(threads), Eigen::VectorXd::Zero(3 * n));
     thread_energy.assign(static_cast<std::size_t>(threads), 0.0);
     thread_valid.assign(static_cast<std::size_t>(threads), 1);
@@ -418,6 +432,11 @@ struct TissueSimulation::Impl {
       hessian_cache_uses = 0;
     }
     const bool reuse_allowed = lazy && hessian_cache_valid;
+    // F, det F and the energy of `at` known from the last evaluation (see `deformation`)?
+    const bool known = !want_gradient && deformation_valid && deformation_at.size() == at.size() &&
+                       std::memcmp(deformation_at.data(), at.data(),
+                                   static_cast<std::size_t>(at.size()) * sizeof(double)) == 0;
+    if (!known) deformation_valid = false;
     // Tets in groups of kLanes (lane_geometry): F, energy and gradient for a whole group at once
     // (Material::element_lanes), then per tet the checks, the scatter and any Hessian.
     const auto groups = static_cast<std::ptrdiff_t>(lane_geometry.size());
@@ -470,15 +489,25 @@ struct TissueSimulation::Impl {
         const std::ptrdiff_t first = group * kLanes;
         const int count = static_cast<int>(std::min<std::ptrdiff_t>(kLanes, ntets - first));
         lanes.geometry = &lane_geometry[static_cast<std::size_t>(group)];
-        for (int l = 0; l < kLanes; ++l) {
-          // The last group's spare lanes repeat its last tet (their results are not used).
-          const auto& tet = mesh.tets[static_cast<std::size_t>(first + std::min(l, count - 1))];
-          for (int a = 0; a < 4; ++a) {
-            const double* node = at.data() + 3 * tet[static_cast<std::size_t>(a)];
-            for (int i = 0; i < 3; ++i) lanes.x[3 * a + i][l] = node[i];
+        LaneDeformation& known_deformation = deformation[static_cast<std::size_t>(group)];
+        if (known) {
+          std::memcpy(lanes.f, known_deformation.f, sizeof lanes.f);
+          std::memcpy(lanes.J, known_deformation.J, sizeof lanes.J);
+          std::memcpy(lanes.energy, known_deformation.energy, sizeof lanes.energy);
+        } else {
+          for (int l = 0; l < kLanes; ++l) {
+            // The last group's spare lanes repeat its last tet (their results are not used).
+            const auto& tet = mesh.tets[static_cast<std::size_t>(first + std::min(l, count - 1))];
+            for (int a = 0; a < 4; ++a) {
+              const double* node = at.data() + 3 * tet[static_cast<std::size_t>(a)];
+              for (int i = 0; i < 3; ++i) lanes.x[3 * a + i][l] = node[i];
+            }
           }
+          material->element_lanes(lanes, want_gradient);
+          std::memcpy(known_deformation.f, lanes.f, sizeof lanes.f);
+          std::memcpy(known_deformation.J, lanes.J, sizeof lanes.J);
+          std::memcpy(known_deformation.energy, lanes.energy, sizeof lanes.energy);
         }
-        material->element_lanes(lanes, want_gradient);
         for (int l = 0; l < count; ++l) {
           const std::ptrdiff_t e = first + l;
           const auto& tet = mesh.tets[static_cast<std::size_t>(e)];
@@ -534,6 +563,10 @@ struct TissueSimulation::Impl {
     }
     for (int t = 0; t < threads; ++t) {
       if (!thread_valid[static_cast<std::size_t>(t)]) return false;
+    }
+    if (!known) {
+      deformation_at = at;
+      deformation_valid = true;
     }
     energy = 0.0;
     for (int t = 0; t < threads; ++t) energy += thread_energy[static_cast<std::size_t>(t)];
