@@ -36,6 +36,98 @@ void disable_openmp_regions() {
   });
 }
 
+using Floats = float __attribute__((vector_size(32)));  // 8 floats
+constexpr int kFloats = 8;
+
+// By reference, inlined: a vector passed by value would change the ABI between the clones.
+[[gnu::always_inline]] inline void load_floats(Floats& v, const float* p) {
+  std::memcpy(&v, p, sizeof v);
+}
+
+[[gnu::always_inline]] inline void store_floats(float* p, const Floats& v) {
+  std::memcpy(p, &v, sizeof v);
+}
+
+[[gnu::always_inline]] inline float lane_sum(const Floats& v) {
+  float s = 0.0f;
+  for (int l = 0; l < kFloats; ++l) s += v[l];
+  return s;
+}
+
+/// out = B y for a supernode's block B (nrow × ncol, column-major, leading dimension nrow) whose
+/// top ncol × ncol part is lower triangular: columns are taken four at a time from the first
+/// row of the four down, so the zeros above the diagonal are not read (but the few inside the
+/// four columns' own rows).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void lower_block_multiply(int nrow, int ncol,
+                                                                                      const float* b,
+                                                                                      const float* y,
+                                                                                      float* out) {
+  std::fill(out, out + nrow, 0.0f);
+  int j = 0;
+  for (; j + 4 <= ncol; j += 4) {
+    const float* c0 = b + static_cast<std::ptrdiff_t>(j) * nrow;
+    const float *c1 = c0 + nrow, *c2 = c1 + nrow, *c3 = c2 + nrow;
+    const float a0 = y[j], a1 = y[j + 1], a2 = y[j + 2], a3 = y[j + 3];
+    const Floats v0 = Floats{} + a0, v1 = Floats{} + a1, v2 = Floats{} + a2, v3 = Floats{} + a3;
+    int i = j;
+    for (; i + kFloats <= nrow; i += kFloats) {
+      Floats o, b0, b1, b2, b3;
+      load_floats(o, out + i);
+      load_floats(b0, c0 + i);
+      load_floats(b1, c1 + i);
+      load_floats(b2, c2 + i);
+      load_floats(b3, c3 + i);
+      store_floats(out + i, o + b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3);
+    }
+    for (; i < nrow; ++i) out[i] += c0[i] * a0 + c1[i] * a1 + c2[i] * a2 + c3[i] * a3;
+  }
+  for (; j < ncol; ++j) {
+    const float* c = b + static_cast<std::ptrdiff_t>(j) * nrow;
+    for (int i = j; i < nrow; ++i) out[i] += c[i] * y[j];
+  }
+}
+
+/// x = Bᵀ g for the block of lower_block_multiply (its zeros above the diagonal not read).
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void lower_block_multiply_transposed(
+    int nrow, int ncol, const float* b, const float* g, float* x) {
+  int j = 0;
+  for (; j + 4 <= ncol; j += 4) {
+    const float* c0 = b + static_cast<std::ptrdiff_t>(j) * nrow;
+    const float *c1 = c0 + nrow, *c2 = c1 + nrow, *c3 = c2 + nrow;
+    Floats s0{}, s1{}, s2{}, s3{};
+    int i = j;
+    for (; i + kFloats <= nrow; i += kFloats) {
+      Floats v, b0, b1, b2, b3;
+      load_floats(v, g + i);
+      load_floats(b0, c0 + i);
+      load_floats(b1, c1 + i);
+      load_floats(b2, c2 + i);
+      load_floats(b3, c3 + i);
+      s0 += b0 * v;
+      s1 += b1 * v;
+      s2 += b2 * v;
+      s3 += b3 * v;
+    }
+    float t0 = lane_sum(s0), t1 = lane_sum(s1), t2 = lane_sum(s2), t3 = lane_sum(s3);
+    for (; i < nrow; ++i) {
+      t0 += c0[i] * g[i];
+      t1 += c1[i] * g[i];
+      t2 += c2[i] * g[i];
+      t3 += c3[i] * g[i];
+    }
+    x[j] = t0;
+    x[j + 1] = t1;
+    x[j + 2] = t2;
+    x[j + 3] = t3;
+  }
+  for (; j < ncol; ++j) {
+    const float* c = b + static_cast<std::ptrdiff_t>(j) * nrow;
+    float t = 0.0f;
+    for (int i = j; i < nrow; ++i) t += c[i] * g[i];
+    x[j] = t;
+  }
+}
+
 }  // namespace
 
 struct SparseCholesky::Impl {
@@ -163,9 +255,9 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   if (!m.single_current) {
     // Each supernode's block [L₁₁; L₂₁] (nrow × ncol, column-major, leading dimension nrow)
     // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹], the upper triangle of L₁₁⁻¹ zero, so that each triangular
-    // solve is one dense gemv per supernode: B = [I; L₂₁] L₁₁⁻¹, one strsm X L₁₁ = [I; L₂₁] on the
-    // blocks rounded to float (fewer instructions than dtrtri in double and strmm, the same PCG
-    // iterations on the bench's lift; BENCHMARKS.md).
+    // solve is one dense product per supernode (lower_block_multiply): B = [I; L₂₁] L₁₁⁻¹, one strsm X L₁₁ =
+    // [I; L₂₁] on the blocks rounded to float (fewer instructions than dtrtri in double and strmm, the same
+    // PCG iterations on the bench's lift; BENCHMARKS.md).
     const double* values = static_cast<const double*>(L.x);
     m.single_values.resize(L.xsize);  // every entry of every supernode is written below
     m.single_x.resize(static_cast<std::size_t>(n_));
@@ -207,7 +299,7 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   // Forward (L z = y): z₁ = L₁₁⁻¹ y₁ and y₂ −= L₂₁ z₁ = (L₂₁ L₁₁⁻¹) y₁, i.e. B y₁.
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    cblas_sgemv(CblasColMajor, CblasNoTrans, nrow, ncol, 1.0f, lx + px[sn], nrow, y + k1, 1, 0.0f, work, 1);
+    lower_block_multiply(nrow, ncol, lx + px[sn], y + k1, work);
     std::copy(work, work + ncol, y + k1);
     const int* r = rows + pi[sn] + ncol;
     for (int i = 0; i < below; ++i) y[r[i]] -= work[ncol + i];
@@ -218,7 +310,7 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
     std::copy(y + k1, y + k1 + ncol, gather);
     const int* r = rows + pi[sn] + ncol;
     for (int i = 0; i < below; ++i) gather[ncol + i] = -y[r[i]];
-    cblas_sgemv(CblasColMajor, CblasTrans, nrow, ncol, 1.0f, lx + px[sn], nrow, gather, 1, 0.0f, y + k1, 1);
+    lower_block_multiply_transposed(nrow, ncol, lx + px[sn], gather, y + k1);
   }
   x.resize(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[static_cast<std::size_t>(perm[k])] = static_cast<double>(y[k]);

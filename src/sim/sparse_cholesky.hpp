@@ -39,10 +39,13 @@ class SparseCholesky {
   /// only changes how fast the iteration converges. The copy is made at the first call after each
   /// factorize(), with each supernode's block [L₁₁; L₂₁] replaced by [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (one BLAS
   /// strsm on the rounded blocks, X L₁₁ = [I; L₂₁]), so that each triangular solve is one dense
-  /// sgemv per supernode, forward and backward, instead of a triangular kernel (strsv or strmv,
+  /// product per supernode, forward and backward, instead of a triangular kernel (strsv or strmv,
   /// poorly vectorised at these sizes) and an sgemv: 0.16–0.22 against 0.24–0.39 ms per solve with
-  /// strmv on the default mesh, 1.5–2.1 against 2.5–3.4 ms on the fine one (BENCHMARKS.md). Falls
-  /// back to solve() for a simplicial factor.
+  /// strmv on the default mesh, 1.5–2.1 against 2.5–3.4 ms on the fine one. The products are our
+  /// own (four columns at a time, an x86-64-v3 clone), which skip the zero upper triangle of L₁₁⁻¹
+  /// that sgemv read (a fifth of the copy): 0.125 against 0.142 ms per solve on the default mesh,
+  /// 1.51 against 1.75–1.92 ms on the fine one (BENCHMARKS.md). Falls back to solve() for a
+  /// simplicial factor.
   void solve_single(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
