@@ -1,6 +1,7 @@
 // Quasi-static tick cost (1 mm lift increment, warm start, mid-lift) beside one CHOLMOD numeric
-// factorisation of the same Newton matrix, on the default mesh (5 mm, 2 layers) and a fine mesh
-// (2.5 mm, 2 layers, 23 040 tets); issue 3, benchmark. Single-threaded (solver.threads = 1).
+// factorisation of the same Newton matrix (factor_ms; own_factor_ms: the solver's own supernodal
+// factorisation on CHOLMOD's symbolic factor, the one the ticks use), on the default mesh (5 mm, 2 layers)
+// and a fine mesh (2.5 mm, 2 layers, 23 040 tets); issue 3, benchmark. Single-threaded (solver.threads = 1).
 // Run: build/<dir>/bench/sim/sim_bench --benchmark_counters_tabular=true
 
 #include "lift.hpp"
@@ -24,11 +25,15 @@ void BM_Tick(benchmark::State& state) {
     factorizations += r.factorizations;
     benchmark::DoNotOptimize(r.tool_force_n[0]);
   }
-  double factor_ms = 1e300;
-  for (int k = 0; k < 5; ++k) factor_ms = std::min(factor_ms, s.time_factorization_ms());
+  double factor_ms = 1e300, solver_factor_ms = 1e300;
+  for (int k = 0; k < 5; ++k) {
+    factor_ms = std::min(factor_ms, s.time_factorization_ms(sim::FactorizationTimer::cholmod));
+    solver_factor_ms = std::min(solver_factor_ms, s.time_factorization_ms(sim::FactorizationTimer::solver));
+  }
   state.counters["newton_per_tick"] =
       static_cast<double>(iterations) / static_cast<double>(state.iterations());
-  state.counters["factor_ms"] = factor_ms;
+  state.counters["factor_ms"] = factor_ms;             // cholmod_factorize
+  state.counters["own_factor_ms"] = solver_factor_ms;  // the one the ticks use (SparseCholesky)
   state.counters["factor_per_tick"] =
       static_cast<double>(factorizations) / static_cast<double>(state.iterations());
   state.counters["tets"] = s.mesh().tet_count();

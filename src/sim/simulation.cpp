@@ -642,14 +642,14 @@ struct TissueSimulation::Impl {
   }
 
   /// Numeric factorisation of the matrix + shift I, gathered into CSC order for CHOLMOD (each
-  /// column's diagonal entry is its last).
-  bool factorize_values(double shift = 0.0) {
+  /// column's diagonal entry is its last); by cholmod_factorize itself when `with_cholmod`.
+  bool factorize_values(double shift = 0.0, bool with_cholmod = false) {
     const std::vector<double>& a = *elastic;
     for (std::size_t k = 0; k < csc_slot.size(); ++k)
       csc_values[k] = a[static_cast<std::size_t>(csc_slot[k])];
     for (std::size_t p = 0; p < nodal.size(); ++p)
       csc_values[static_cast<std::size_t>(col_ptr[p + 1] - 1)] += nodal[p] + shift;
-    return cholesky->factorize(csc_values);
+    return with_cholmod ? cholesky->factorize_with_cholmod(csc_values) : cholesky->factorize(csc_values);
   }
 
   /// Solves (A + factor_shift I) step = rhs for the matrix A (see multiply()) by conjugate gradients
@@ -1229,14 +1229,15 @@ TissueObservation TissueSimulation::observe(const Vec3& roi_mm) const {
   return o;
 }
 
-double TissueSimulation::time_factorization_ms() {
+double TissueSimulation::time_factorization_ms(FactorizationTimer timer) {
   auto& s = *impl_;
   if (s.pattern_dirty) s.build_pattern();
   double energy = 0.0;
   if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
   const double start = now_ms();
-  // The timed factor replaces the lagged one that newton() would precondition with next.
-  s.factor_valid = s.factorize_values();
+  // The timed factor replaces the lagged one that newton() would precondition with next (both
+  // timers fill the same factor).
+  s.factor_valid = s.factorize_values(0.0, timer == FactorizationTimer::cholmod);
   s.factor_projected = true;
   s.factor_shift = 0.0;
   const double elapsed = now_ms() - start;

@@ -42,6 +42,9 @@ struct AttachmentDisc {
   double radius_mm = 5.0;
 };
 
+/// Which numeric factorisation TissueSimulation::time_factorization_ms times.
+enum class FactorizationTimer { cholmod, solver };
+
 /// What one control tick produced.
 struct TickResult {
   std::array<double, 2> tool_force_n{0.0, 0.0};  ///< |Σ reactions over the arm's grasped nodes|, N
@@ -115,9 +118,10 @@ class TissueSimulation {
   /// tool forces, max nodal force, grasped node counts and the rest x–y extent.
   TissueObservation observe(const Vec3& roi_mm) const;
 
-  /// Wall time (ms) of one CHOLMOD numeric factorisation of the last Newton matrix, for
-  /// comparing a tick with the cost of one factorisation.
-  double time_factorization_ms();
+  /// Wall time (ms) of one numeric factorisation of the last Newton matrix, for comparing a tick
+  /// with the cost of one factorisation: by cholmod_factorize (the default, DESIGN.md's factor_ms),
+  /// or by the solver's own supernodal factorisation on CHOLMOD's symbolic factor (SparseCholesky).
+  double time_factorization_ms(FactorizationTimer timer = FactorizationTimer::cholmod);
 
   /// Chooses CHOLMOD's fill-reducing ordering and factorisation kind (defaults chosen by
   /// measurement, BENCHMARKS.md); redoes the symbolic analysis at the next solve.

@@ -15,6 +15,7 @@
 #include <vector>
 
 extern "C" void openblas_set_num_threads(int threads);
+extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
 
 namespace fras::sim {
 namespace {
@@ -25,7 +26,10 @@ namespace {
 /// took ~40 % of the CPU of a tick (perf: libgomp spin + kernel futex/yield) for loops of a few
 /// thousand entries. We parallelise across episodes and assemble with TBB, so CHOLMOD runs on the
 /// calling thread: max-active-levels 0 makes every OpenMP region inactive (1 thread). Looked up
-/// at run time: the symbol exists only when libgomp is loaded (i.e. CHOLMOD uses OpenMP).
+/// at run time: the symbol exists only when libgomp is loaded (i.e. CHOLMOD uses OpenMP). An
+/// inactive region still costs a team start and a futex wake: the ticks' numeric factorisation
+/// is our own (SparseCholesky::factorize), cholmod_factorize stays the reference and the
+/// simplicial path.
 void disable_openmp_regions() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -144,6 +148,16 @@ struct SparseCholesky::Impl {
   std::vector<float> single_diagonal;  // one supernode's L₁₁ in float, for strsm
   bool single_current = false;
 
+  // numeric(): the supernodal factorisation on CHOLMOD's symbolic factor, see factorize().
+  std::vector<std::size_t> value_slot;  // entry k of the matrix (upper CSC) → its place in L->x
+  std::vector<int> column_super;        // permuted column → its supernode
+  std::vector<int> head, next, row_position, row_map;
+  std::vector<double> update;  // one descendant's update of a supernode
+  bool own_numeric = false;
+
+  void prepare_numeric();
+  bool numeric(const double* values);
+
   void release_matrix() {
     single_current = false;  // the copy belongs to the factor freed here
     if (factor) cholmod_free_factor(&factor, &common);
@@ -215,6 +229,126 @@ void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::
   }
   if (!impl_->factor || c.status < CHOLMOD_OK) throw SimulationError("CHOLMOD: symbolic analysis failed");
   impl_->rhs = cholmod_zeros(static_cast<std::size_t>(n), 1, CHOLMOD_REAL, &c);
+  impl_->prepare_numeric();
+}
+
+void SparseCholesky::Impl::prepare_numeric() {
+  own_numeric = false;
+  cholmod_factor& L = *factor;
+  if (!L.is_super) return;
+  // Numeric supernodal LLᵀ storage (L->x, xsize entries), which factorize() fills itself.
+  if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, &L, &common) || !L.x || L.xtype != CHOLMOD_REAL)
+    throw SimulationError("CHOLMOD: out of memory allocating the factor");
+  const auto n = static_cast<int>(L.n);
+  const auto nsuper = static_cast<int>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  const int* rows = static_cast<const int*>(L.s);
+  const int* perm = static_cast<const int*>(L.Perm);
+  column_super.resize(static_cast<std::size_t>(n));
+  std::size_t max_rows = 0, max_cols = 0;
+  for (int sn = 0; sn < nsuper; ++sn) {
+    for (int k = super[sn]; k < super[sn + 1]; ++k) column_super[static_cast<std::size_t>(k)] = sn;
+    max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
+    max_cols = std::max(max_cols, static_cast<std::size_t>(super[sn + 1] - super[sn]));
+  }
+  std::vector<int> inverse(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) inverse[static_cast<std::size_t>(perm[k])] = k;
+  // Entry (i, j), i ≤ j, of A is entry (r, c) = (max, min) of the permuted lower triangle: column
+  // c of its supernode, at the position of row r in the supernode's sorted row list.
+  const int* col_ptr = static_cast<const int*>(matrix->p);
+  const int* row_index = static_cast<const int*>(matrix->i);
+  value_slot.resize(static_cast<std::size_t>(col_ptr[n]));
+  for (int j = 0; j < n; ++j) {
+    for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
+      const int a = inverse[static_cast<std::size_t>(row_index[k])], b = inverse[static_cast<std::size_t>(j)];
+      const int r = std::max(a, b), col = std::min(a, b);
+      const int sn = column_super[static_cast<std::size_t>(col)];
+      const int* first = rows + pi[sn];
+      const int* last = rows + pi[sn + 1];
+      const int* at = std::lower_bound(first, last, r);
+      if (at == last || *at != r) throw SimulationError("CHOLMOD: an entry of A outside the symbolic factor");
+      value_slot[static_cast<std::size_t>(k)] =
+          static_cast<std::size_t>(px[sn]) +
+          static_cast<std::size_t>(col - super[sn]) * static_cast<std::size_t>(pi[sn + 1] - pi[sn]) +
+          static_cast<std::size_t>(at - first);
+    }
+  }
+  head.assign(static_cast<std::size_t>(nsuper), -1);
+  next.assign(static_cast<std::size_t>(nsuper), -1);
+  row_position.assign(static_cast<std::size_t>(nsuper), 0);
+  row_map.assign(static_cast<std::size_t>(n), 0);
+  update.resize(max_rows * max_cols);
+  own_numeric = true;
+}
+
+// Left-looking supernodal Cholesky (Ng & Peyton 1993; CHOLMOD's own algorithm) on CHOLMOD's
+// symbolic factor: each supernode S, in order, gathers its columns of A, subtracts the update
+// L_D L_Dᵀ of every earlier supernode D with rows in S's columns (one dsyrk and one dgemm, then
+// a scatter by S's row map), then is factorised (dpotrf on its diagonal block, dtrsm below). The
+// descendants of S wait in a linked list (head/next), each moved on to the next supernode its
+// remaining rows reach.
+bool SparseCholesky::Impl::numeric(const double* values) {
+  cholmod_factor& L = *factor;
+  const auto nsuper = static_cast<int>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  const int* rows = static_cast<const int*>(L.s);
+  auto* lx = static_cast<double*>(L.x);
+  std::fill_n(lx, L.xsize, 0.0);
+  for (std::size_t k = 0; k < value_slot.size(); ++k) lx[value_slot[k]] = values[k];
+  std::fill(head.begin(), head.end(), -1);
+  double* c = update.data();
+  for (int sn = 0; sn < nsuper; ++sn) {
+    const int k1 = super[sn], k2 = super[sn + 1], ncol = k2 - k1, nrow = pi[sn + 1] - pi[sn];
+    double* block = lx + px[sn];
+    for (int i = 0; i < nrow; ++i) row_map[static_cast<std::size_t>(rows[pi[sn] + i])] = i;
+    for (int d = head[static_cast<std::size_t>(sn)]; d >= 0;) {
+      const int following = next[static_cast<std::size_t>(d)];
+      const int ndcol = super[d + 1] - super[d], ndrow = pi[d + 1] - pi[d];
+      const int p = row_position[static_cast<std::size_t>(d)];
+      const int* drows = rows + pi[d] + p;
+      int ndrow1 = 0;  // D's rows in S's columns, then ndrow2 − ndrow1 below them
+      while (p + ndrow1 < ndrow && drows[ndrow1] < k2) ++ndrow1;
+      const int ndrow2 = ndrow - p;
+      const double* dblock = lx + px[d] + p;  // rows p.. of D, leading dimension ndrow
+      // C = L_D(p:, :) L_D(p : p + ndrow1, :)ᵀ, ndrow2 × ndrow1 (its upper triangle unused).
+      cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, ndrow1, ndcol, 1.0, dblock, ndrow, 0.0, c, ndrow2);
+      if (ndrow2 > ndrow1)
+        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, ndrow2 - ndrow1, ndrow1, ndcol, 1.0,
+                    dblock + ndrow1, ndrow, dblock, ndrow, 0.0, c + ndrow1, ndrow2);
+      for (int j = 0; j < ndrow1; ++j) {
+        double* column = block + static_cast<std::ptrdiff_t>(drows[j] - k1) * nrow;
+        const double* cj = c + static_cast<std::ptrdiff_t>(j) * ndrow2;
+        for (int i = j; i < ndrow2; ++i) column[row_map[static_cast<std::size_t>(drows[i])]] -= cj[i];
+      }
+      row_position[static_cast<std::size_t>(d)] = p + ndrow1;
+      if (ndrow2 > ndrow1) {
+        const int to = column_super[static_cast<std::size_t>(drows[ndrow1])];
+        next[static_cast<std::size_t>(d)] = head[static_cast<std::size_t>(to)];
+        head[static_cast<std::size_t>(to)] = d;
+      }
+      d = following;
+    }
+    int info = 0;
+    dpotrf_("L", &ncol, block, &nrow, &info);
+    if (info != 0) {
+      L.minor = static_cast<std::size_t>(k1 + info - 1);
+      return false;
+    }
+    if (nrow > ncol) {
+      cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, nrow - ncol, ncol, 1.0,
+                  block, nrow, block + ncol, nrow);
+      row_position[static_cast<std::size_t>(sn)] = ncol;
+      const int to = column_super[static_cast<std::size_t>(rows[pi[sn] + ncol])];
+      next[static_cast<std::size_t>(sn)] = head[static_cast<std::size_t>(to)];
+      head[static_cast<std::size_t>(to)] = sn;
+    }
+  }
+  L.minor = L.n;
+  return true;
 }
 
 bool SparseCholesky::analyzed() const {
@@ -222,6 +356,12 @@ bool SparseCholesky::analyzed() const {
 }
 
 bool SparseCholesky::factorize(const std::vector<double>& values) {
+  impl_->single_current = false;
+  if (impl_->own_numeric) return impl_->numeric(values.data());
+  return factorize_with_cholmod(values);
+}
+
+bool SparseCholesky::factorize_with_cholmod(const std::vector<double>& values) {
   auto& c = impl_->common;
   std::memcpy(impl_->matrix->x, values.data(), values.size() * sizeof(double));
   c.quick_return_if_not_posdef = 1;

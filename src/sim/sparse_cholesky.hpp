@@ -2,7 +2,8 @@
 /// A thin owner of a CHOLMOD (SuiteSparse) sparse Cholesky factorisation of a symmetric
 /// positive-definite matrix given by its upper triangle in compressed-column form. The symbolic
 /// analysis (fill-reducing ordering, elimination tree, supernodes) is done once per pattern by
-/// analyze(); factorize() redoes only the numeric part.
+/// analyze(); factorize() redoes only the numeric part (in CHOLMOD's supernodal layout, see
+/// factorize()).
 
 #include <memory>
 #include <vector>
@@ -28,9 +29,17 @@ class SparseCholesky {
   void analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index);
   bool analyzed() const;
 
-  /// Numeric factorisation with the values (same layout as row_index).
+  /// Numeric factorisation with the values (same layout as row_index). For a supernodal factor
+  /// it is our own left-looking supernodal factorisation (CHOLMOD's algorithm and order of
+  /// updates, OpenBLAS dsyrk / dgemm / dpotrf / dtrsm per supernode) into CHOLMOD's symbolic
+  /// factor, which solve() then uses as CHOLMOD's own: Debian's CHOLMOD opens ~1 100 OpenMP
+  /// regions per factorisation of the default mesh, each a libgomp team start and a futex wake
+  /// even when inactive, 1.5–2 ms of its 7.7–8.1 ms (with the regions stubbed out by an LD_PRELOAD
+  /// probe); ours takes 5.7–5.9 ms (BENCHMARKS.md). A simplicial factor goes to cholmod_factorize.
   /// @returns false if the matrix is not positive definite.
   bool factorize(const std::vector<double>& values);
+  /// The same by cholmod_factorize (the reference factorize() is measured against).
+  bool factorize_with_cholmod(const std::vector<double>& values);
 
   /// Solves A x = b with the last factorisation.
   void solve(const std::vector<double>& b, std::vector<double>& x);

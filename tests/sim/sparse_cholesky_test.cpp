@@ -1,5 +1,6 @@
-// The CHOLMOD wrapper: solves against a known solution, the single-precision solve used as the
-// Newton solver's preconditioner against the double one, and the simplicial fallback.
+// The CHOLMOD wrapper: solves against a known solution, its own supernodal factorisation against
+// cholmod_factorize, the single-precision solve used as the Newton solver's preconditioner against
+// the double one, and the simplicial fallback.
 
 #include "sim/sparse_cholesky.hpp"
 
@@ -138,6 +139,42 @@ TEST(SparseCholesky, SingleSolveAgreesToSinglePrecision) {
   const Solutions renewed = both_solves(*cholesky, b);
   EXPECT_LT(relative_difference(renewed.single, renewed.exact), 1e-5);
   EXPECT_GT(relative_difference(renewed.exact, x.exact), 1e-3) << "the shift should change the solution";
+}
+
+/// factorize() is our own supernodal factorisation on CHOLMOD's symbolic factor: it must give
+/// CHOLMOD's factor (the same left-looking order of updates) under either ordering.
+TEST(SparseCholesky, OwnFactorisationIsCholmods) {
+  const Matrix m = grid_operator(14, 0.1, 11);
+  const std::vector<double> expected = random_vector(m.n, 12);
+  const std::vector<double> b = m.times(expected);
+  for (const Ordering ordering : {Ordering::amd, Ordering::metis}) {
+    SparseCholesky cholesky(ordering, Factorization::supernodal);
+    cholesky.analyze(m.n, m.col_ptr, m.row_index);
+    std::vector<double> own, reference;
+    ASSERT_TRUE(cholesky.factorize(m.values));
+    cholesky.solve(b, own);
+    ASSERT_TRUE(cholesky.factorize_with_cholmod(m.values));
+    cholesky.solve(b, reference);
+    EXPECT_LT(relative_difference(own, expected), 1e-10);
+    EXPECT_LT(relative_difference(own, reference), 1e-13);
+  }
+}
+
+TEST(SparseCholesky, IndefiniteMatrixIsReportedAndTheNextFactorisationRecovers) {
+  const Matrix m = grid_operator(10, 0.1, 13);
+  Matrix indefinite = m;
+  // The grid Laplacian's smallest eigenvalues are ~0.1–0.3: −1 on the diagonal makes it indefinite.
+  for (int c = 0; c < m.n; ++c)
+    indefinite.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] -= 1.0;
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  EXPECT_FALSE(cholesky.factorize(indefinite.values));
+  EXPECT_FALSE(cholesky.factorize_with_cholmod(indefinite.values));
+  ASSERT_TRUE(cholesky.factorize(m.values));
+  const std::vector<double> expected = random_vector(m.n, 14);
+  std::vector<double> x;
+  cholesky.solve(m.times(expected), x);
+  EXPECT_LT(relative_difference(x, expected), 1e-10);
 }
 
 TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
