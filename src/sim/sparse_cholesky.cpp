@@ -58,77 +58,70 @@ constexpr int kFloats = 8;
   return s;
 }
 
-/// out = B y for a supernode's block B (nrow × ncol, column-major, leading dimension nrow) whose
-/// top ncol × ncol part is lower triangular: columns are taken four at a time from the first
-/// row of the four down, so the zeros above the diagonal are not read (but the few inside the
-/// four columns' own rows).
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void lower_block_multiply(int nrow, int ncol,
-                                                                                      const float* b,
-                                                                                      const float* y,
-                                                                                      float* out) {
-  std::fill(out, out + nrow, 0.0f);
-  int j = 0;
-  for (; j + 4 <= ncol; j += 4) {
-    const float* c0 = b + static_cast<std::ptrdiff_t>(j) * nrow;
-    const float *c1 = c0 + nrow, *c2 = c1 + nrow, *c3 = c2 + nrow;
-    const float a0 = y[j], a1 = y[j + 1], a2 = y[j + 2], a3 = y[j + 3];
-    const Floats v0 = Floats{} + a0, v1 = Floats{} + a1, v2 = Floats{} + a2, v3 = Floats{} + a3;
-    int i = j;
+/// The supernode's forward step on w (nrow: its columns' entries, then its rows below) with its
+/// block L (nrow × ncol, column-major, leading dimension nrow; the diagonal holds 1 / L_jj):
+/// w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their 4 × 4 triangle, then the
+/// rows below it, so only entries on and below the diagonal are read.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forward(int nrow, int ncol,
+                                                                                   const float* l, float* w) {
+  for (int j = 0; j < ncol; j += 4) {
+    const int width = std::min(4, ncol - j);
+    const float* c[4];
+    for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
+    float a[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (int k = 0; k < width; ++k) {
+      a[k] = w[j + k] * c[k][j + k];
+      for (int q = k + 1; q < width; ++q) w[j + q] -= c[k][j + q] * a[k];
+      w[j + k] = a[k];
+    }
+    // Spare columns of a narrow last group repeat its last column with a zero multiplier.
+    const Floats v0 = Floats{} + a[0], v1 = Floats{} + a[1], v2 = Floats{} + a[2], v3 = Floats{} + a[3];
+    int i = j + width;
     for (; i + kFloats <= nrow; i += kFloats) {
       Floats o, b0, b1, b2, b3;
-      load_floats(o, out + i);
-      load_floats(b0, c0 + i);
-      load_floats(b1, c1 + i);
-      load_floats(b2, c2 + i);
-      load_floats(b3, c3 + i);
-      store_floats(out + i, o + b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3);
+      load_floats(o, w + i);
+      load_floats(b0, c[0] + i);
+      load_floats(b1, c[1] + i);
+      load_floats(b2, c[2] + i);
+      load_floats(b3, c[3] + i);
+      store_floats(w + i, o - (b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3));
     }
-    for (; i < nrow; ++i) out[i] += c0[i] * a0 + c1[i] * a1 + c2[i] * a2 + c3[i] * a3;
-  }
-  for (; j < ncol; ++j) {
-    const float* c = b + static_cast<std::ptrdiff_t>(j) * nrow;
-    for (int i = j; i < nrow; ++i) out[i] += c[i] * y[j];
+    for (; i < nrow; ++i) w[i] -= c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2] + c[3][i] * a[3];
   }
 }
 
-/// x = Bᵀ g for the block of lower_block_multiply (its zeros above the diagonal not read).
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void lower_block_multiply_transposed(
-    int nrow, int ncol, const float* b, const float* g, float* x) {
-  int j = 0;
-  for (; j + 4 <= ncol; j += 4) {
-    const float* c0 = b + static_cast<std::ptrdiff_t>(j) * nrow;
-    const float *c1 = c0 + nrow, *c2 = c1 + nrow, *c3 = c2 + nrow;
+/// The backward step on g (the supernode's entries of z₁, then x at its rows below):
+/// g₁ = L₁₁⁻ᵀ (g₁ − L₂₁ᵀ g₂) in place, four columns at a time from the last.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backward(int nrow, int ncol,
+                                                                                    const float* l,
+                                                                                    float* g) {
+  for (int j = (ncol - 1) / 4 * 4; j >= 0; j -= 4) {
+    const int width = std::min(4, ncol - j);
+    const float* c[4];
+    for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
     Floats s0{}, s1{}, s2{}, s3{};
-    int i = j;
+    int i = j + width;
     for (; i + kFloats <= nrow; i += kFloats) {
       Floats v, b0, b1, b2, b3;
       load_floats(v, g + i);
-      load_floats(b0, c0 + i);
-      load_floats(b1, c1 + i);
-      load_floats(b2, c2 + i);
-      load_floats(b3, c3 + i);
+      load_floats(b0, c[0] + i);
+      load_floats(b1, c[1] + i);
+      load_floats(b2, c[2] + i);
+      load_floats(b3, c[3] + i);
       s0 += b0 * v;
       s1 += b1 * v;
       s2 += b2 * v;
       s3 += b3 * v;
     }
-    float t0 = lane_sum(s0), t1 = lane_sum(s1), t2 = lane_sum(s2), t3 = lane_sum(s3);
+    float t[4] = {lane_sum(s0), lane_sum(s1), lane_sum(s2), lane_sum(s3)};
     for (; i < nrow; ++i) {
-      t0 += c0[i] * g[i];
-      t1 += c1[i] * g[i];
-      t2 += c2[i] * g[i];
-      t3 += c3[i] * g[i];
+      for (int k = 0; k < 4; ++k) t[k] += c[k][i] * g[i];
     }
-    x[j] = t0;
-    x[j + 1] = t1;
-    x[j + 2] = t2;
-    x[j + 3] = t3;
-  }
-  for (; j < ncol; ++j) {
-    const float* c = b + static_cast<std::ptrdiff_t>(j) * nrow;
-    float t = 0.0f;
-    for (int i = j; i < nrow; ++i) t += c[i] * g[i];
-    x[j] = t;
+    for (int k = width - 1; k >= 0; --k) {
+      float r = g[j + k] - t[k];
+      for (int q = k + 1; q < width; ++q) r -= c[k][j + q] * g[j + q];
+      g[j + k] = r * c[k][j + k];
+    }
   }
 }
 
@@ -144,8 +137,7 @@ struct SparseCholesky::Impl {
   cholmod_dense* work_e = nullptr;
   // solve_single(): the supernodal values of `factor` in float, valid while single_current.
   std::vector<float> single_values;
-  std::vector<float> single_x, single_work, single_gather;
-  std::vector<float> single_diagonal;  // one supernode's L₁₁ in float, for strsm
+  std::vector<float> single_x, single_work;
   bool single_current = false;
 
   // numeric(): the supernodal factorisation on CHOLMOD's symbolic factor, see factorize().
@@ -393,64 +385,53 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   const int* rows = static_cast<const int*>(L.s);
   const int* perm = static_cast<const int*>(L.Perm);
   if (!m.single_current) {
-    // Each supernode's block [L₁₁; L₂₁] (nrow × ncol, column-major, leading dimension nrow)
-    // becomes B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹], the upper triangle of L₁₁⁻¹ zero, so that each triangular
-    // solve is one dense product per supernode (lower_block_multiply): B = [I; L₂₁] L₁₁⁻¹, one strsm X L₁₁ =
-    // [I; L₂₁] on the blocks rounded to float (fewer instructions than dtrtri in double and strmm, the same
-    // PCG iterations on the bench's lift; BENCHMARKS.md).
+    // L rounded to float, each diagonal entry replaced by its reciprocal (supernode_forward,
+    // supernode_backward multiply by it).
     const double* values = static_cast<const double*>(L.x);
-    m.single_values.resize(L.xsize);  // every entry of every supernode is written below
+    m.single_values.resize(L.xsize);
     m.single_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
-    std::vector<float>& diagonal = m.single_diagonal;
     for (int sn = 0; sn < nsuper; ++sn) {
       const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
       max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
       const double* source = values + px[sn];
       float* out = m.single_values.data() + px[sn];
-      // B = [I; L₂₁] L₁₁⁻¹: one triangular solve X L₁₁ = [I; L₂₁] in float.
-      diagonal.resize(static_cast<std::size_t>(ncol) * static_cast<std::size_t>(ncol));
       for (int j = 0; j < ncol; ++j) {
-        for (int i = j; i < ncol; ++i)
-          diagonal[static_cast<std::size_t>(i + j * ncol)] = static_cast<float>(source[i + j * nrow]);
-        for (int i = 0; i < ncol; ++i) out[i + j * nrow] = i == j ? 1.0f : 0.0f;
-        for (int i = ncol; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
-      }
-      for (int j = 0; j < ncol; ++j) {
-        const float pivot = diagonal[static_cast<std::size_t>(j + j * ncol)];
-        if (!(pivot > 0.0f && std::isfinite(pivot)))
+        for (int i = j + 1; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
+        const float pivot = static_cast<float>(source[j + j * nrow]);
+        if (!(pivot > 0.0f && std::isfinite(1.0f / pivot)))
           throw SimulationError(
               fmt::format("single-precision factor: pivot {} of supernode {} is {}", j, sn, pivot));
+        out[j + j * nrow] = 1.0f / pivot;
       }
-      cblas_strsm(CblasColMajor, CblasRight, CblasLower, CblasNoTrans, CblasNonUnit, nrow, ncol, 1.0f,
-                  diagonal.data(), ncol, out, nrow);
     }
     m.single_work.resize(max_rows);
-    m.single_gather.resize(max_rows);
     m.single_current = true;
   }
   float* y = m.single_x.data();
-  float* work = m.single_work.data();
-  float* gather = m.single_gather.data();
+  float* w = m.single_work.data();
   const float* lx = m.single_values.data();
   // P A Pᵀ = L Lᵀ with row k of P A Pᵀ row perm[k] of A: y = P b, L Lᵀ y' = y, x = Pᵀ y'.
   for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
   // Supernode columns k1..k1+ncol, rows: those columns, then `below` rows listed in L.s.
-  // Forward (L z = y): z₁ = L₁₁⁻¹ y₁ and y₂ −= L₂₁ z₁ = (L₂₁ L₁₁⁻¹) y₁, i.e. B y₁.
+  // Forward (L z = y): z₁ = L₁₁⁻¹ y₁, y₂ −= L₂₁ z₁.
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    lower_block_multiply(nrow, ncol, lx + px[sn], y + k1, work);
-    std::copy(work, work + ncol, y + k1);
+    std::copy(y + k1, y + k1 + ncol, w);
+    std::fill(w + ncol, w + nrow, 0.0f);
+    supernode_forward(nrow, ncol, lx + px[sn], w);
+    std::copy(w, w + ncol, y + k1);
     const int* r = rows + pi[sn] + ncol;
-    for (int i = 0; i < below; ++i) y[r[i]] -= work[ncol + i];
+    for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
   }
-  // Backward (Lᵀ x = z): x₁ = L₁₁⁻ᵀ (z₁ − L₂₁ᵀ x₂) = Bᵀ [z₁; −x₂].
+  // Backward (Lᵀ x = z): x₁ = L₁₁⁻ᵀ (z₁ − L₂₁ᵀ x₂).
   for (int sn = nsuper - 1; sn >= 0; --sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    std::copy(y + k1, y + k1 + ncol, gather);
+    std::copy(y + k1, y + k1 + ncol, w);
     const int* r = rows + pi[sn] + ncol;
-    for (int i = 0; i < below; ++i) gather[ncol + i] = -y[r[i]];
-    lower_block_multiply_transposed(nrow, ncol, lx + px[sn], gather, y + k1);
+    for (int i = 0; i < below; ++i) w[ncol + i] = y[r[i]];
+    supernode_backward(nrow, ncol, lx + px[sn], w);
+    std::copy(w, w + ncol, y + k1);
   }
   x.resize(static_cast<std::size_t>(n_));
   for (int k = 0; k < n_; ++k) x[static_cast<std::size_t>(perm[k])] = static_cast<double>(y[k]);

@@ -45,16 +45,14 @@ class SparseCholesky {
   void solve(const std::vector<double>& b, std::vector<double>& x);
   /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
   /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
-  /// only changes how fast the iteration converges. The copy is made at the first call after each
-  /// factorize(), with each supernode's block [L₁₁; L₂₁] replaced by [L₁₁⁻¹; L₂₁ L₁₁⁻¹] (one BLAS
-  /// strsm on the rounded blocks, X L₁₁ = [I; L₂₁]), so that each triangular solve is one dense
-  /// product per supernode, forward and backward, instead of a triangular kernel (strsv or strmv,
-  /// poorly vectorised at these sizes) and an sgemv: 0.16–0.22 against 0.24–0.39 ms per solve with
-  /// strmv on the default mesh, 1.5–2.1 against 2.5–3.4 ms on the fine one. The products are our
-  /// own (four columns at a time, an x86-64-v3 clone), which skip the zero upper triangle of L₁₁⁻¹
-  /// that sgemv read (a fifth of the copy): 0.125 against 0.142 ms per solve on the default mesh,
-  /// 1.51 against 1.75–1.92 ms on the fine one (BENCHMARKS.md). Falls back to solve() for a
-  /// simplicial factor.
+  /// only changes how fast the iteration converges. The copy (L rounded, its diagonal inverted) is
+  /// made at the first call after each factorize(); the triangular solves are our own kernels per
+  /// supernode (four columns at a time: their small triangle, then a dense product with the rows
+  /// below; x86-64-v3 clones), which read only the entries on and below the diagonal. Before them
+  /// each supernode was turned into B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] by an strsm after each factorisation
+  /// and applied by sgemv (strsv / strmv on the diagonal blocks were slower still at these sizes):
+  /// the kernels on L need no such update and read as many entries as the products with B
+  /// (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
   void solve_single(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
