@@ -141,8 +141,11 @@ struct SparseCholesky::Impl {
   bool single_current = false;
 
   // numeric(): the supernodal factorisation on CHOLMOD's symbolic factor, see factorize().
-  std::vector<std::size_t> value_slot;  // entry k of the matrix (upper CSC) → its place in L->x
-  std::vector<int> column_super;        // permuted column → its supernode
+  // Per supernode (entries value_ptr[S] .. value_ptr[S + 1] − 1), the matrix entries (index in
+  // the upper CSC) that go into its block and their place in L->x.
+  std::vector<int> value_ptr, value_source;
+  std::vector<std::size_t> value_slot;
+  std::vector<int> column_super;  // permuted column → its supernode
   std::vector<int> head, next, row_position, row_map;
   std::vector<double> update;  // one descendant's update of a supernode
   bool own_numeric = false;
@@ -251,7 +254,9 @@ void SparseCholesky::Impl::prepare_numeric() {
   // c of its supernode, at the position of row r in the supernode's sorted row list.
   const int* col_ptr = static_cast<const int*>(matrix->p);
   const int* row_index = static_cast<const int*>(matrix->i);
-  value_slot.resize(static_cast<std::size_t>(col_ptr[n]));
+  const auto entries = static_cast<std::size_t>(col_ptr[n]);
+  std::vector<int> entry_super(entries);
+  std::vector<std::size_t> entry_slot(entries);
   for (int j = 0; j < n; ++j) {
     for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
       const int a = inverse[static_cast<std::size_t>(row_index[k])], b = inverse[static_cast<std::size_t>(j)];
@@ -261,11 +266,24 @@ void SparseCholesky::Impl::prepare_numeric() {
       const int* last = rows + pi[sn + 1];
       const int* at = std::lower_bound(first, last, r);
       if (at == last || *at != r) throw SimulationError("CHOLMOD: an entry of A outside the symbolic factor");
-      value_slot[static_cast<std::size_t>(k)] =
+      entry_super[static_cast<std::size_t>(k)] = sn;
+      entry_slot[static_cast<std::size_t>(k)] =
           static_cast<std::size_t>(px[sn]) +
           static_cast<std::size_t>(col - super[sn]) * static_cast<std::size_t>(pi[sn + 1] - pi[sn]) +
           static_cast<std::size_t>(at - first);
     }
+  }
+  value_ptr.assign(static_cast<std::size_t>(nsuper) + 1, 0);
+  for (int sn : entry_super) ++value_ptr[static_cast<std::size_t>(sn) + 1];
+  for (int sn = 0; sn < nsuper; ++sn)
+    value_ptr[static_cast<std::size_t>(sn) + 1] += value_ptr[static_cast<std::size_t>(sn)];
+  value_source.resize(entries);
+  value_slot.resize(entries);
+  std::vector<int> fill(value_ptr.begin(), value_ptr.end() - 1);
+  for (std::size_t k = 0; k < entries; ++k) {
+    const auto to = static_cast<std::size_t>(fill[static_cast<std::size_t>(entry_super[k])]++);
+    value_source[to] = static_cast<int>(k);
+    value_slot[to] = entry_slot[k];
   }
   head.assign(static_cast<std::size_t>(nsuper), -1);
   next.assign(static_cast<std::size_t>(nsuper), -1);
@@ -276,7 +294,8 @@ void SparseCholesky::Impl::prepare_numeric() {
 }
 
 // Left-looking supernodal Cholesky (Ng & Peyton 1993; CHOLMOD's own algorithm) on CHOLMOD's
-// symbolic factor: each supernode S, in order, gathers its columns of A, subtracts the update
+// symbolic factor: each supernode S, in order, gathers its columns of A (into its zeroed block),
+// subtracts the update
 // L_D L_Dᵀ of every earlier supernode D with rows in S's columns (one dsyrk and one dgemm, then
 // a scatter by S's row map), then is factorised (dpotrf on its diagonal block, dtrsm below). The
 // descendants of S wait in a linked list (head/next), each moved on to the next supernode its
@@ -289,13 +308,16 @@ bool SparseCholesky::Impl::numeric(const double* values) {
   const int* px = static_cast<const int*>(L.px);
   const int* rows = static_cast<const int*>(L.s);
   auto* lx = static_cast<double*>(L.x);
-  std::fill_n(lx, L.xsize, 0.0);
-  for (std::size_t k = 0; k < value_slot.size(); ++k) lx[value_slot[k]] = values[k];
   std::fill(head.begin(), head.end(), -1);
   double* c = update.data();
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], k2 = super[sn + 1], ncol = k2 - k1, nrow = pi[sn + 1] - pi[sn];
     double* block = lx + px[sn];
+    // S's block of A, gathered here rather than for all of L first: it stays in cache for the updates.
+    std::fill_n(block, static_cast<std::size_t>(nrow) * static_cast<std::size_t>(ncol), 0.0);
+    for (int k = value_ptr[static_cast<std::size_t>(sn)]; k < value_ptr[static_cast<std::size_t>(sn) + 1];
+         ++k)
+      lx[value_slot[static_cast<std::size_t>(k)]] = values[value_source[static_cast<std::size_t>(k)]];
     for (int i = 0; i < nrow; ++i) row_map[static_cast<std::size_t>(rows[pi[sn] + i])] = i;
     for (int d = head[static_cast<std::size_t>(sn)]; d >= 0;) {
       const int following = next[static_cast<std::size_t>(d)];
