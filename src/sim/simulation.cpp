@@ -74,6 +74,12 @@ constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
 // Elements compressed below kHessianReuseMinJ (the collapse barrier's range and beyond) are
 // always recomputed; the per-thread sums are rebuilt from zero every kHessianRebuild assemblies
 // and after every pattern change, so round-off from the incremental updates cannot accumulate.
+// At the first iterate of a tick (the predictor's state, where the lift has moved nearly every
+// element past kHessianReuse) the element Hessians are all kept from the last solve and only the
+// nodal terms renewed (assemble's lag_elements): the first step is limited by the nonlinearity
+// anyway (BENCHMARKS.md), and the next iterate recomputes what moved. On the bench's lift 117 →
+// 120 Newton iterations over 30 default-mesh ticks, but 5 700 fewer element Hessians per tick;
+// a whole `fras run --scenario nolimit --seed 1` 10.65 → 10.19 G instructions.
 constexpr double kHessianReuse = 1e-3;
 constexpr double kHessianReuseMinJ = 0.5;
 constexpr int kHessianRebuild = 100;
@@ -417,11 +423,12 @@ struct TissueSimulation::Impl {
   }
 
   /// Energy (J), gradient over all dofs (N) and the Hessian on the free dofs (*elastic + diag(nodal)):
-  /// projected per element, or the exact one, assembled lazily (kHessianReuse). Returns false
+  /// projected per element, or the exact one, assembled lazily (kHessianReuse; with lag_elements
+  /// every element Hessian of the running sums is kept, the collapsing ones excepted). Returns false
   /// (and stops early) if an element is inverted or a free node reached the support barrier's
   /// singularity.
   bool assemble(const Eigen::VectorXd& at, bool want_gradient, bool want_hessian, double& energy,
-                bool project_hessian = true) {
+                bool project_hessian = true, bool lag_elements = false) {
     const auto ntets = static_cast<std::ptrdiff_t>(mesh.tets.size());
     // The exact Hessian is assembled lazily (kHessianReuse); the projected one in full.
     const bool lazy = want_hessian && !project_hessian;
@@ -536,7 +543,8 @@ struct TissueSimulation::Impl {
             continue;
           }
           Mat3& cached = element_f[static_cast<std::size_t>(e)];
-          if (reuse_allowed && (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse && J > kHessianReuseMinJ)
+          if (reuse_allowed && J > kHessianReuseMinJ &&
+              (lag_elements || (f - cached).cwiseAbs().maxCoeff() <= kHessianReuse))
             continue;
           cached = f;
           pending.geometry.set(pending_count, lanes.geometry->tet(l));
@@ -769,7 +777,8 @@ struct TissueSimulation::Impl {
         cholesky->solve(rhs, step);
       } else if (!refactor) {
         // Hessian only: the gradient of this x is already in `gradient`.
-        if (!assemble(x, false, true, energy, false)) return false;
+        // At a tick's first iterate the element Hessians are lagged (see kHessianReuse).
+        if (!assemble(x, false, true, energy, false, it == 0)) return false;
         assembled = 0;
         // Short of the tolerance the step is kept if it got within kPcgAccept (a descent
         // direction that reduced the model residual: the solves are not wasted) and the factor
