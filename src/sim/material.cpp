@@ -72,8 +72,8 @@ Mat9 determinant_hessian(const Mat3& F) {
   return HJ;
 }
 
-// Collapse barrier of the StVK variant (header): c(J) = −(J − Ĵ)² ln(J/Ĵ) for 0 < J < Ĵ, 0 beyond;
-// C² at Ĵ (value, slope and curvature vanish there), +∞ as J → 0.
+// Collapse barrier of StVK and corotated elasticity (header): c(J) = −(J − Ĵ)² ln(J/Ĵ) for 0 < J < Ĵ, 0
+// beyond; C² at Ĵ (value, slope and curvature vanish there), +∞ as J → 0.
 double collapse(double J) {
   if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
   const double r = J - StVenantKirchhoff::kCollapseJ;
@@ -502,13 +502,15 @@ double CorotatedLinear::energy_density(const Mat3& F) const {
   Mat3 R, S;
   polar(F, R, S);
   const double tr = S.trace() - 3.0;
-  return lame_.mu_pa * (F - R).squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr;
+  return lame_.mu_pa * (F - R).squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr +
+         collapse_stiffness() * collapse(F.determinant());
 }
 
 Mat3 CorotatedLinear::stress(const Mat3& F) const {
   Mat3 R, S;
   polar(F, R, S);
-  return 2.0 * lame_.mu_pa * (F - R) + lame_.lambda_pa * (S.trace() - 3.0) * R;
+  return 2.0 * lame_.mu_pa * (F - R) + lame_.lambda_pa * (S.trace() - 3.0) * R +
+         collapse_stiffness() * collapse_d1(F.determinant()) * cofactor(F);
 }
 
 Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
@@ -531,6 +533,12 @@ Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
   }
   // The exact derivative is symmetric up to round-off; symmetrise before the projection.
   C = 0.5 * (C + C.transpose()).eval();
+  const double J = F.determinant();
+  if (J < StVenantKirchhoff::kCollapseJ) {
+    const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
+    C +=
+        collapse_stiffness() * (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
+  }
   return project ? project_psd(C) : C;
 }
 

@@ -178,6 +178,11 @@ class StableNeoHookean final : public Material {
 /// Corotated linear elasticity (Sifakis & Barbič 2012, "FEM simulation of 3D deformable
 /// solids", §5.3): Ψ = μ |F − R|² + λ/2 tr(RᵀF − I)², F = R S the polar decomposition.
 /// ∂R follows from R ᵀδF − δFᵀR = W S + S W, W = Rᵀ δR. Projection: 9×9 eigenvalue clamp.
+/// With StVK's collapse barrier (κ_c c(J), see StVenantKirchhoff), for the same reason: with
+/// principal stretches σ, ∂Ψ/∂σ₂ = 2μ(σ₂ − 1) + λ(Σσ − 3) > 0 for all σ₂, σ₃ ∈ (0, 1] once
+/// σ₁ > 3 + 2μ/λ (3.22 for ν = 0.45), so a strongly stretched element has no uninverted
+/// equilibrium: a 12 mm lift 5 mm from an AP's edge stalled at 11 mm without it (test
+/// MaterialSolve.LiftNextToAnApIsSolvedAboveTheSupport).
 class CorotatedLinear final : public Material {
  public:
   explicit CorotatedLinear(Lame lame) : lame_(lame) {}
@@ -186,6 +191,7 @@ class CorotatedLinear final : public Material {
   Mat9 stress_derivative(const Mat3& F, bool project) const override;
 
  private:
+  double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }
   Lame lame_;
 };
 

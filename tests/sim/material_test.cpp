@@ -265,5 +265,43 @@ TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences
   }
 }
 
+TEST(CorotatedCollapse, LargeStretchHasNoUninvertedLateralEquilibriumWithoutTheBarrier) {
+  // Past σ₁ = 3 + 2μ/λ the corotated energy decreases monotonically as the lateral stretches
+  // shrink over the whole range where the collapse barrier is off (J ≥ Ĵ); the barrier stops it.
+  const Lame lame = lame_from_young(3e3, 0.45);
+  const CorotatedLinear corotated(lame);
+  const double s1 = 3.6;
+  ASSERT_GT(s1, 3.0 + 2.0 * lame.mu_pa / lame.lambda_pa);
+  double previous = corotated.energy_density(principal(s1, 1.0, 1.0));
+  const double smallest = std::sqrt(StVenantKirchhoff::kCollapseJ / s1);
+  for (double s = 0.98; s >= smallest; s -= 0.02) {
+    const double e = corotated.energy_density(principal(s1, s, s));
+    EXPECT_LT(e, previous) << "lateral stretch " << s;
+    previous = e;
+  }
+  // The barrier (logarithmic in J) turns it back up before the element collapses.
+  EXPECT_GT(corotated.energy_density(principal(s1, 1e-4, 1e-4)), previous);
+}
+
+TEST(CorotatedCollapse, BarrierGradientAndHessianMatchCentralDifferences) {
+  const CorotatedLinear corotated(lame_from_young(3e3, 0.45));
+  const TetPositions rest = rest_tet();
+  const TetGeometry geometry = tet_geometry(rest);
+  for (const Mat3& A : {principal(3.6, 0.2, 0.15), principal(1.5, 0.4, 0.2), principal(0.9, 0.5, 0.25)}) {
+    const TetPositions x = A * rest;
+    ASSERT_LT(A.determinant(), StVenantKirchhoff::kCollapseJ);
+    double energy = 0.0;
+    Vec12 gradient;
+    Mat12 hessian, projected;
+    corotated.element(geometry, x, &energy, &gradient, &hessian, false);
+    corotated.element(geometry, x, nullptr, nullptr, &projected, true);
+    const CentralDifferences fd = central_differences(corotated, geometry, x, 1e-9);
+    EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
+    EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
+              -1e-9 * projected.norm());
+  }
+}
+
 }  // namespace
 }  // namespace fras::sim

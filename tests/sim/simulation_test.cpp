@@ -15,6 +15,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 namespace fras::sim {
 namespace {
@@ -134,6 +136,84 @@ TEST(StaticBalance, HangingFromOneGraspToolForceEqualsTheWeight) {
   EXPECT_NEAR(r.tool_force_vec_n[1].z(), weight, 0.005 * weight);  // pulls up
   EXPECT_EQ(r.tool_force_n[0], 0.0);
   EXPECT_LT(lowest_z_mm(s), -0.3);  // the unsupported 3 kPa sheet hangs (0.8 mm at its corners)
+}
+
+/// The sheet of HangingFromOneGraspToolForceEqualsTheWeight with `material`: the tool force over
+/// the weight, and the lowest point (mm).
+std::pair<double, double> hanging_sheet(MaterialModel material) {
+  Config c = small_config(20.0, 20.0);
+  c.tissue.support = false;
+  c.tissue.material = material;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {});
+  EXPECT_GT(s.grasp(Arm::psm2, Vec3(0, 0, 5)), 0);
+  const TickResult r = s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+  EXPECT_TRUE(r.solved);
+  return {r.tool_force_n[1] / s.weight_n(), lowest_z_mm(s)};
+}
+
+/// Every material through the solver (the material tests check their kernels): the hanging sheet
+/// carries its weight and sags as StVK does (the same E and ν) to within 5 %: its strains are small
+/// but for the few elements under the point grasp, where the laws differ at second order (measured:
+/// Neo-Hookean 3.3 %, corotated 2.1 % more sag than StVK's 0.80 mm); a wrong modulus would move it
+/// by tens of per cent. The lift next to an AP stretches the elements at the disc's edge past
+/// σ = 3.2, where corotated elasticity (like StVK) has no uninverted equilibrium without the collapse
+/// barrier (material.hpp).
+class MaterialSolve : public ::testing::TestWithParam<MaterialModel> {};
+
+TEST_P(MaterialSolve, HangingSheetCarriesItsWeightAndSagsLikeStvk) {
+  const auto [ratio, low] = hanging_sheet(GetParam());
+  const auto [stvk_ratio, stvk_low] = hanging_sheet(MaterialModel::stvk);
+  EXPECT_NEAR(ratio, 1.0, 0.005);
+  EXPECT_NEAR(stvk_ratio, 1.0, 0.005);
+  EXPECT_LT(low, -0.3);
+  EXPECT_NEAR(low, stvk_low, 0.05 * std::abs(stvk_low))
+      << "lowest point " << low << " mm against StVK's " << stvk_low << " mm";
+}
+
+TEST_P(MaterialSolve, LiftNextToAnApIsSolvedAboveTheSupport) {
+  Config c = small_config();
+  c.tissue.material = GetParam();
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-10, 0, 0), 5.0}});
+  s.step({Vec3::Zero(), Vec3::Zero()});
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  double previous = 0.0;
+  for (int k = 1; k <= 12; ++k) {
+    const TickResult r = s.step({Vec3(0, 0, 5 + k), Vec3::Zero()});
+    ASSERT_TRUE(r.solved) << "lift " << k << " mm";
+    EXPECT_GT(r.tool_force_n[0], previous) << "lift " << k << " mm";  // the AP holds the flap down
+    previous = r.tool_force_n[0];
+    EXPECT_GE(lowest_z_mm(s), -kSupportTolerance_mm);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMaterials, MaterialSolve,
+                         ::testing::Values(MaterialModel::stvk, MaterialModel::neo_hookean,
+                                           MaterialModel::corotated));
+
+/// Implicit Euler (solver.dynamic): the sheet let go flat from a grasp first accelerates (the tool
+/// carries less than its weight), then swings and, damped by the scheme, settles to the static
+/// force and shape. Δt = 2 ms against the sheet's ~60 ms period (ω ≈ √(g / 0.8 mm)): the fall in
+/// the first step (g Δt² = 0.04 mm) is small beside the 0.8 mm sag, and the swing decays by ~2 %
+/// per step.
+TEST(Dynamics, HangingSheetFallsThenSettlesToItsWeight) {
+  Config c = small_config(20.0, 20.0);
+  c.tissue.support = false;
+  c.solver.dynamic = true;
+  c.solver.dt_s = 0.002;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {});
+  ASSERT_GT(s.grasp(Arm::psm2, Vec3(0, 0, 5)), 0);
+  const double weight = s.weight_n();
+  std::vector<double> force;
+  for (int k = 0; k < 300; ++k) {
+    const TickResult r = s.step({Vec3(0, 0, 5), Vec3(0, 0, 5)});
+    ASSERT_TRUE(r.solved) << "step " << k;
+    force.push_back(r.tool_force_n[1]);
+  }
+  EXPECT_LT(force.front(), 0.5 * weight) << "the first step should still be falling";
+  EXPECT_GT(*std::max_element(force.begin(), force.end()), 1.0 * weight) << "the swing overshoots";
+  EXPECT_NEAR(force.back(), weight, 0.01 * weight);
+  const auto [static_ratio, static_low] = hanging_sheet(MaterialModel::stvk);
+  EXPECT_NEAR(lowest_z_mm(s), static_low, 0.02 * std::abs(static_low));
 }
 
 TEST(Grasp, CapturesNodesWithinTheRadiusAndFollowsTheTip) {
