@@ -58,6 +58,26 @@ constexpr int kFloats = 8;
   return s;
 }
 
+/// The arrays of CHOLMOD's supernodal factor, typed: supernode s has columns super[s] ..
+/// super[s + 1] − 1, rows rows[pi[s]] .. rows[pi[s + 1] − 1] (its own columns first) and its
+/// column-major block at x + px[s]; perm is the fill-reducing permutation.
+struct Supernodes {
+  int nsuper;
+  const int *super, *pi, *px, *rows, *perm;
+};
+
+Supernodes supernodes(const cholmod_factor& L) {
+  return {static_cast<int>(L.nsuper),    static_cast<const int*>(L.super), static_cast<const int*>(L.pi),
+          static_cast<const int*>(L.px), static_cast<const int*>(L.s),     static_cast<const int*>(L.Perm)};
+}
+
+/// Columns j .. j + width − 1 (width ≤ 4) of a supernode block with leading dimension nrow,
+/// padded to four by repeating the last.
+[[gnu::always_inline]] inline void column_group(const float* l, int nrow, int j, int width,
+                                                const float* (&c)[4]) {
+  for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
+}
+
 /// The supernode's forward step on w (nrow: its columns' entries, then its rows below) with its
 /// block L (nrow × ncol, column-major, leading dimension nrow; the diagonal holds 1 / L_jj):
 /// w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their 4 × 4 triangle, then the
@@ -67,7 +87,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forwa
   for (int j = 0; j < ncol; j += 4) {
     const int width = std::min(4, ncol - j);
     const float* c[4];
-    for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
+    column_group(l, nrow, j, width, c);
     float a[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (int k = 0; k < width; ++k) {
       a[k] = w[j + k] * c[k][j + k];
@@ -98,7 +118,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backw
   for (int j = (ncol - 1) / 4 * 4; j >= 0; j -= 4) {
     const int width = std::min(4, ncol - j);
     const float* c[4];
-    for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
+    column_group(l, nrow, j, width, c);
     Floats s0{}, s1{}, s2{}, s3{};
     int i = j + width;
     for (; i + kFloats <= nrow; i += kFloats) {
@@ -235,12 +255,7 @@ void SparseCholesky::Impl::prepare_numeric() {
   if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, &L, &common) || !L.x || L.xtype != CHOLMOD_REAL)
     throw SimulationError("CHOLMOD: out of memory allocating the factor");
   const auto n = static_cast<int>(L.n);
-  const auto nsuper = static_cast<int>(L.nsuper);
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
-  const int* perm = static_cast<const int*>(L.Perm);
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
   column_super.resize(static_cast<std::size_t>(n));
   std::size_t max_rows = 0, max_cols = 0;
   for (int sn = 0; sn < nsuper; ++sn) {
@@ -302,11 +317,7 @@ void SparseCholesky::Impl::prepare_numeric() {
 // remaining rows reach.
 bool SparseCholesky::Impl::numeric(const double* values) {
   cholmod_factor& L = *factor;
-  const auto nsuper = static_cast<int>(L.nsuper);
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
   auto* lx = static_cast<double*>(L.x);
   std::fill(head.begin(), head.end(), -1);
   double* c = update.data();
@@ -400,12 +411,7 @@ void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<doub
   Impl& m = *impl_;
   const cholmod_factor& L = *m.factor;
   if (!L.is_super || L.xtype != CHOLMOD_REAL) return solve(b, x);
-  const auto nsuper = static_cast<int>(L.nsuper);
-  const int* super = static_cast<const int*>(L.super);
-  const int* pi = static_cast<const int*>(L.pi);
-  const int* px = static_cast<const int*>(L.px);
-  const int* rows = static_cast<const int*>(L.s);
-  const int* perm = static_cast<const int*>(L.Perm);
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
   if (!m.single_current) {
     // L rounded to float, each diagonal entry replaced by its reciprocal (supernode_forward,
     // supernode_backward multiply by it).

@@ -220,6 +220,22 @@ Mat3 principal(double s1, double s2, double s3) {
   return R * Eigen::Vector3d(s1, s2, s3).asDiagonal() * R.transpose();
 }
 
+/// The element gradient and Hessian of `material` at x against central differences, and its
+/// projected Hessian positive semi-definite.
+void expect_derivatives_and_projection(const Material& material, const TetGeometry& geometry,
+                                       const TetPositions& x) {
+  double energy = 0.0;
+  Vec12 gradient;
+  Mat12 hessian, projected;
+  material.element(geometry, x, &energy, &gradient, &hessian, false);
+  material.element(geometry, x, nullptr, nullptr, &projected, true);
+  const CentralDifferences fd = central_differences(material, geometry, x, 1e-9);
+  EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
+  EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
+  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
+            -1e-9 * projected.norm());
+}
+
 TEST(StVenantKirchhoffCollapse, LargeStretchHasNoUninvertedLateralEquilibriumWithoutTheBarrier) {
   // σ₁ = 2.7 (seen 10 mm from an AP at 17 mm lift): with E₁ > 1 + μ/λ the StVK energy decreases
   // monotonically as the lateral stretches shrink, over the whole range where the collapse
@@ -247,12 +263,9 @@ TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences
     ASSERT_LT(A.determinant(), StVenantKirchhoff::kCollapseJ);
     double energy = 0.0;
     Vec12 gradient;
-    Mat12 hessian, projected;
+    Mat12 hessian;
     stvk.element(geometry, x, &energy, &gradient, &hessian, false);
-    stvk.element(geometry, x, nullptr, nullptr, &projected, true);
-    const CentralDifferences fd = central_differences(stvk, geometry, x, 1e-9);
-    EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
-    EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
+    expect_derivatives_and_projection(stvk, geometry, x);
     double generic_energy = 0.0;
     Vec12 generic_gradient;
     Mat12 generic;
@@ -260,8 +273,6 @@ TEST(StVenantKirchhoffCollapse, BarrierGradientAndHessianMatchCentralDifferences
     EXPECT_NEAR(energy, generic_energy, 1e-12 * std::abs(generic_energy));
     EXPECT_LE((gradient - generic_gradient).norm(), 1e-12 * generic_gradient.norm());
     EXPECT_LE((hessian - generic).norm(), 1e-10 * hessian.norm());
-    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
-              -1e-9 * projected.norm());
   }
 }
 
@@ -288,18 +299,8 @@ TEST(CorotatedCollapse, BarrierGradientAndHessianMatchCentralDifferences) {
   const TetPositions rest = rest_tet();
   const TetGeometry geometry = tet_geometry(rest);
   for (const Mat3& A : {principal(3.6, 0.2, 0.15), principal(1.5, 0.4, 0.2), principal(0.9, 0.5, 0.25)}) {
-    const TetPositions x = A * rest;
     ASSERT_LT(A.determinant(), StVenantKirchhoff::kCollapseJ);
-    double energy = 0.0;
-    Vec12 gradient;
-    Mat12 hessian, projected;
-    corotated.element(geometry, x, &energy, &gradient, &hessian, false);
-    corotated.element(geometry, x, nullptr, nullptr, &projected, true);
-    const CentralDifferences fd = central_differences(corotated, geometry, x, 1e-9);
-    EXPECT_LE((gradient - fd.gradient).norm(), 1e-6 * gradient.norm());
-    EXPECT_LE((hessian - fd.hessian).norm(), 1e-6 * hessian.norm());
-    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Mat12>(projected).eigenvalues().minCoeff(),
-              -1e-9 * projected.norm());
+    expect_derivatives_and_projection(corotated, geometry, A * rest);
   }
 }
 
