@@ -63,12 +63,16 @@ struct LaneGeometry {
     volume[lane] = g.volume_m3;
   }
 };
-struct TetLanes {
-  const LaneGeometry* geometry = nullptr;
-  alignas(32) double x[12][kLanes];  // in: node positions, m, (x_a)_i at 3a + i
-  alignas(32) double f[9][kLanes];   // out: F, F_ij at i + 3j
-  alignas(32) double J[kLanes];      // out: det F
+/// The lanes' deformation and elastic energy (the part of TetLanes' outputs that the simulation
+/// keeps between passes).
+struct LaneDeformation {
+  alignas(32) double f[9][kLanes];  // F, F_ij at i + 3j
+  alignas(32) double J[kLanes];     // det F
   alignas(32) double energy[kLanes];
+};
+struct TetLanes : LaneDeformation {  // out: f, J, energy
+  const LaneGeometry* geometry = nullptr;
+  alignas(32) double x[12][kLanes];         // in: node positions, m, (x_a)_i at 3a + i
   alignas(32) double gradient[12][kLanes];  // out (when asked for): N, 3a + i
 };
 

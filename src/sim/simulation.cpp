@@ -218,11 +218,6 @@ struct TissueSimulation::Impl {
   // tet group its F, det F and elastic energy. A Hessian-only assembly at those positions (the next
   // Newton iterate is the line search's accepted trial, and the first one the predictor's checked
   // state) takes them instead of evaluating every element again; any other positions miss.
-  struct LaneDeformation {
-    alignas(32) double f[9][kLanes];
-    alignas(32) double J[kLanes];
-    alignas(32) double energy[kLanes];
-  };
   std::vector<LaneDeformation> deformation;
   Eigen::VectorXd deformation_at;
   bool deformation_valid = false;
@@ -498,9 +493,7 @@ struct TissueSimulation::Impl {
         lanes.geometry = &lane_geometry[static_cast<std::size_t>(group)];
         LaneDeformation& known_deformation = deformation[static_cast<std::size_t>(group)];
         if (known) {
-          std::memcpy(lanes.f, known_deformation.f, sizeof lanes.f);
-          std::memcpy(lanes.J, known_deformation.J, sizeof lanes.J);
-          std::memcpy(lanes.energy, known_deformation.energy, sizeof lanes.energy);
+          static_cast<LaneDeformation&>(lanes) = known_deformation;
         } else {
           for (int l = 0; l < kLanes; ++l) {
             // The last group's spare lanes repeat its last tet (their results are not used).
@@ -511,9 +504,7 @@ struct TissueSimulation::Impl {
             }
           }
           material->element_lanes(lanes, want_gradient);
-          std::memcpy(known_deformation.f, lanes.f, sizeof lanes.f);
-          std::memcpy(known_deformation.J, lanes.J, sizeof lanes.J);
-          std::memcpy(known_deformation.energy, lanes.energy, sizeof lanes.energy);
+          known_deformation = lanes;
         }
         for (int l = 0; l < count; ++l) {
           const std::ptrdiff_t e = first + l;

@@ -78,6 +78,15 @@ Supernodes supernodes(const cholmod_factor& L) {
   for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
 }
 
+/// Rows i .. i + 7 of the four columns.
+[[gnu::always_inline]] inline void load_group(const float* const (&c)[4], int i, Floats& b0, Floats& b1,
+                                              Floats& b2, Floats& b3) {
+  load_floats(b0, c[0] + i);
+  load_floats(b1, c[1] + i);
+  load_floats(b2, c[2] + i);
+  load_floats(b3, c[3] + i);
+}
+
 /// The supernode's forward step on w (nrow: its columns' entries, then its rows below) with its
 /// block L (nrow × ncol, column-major, leading dimension nrow; the diagonal holds 1 / L_jj):
 /// w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their 4 × 4 triangle, then the
@@ -100,10 +109,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forwa
     for (; i + kFloats <= nrow; i += kFloats) {
       Floats o, b0, b1, b2, b3;
       load_floats(o, w + i);
-      load_floats(b0, c[0] + i);
-      load_floats(b1, c[1] + i);
-      load_floats(b2, c[2] + i);
-      load_floats(b3, c[3] + i);
+      load_group(c, i, b0, b1, b2, b3);
       store_floats(w + i, o - (b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3));
     }
     for (; i < nrow; ++i) w[i] -= c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2] + c[3][i] * a[3];
@@ -124,10 +130,7 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backw
     for (; i + kFloats <= nrow; i += kFloats) {
       Floats v, b0, b1, b2, b3;
       load_floats(v, g + i);
-      load_floats(b0, c[0] + i);
-      load_floats(b1, c[1] + i);
-      load_floats(b2, c[2] + i);
-      load_floats(b3, c[3] + i);
+      load_group(c, i, b0, b1, b2, b3);
       s0 += b0 * v;
       s1 += b1 * v;
       s2 += b2 * v;
@@ -310,11 +313,10 @@ void SparseCholesky::Impl::prepare_numeric() {
 
 // Left-looking supernodal Cholesky (Ng & Peyton 1993; CHOLMOD's own algorithm) on CHOLMOD's
 // symbolic factor: each supernode S, in order, gathers its columns of A (into its zeroed block),
-// subtracts the update
-// L_D L_Dᵀ of every earlier supernode D with rows in S's columns (one dsyrk and one dgemm, then
-// a scatter by S's row map), then is factorised (dpotrf on its diagonal block, dtrsm below). The
-// descendants of S wait in a linked list (head/next), each moved on to the next supernode its
-// remaining rows reach.
+// subtracts the update L_D L_Dᵀ of every earlier supernode D with rows in S's columns (one dsyrk
+// and one dgemm, then a scatter by S's row map), then is factorised (dpotrf on its diagonal
+// block, dtrsm below). The descendants of S wait in a linked list (head/next), each moved on to
+// the next supernode its remaining rows reach.
 bool SparseCholesky::Impl::numeric(const double* values) {
   cholmod_factor& L = *factor;
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
