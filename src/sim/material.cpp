@@ -90,6 +90,21 @@ double collapse_d2(double J) {
   return -2.0 * std::log(J / StVenantKirchhoff::kCollapseJ) - 4.0 * q + q * q;
 }
 
+/// κ_c = λ + μ, the collapse barrier's stiffness.
+double collapse_stiffness(const Lame& lame) {
+  return lame.lambda_pa + lame.mu_pa;
+}
+
+/// κ_c ∂²c(J)/∂F² on vec(F) (zero for J ≥ Ĵ), optionally PSD-projected.
+Mat9 collapse_hessian(const Mat3& F, const Lame& lame, bool project) {
+  const double J = F.determinant();
+  if (J >= StVenantKirchhoff::kCollapseJ) return Mat9::Zero();
+  const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
+  const Mat9 H = collapse_stiffness(lame) *
+                 (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
+  return project ? project_psd(H) : H;
+}
+
 }  // namespace
 
 Lame lame_from_young(double young_pa, double poisson_ratio) {
@@ -305,10 +320,10 @@ void StVenantKirchhoff::element_lanes(TetLanes& lanes, bool want_gradient) const
     if (!(J > 0.0) || J >= kCollapseJ) continue;
     // Nearly collapsed (rare): the barrier κ_c c(J), its gradient κ_c c'(J) V cof(F) g_a.
     const double v = lanes.geometry->volume[t];
-    lanes.energy[t] += v * collapse_stiffness() * collapse(J);
+    lanes.energy[t] += v * collapse_stiffness(lame_) * collapse(J);
     if (!want_gradient) continue;
     const Mat3 cof = cofactor(lane_f(lanes.f, t));
-    const double scale = v * collapse_stiffness() * collapse_d1(J);
+    const double scale = v * collapse_stiffness(lame_) * collapse_d1(J);
     for (int a = 0; a < 4; ++a) {
       for (int i = 0; i < 3; ++i) {
         double sum = 0.0;
@@ -331,13 +346,13 @@ double StVenantKirchhoff::energy_density(const Mat3& F) const {
   const Mat3 E = 0.5 * (F.transpose() * F - Mat3::Identity());
   const double tr = E.trace();
   return lame_.mu_pa * E.squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr +
-         collapse_stiffness() * collapse(F.determinant());
+         collapse_stiffness(lame_) * collapse(F.determinant());
 }
 
 Mat3 StVenantKirchhoff::stress(const Mat3& F) const {
   const Mat3 E = 0.5 * (F.transpose() * F - Mat3::Identity());
   const Mat3 S = 2.0 * lame_.mu_pa * E + lame_.lambda_pa * E.trace() * Mat3::Identity();
-  return F * S + collapse_stiffness() * collapse_d1(F.determinant()) * cofactor(F);
+  return F * S + collapse_stiffness(lame_) * collapse_d1(F.determinant()) * cofactor(F);
 }
 
 Mat9 StVenantKirchhoff::stress_derivative(const Mat3& F, bool project) const {
@@ -352,17 +367,8 @@ Mat9 StVenantKirchhoff::stress_derivative(const Mat3& F, bool project) const {
     const Mat3 dP = dF * S + F * (2.0 * lame_.mu_pa * dE + lame_.lambda_pa * dE.trace() * Mat3::Identity());
     C.col(c) = vec(dP);
   }
-  C += collapse_hessian(F, false);
+  C += collapse_hessian(F, lame_, false);
   return project ? project_psd(C) : C;
-}
-
-Mat9 StVenantKirchhoff::collapse_hessian(const Mat3& F, bool project) const {
-  const double J = F.determinant();
-  if (J >= kCollapseJ) return Mat9::Zero();
-  const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
-  const Mat9 H =
-      collapse_stiffness() * (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
-  return project ? project_psd(H) : H;
 }
 
 void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions& x, double* energy,
@@ -394,8 +400,8 @@ void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& defo
   const bool collapsing = J < kCollapseJ;
   if (energy) {
     const double EE = e00 * e00 + e11 * e11 + e22 * e22 + 2.0 * (e01 * e01 + e02 * e02 + e12 * e12);
-    *energy =
-        v * (mu * EE + 0.5 * lambda * trE * trE + (collapsing ? collapse_stiffness() * collapse(J) : 0.0));
+    *energy = v * (mu * EE + 0.5 * lambda * trE * trE +
+                   (collapsing ? collapse_stiffness(lame_) * collapse(J) : 0.0));
   }
   if (gradient) {
     // P = F S (+ κ_c c'(J) cof F), gradient_a = V P g_a.
@@ -406,7 +412,7 @@ void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& defo
     }
     if (collapsing) {
       const Mat3 cof = cofactor(deformation);
-      const double scale = collapse_stiffness() * collapse_d1(J);
+      const double scale = collapse_stiffness(lame_) * collapse_d1(J);
       for (int k = 0; k < 9; ++k) P[k] += scale * cof.data()[k];
     }
     double* out = gradient->data();
@@ -467,7 +473,7 @@ void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& defo
   if (collapsing) {
     // Rare (only nearly collapsed elements): the barrier's 9×9 Hessian through B.
     const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
-    *hessian += v * B.transpose() * collapse_hessian(deformation, project) * B;
+    *hessian += v * B.transpose() * collapse_hessian(deformation, lame_, project) * B;
   }
 }
 
@@ -503,14 +509,14 @@ double CorotatedLinear::energy_density(const Mat3& F) const {
   polar(F, R, S);
   const double tr = S.trace() - 3.0;
   return lame_.mu_pa * (F - R).squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr +
-         collapse_stiffness() * collapse(F.determinant());
+         collapse_stiffness(lame_) * collapse(F.determinant());
 }
 
 Mat3 CorotatedLinear::stress(const Mat3& F) const {
   Mat3 R, S;
   polar(F, R, S);
   return 2.0 * lame_.mu_pa * (F - R) + lame_.lambda_pa * (S.trace() - 3.0) * R +
-         collapse_stiffness() * collapse_d1(F.determinant()) * cofactor(F);
+         collapse_stiffness(lame_) * collapse_d1(F.determinant()) * cofactor(F);
 }
 
 Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
@@ -533,12 +539,7 @@ Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
   }
   // The exact derivative is symmetric up to round-off; symmetrise before the projection.
   C = 0.5 * (C + C.transpose()).eval();
-  const double J = F.determinant();
-  if (J < StVenantKirchhoff::kCollapseJ) {
-    const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
-    C +=
-        collapse_stiffness() * (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
-  }
+  C += collapse_hessian(F, lame_, false);
   return project ? project_psd(C) : C;
 }
 

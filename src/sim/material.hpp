@@ -158,9 +158,6 @@ class StVenantKirchhoff final : public Material {
   void hessian_lanes(HessianLanes& lanes) const override;
 
  private:
-  double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }
-  /// κ_c ∂²c(J)/∂F² on vec(F) (zero for J ≥ Ĵ), optionally PSD-projected.
-  Mat9 collapse_hessian(const Mat3& F, bool project) const;
   Lame lame_;
 };
 
@@ -195,7 +192,6 @@ class CorotatedLinear final : public Material {
   Mat9 stress_derivative(const Mat3& F, bool project) const override;
 
  private:
-  double collapse_stiffness() const { return lame_.lambda_pa + lame_.mu_pa; }
   Lame lame_;
 };
 
