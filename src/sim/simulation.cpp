@@ -40,9 +40,9 @@ constexpr double kStepTolerance = 1e-7;  // m
 // preconditioned with the lagged factor (the old chord step is PCG's first iterate, scaled): one
 // triangular solve costs ~1/20 of a numeric factorisation on both bench meshes, so a few
 // iterations buy a near-Newton step without a factorisation (measured, BENCHMARKS.md issue 3).
-// The preconditioner solves use a single-precision copy of the factor (SparseCholesky::
-// solve_single): on the fine mesh they are memory-bound and take half the time; a Newton step
-// taken from a fresh factorisation, and the residual, stay in double precision.
+// The preconditioner solves use a bfloat16 copy of the factor (SparseCholesky::solve_approximate):
+// memory-bound, they take less than half the time of double ones at no extra PCG iterations; a
+// Newton step taken from a fresh factorisation, and the residual, stay in double precision.
 // kPcgTolerance: the forcing term η of inexact Newton (Eisenstat & Walker 1996); even exact
 // Newton steps cut the residual only 3–7× per iteration on the lift (tent and contact
 // nonlinearity), so η = 0.1 costs no iterations and 1e-3 needed 2× the solves. A PCG stopped at
@@ -668,7 +668,7 @@ struct TissueSimulation::Impl {
     double rhs_norm = 0.0;
     for (double b : rhs) rhs_norm += b * b;
     if (!(rhs_norm > 0.0)) return 0.0;
-    cholesky->solve_single(r, z);
+    cholesky->solve_approximate(r, z);
     d = z;
     double rz = 0.0;
     for (std::size_t p = 0; p < nf; ++p) rz += r[p] * z[p];
@@ -688,7 +688,7 @@ struct TissueSimulation::Impl {
         r_norm += r[p] * r[p];
       }
       if (r_norm <= kPcgTolerance * kPcgTolerance * rhs_norm || k + 1 == kPcgMaxIterations) break;
-      cholesky->solve_single(r, z);
+      cholesky->solve_approximate(r, z);
       double rz_next = 0.0;
       for (std::size_t p = 0; p < nf; ++p) rz_next += r[p] * z[p];
       const double beta = rz_next / rz;

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -43,9 +44,42 @@ void disable_openmp_regions() {
 using Floats = float __attribute__((vector_size(32)));  // 8 floats
 constexpr int kFloats = 8;
 
+/// bfloat16: the upper half of a float (its 8-bit exponent, 8 bits of significand; unit round-off
+/// 2⁻⁸), the preconditioner's storage (SparseCholesky::solve_approximate). A conversion to float
+/// is a 16-bit shift.
+using Bf16 = std::uint16_t;
+using Words = std::uint32_t __attribute__((vector_size(32)));  // 8 floats' bits
+
+[[gnu::always_inline]] inline float to_float(Bf16 h) {
+  const std::uint32_t bits = std::uint32_t{h} << 16;
+  float f;
+  std::memcpy(&f, &bits, sizeof f);
+  return f;
+}
+
+/// Rounded to nearest, ties to even (f finite; one too large for bfloat16 becomes ±∞).
+[[gnu::always_inline]] inline Bf16 to_bf16(float f) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  return static_cast<Bf16>((bits + 0x7fffu + ((bits >> 16) & 1u)) >> 16);
+}
+
+[[gnu::always_inline]] inline bool finite(Bf16 h) {
+  return (h & 0x7f80u) != 0x7f80u;
+}
+
 // By reference, inlined: a vector passed by value would change the ABI between the clones.
 [[gnu::always_inline]] inline void load_floats(Floats& v, const float* p) {
   std::memcpy(&v, p, sizeof v);
+}
+
+/// Eight bfloat16 as floats. Written per lane: GCC 12 turns that into one vpmovzxwd and a shift in
+/// the x86-64-v3 clone, but a vector extension's __builtin_convertvector into five instructions per
+/// eight values (which made the bfloat16 solves slower than float ones on the default mesh).
+[[gnu::always_inline]] inline void load_floats(Floats& v, const Bf16* p) {
+  Words bits;
+  for (int l = 0; l < kFloats; ++l) bits[l] = std::uint32_t{p[l]} << 16;
+  std::memcpy(&v, &bits, sizeof v);
 }
 
 [[gnu::always_inline]] inline void store_floats(float* p, const Floats& v) {
@@ -73,13 +107,13 @@ Supernodes supernodes(const cholmod_factor& L) {
 
 /// Columns j .. j + width − 1 (width ≤ 4) of a supernode block with leading dimension nrow,
 /// padded to four by repeating the last.
-[[gnu::always_inline]] inline void column_group(const float* l, int nrow, int j, int width,
-                                                const float* (&c)[4]) {
+[[gnu::always_inline]] inline void column_group(const Bf16* l, int nrow, int j, int width,
+                                                const Bf16* (&c)[4]) {
   for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
 }
 
 /// Rows i .. i + 7 of the four columns.
-[[gnu::always_inline]] inline void load_group(const float* const (&c)[4], int i, Floats& b0, Floats& b1,
+[[gnu::always_inline]] inline void load_group(const Bf16* const (&c)[4], int i, Floats& b0, Floats& b1,
                                               Floats& b2, Floats& b3) {
   load_floats(b0, c[0] + i);
   load_floats(b1, c[1] + i);
@@ -92,15 +126,15 @@ Supernodes supernodes(const cholmod_factor& L) {
 /// w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their 4 × 4 triangle, then the
 /// rows below it, so only entries on and below the diagonal are read.
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forward(int nrow, int ncol,
-                                                                                   const float* l, float* w) {
+                                                                                   const Bf16* l, float* w) {
   for (int j = 0; j < ncol; j += 4) {
     const int width = std::min(4, ncol - j);
-    const float* c[4];
+    const Bf16* c[4];
     column_group(l, nrow, j, width, c);
     float a[4] = {0.0f, 0.0f, 0.0f, 0.0f};
     for (int k = 0; k < width; ++k) {
-      a[k] = w[j + k] * c[k][j + k];
-      for (int q = k + 1; q < width; ++q) w[j + q] -= c[k][j + q] * a[k];
+      a[k] = w[j + k] * to_float(c[k][j + k]);
+      for (int q = k + 1; q < width; ++q) w[j + q] -= to_float(c[k][j + q]) * a[k];
       w[j + k] = a[k];
     }
     // Spare columns of a narrow last group repeat its last column with a zero multiplier.
@@ -112,18 +146,19 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forwa
       load_group(c, i, b0, b1, b2, b3);
       store_floats(w + i, o - (b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3));
     }
-    for (; i < nrow; ++i) w[i] -= c[0][i] * a[0] + c[1][i] * a[1] + c[2][i] * a[2] + c[3][i] * a[3];
+    for (; i < nrow; ++i)
+      w[i] -= to_float(c[0][i]) * a[0] + to_float(c[1][i]) * a[1] + to_float(c[2][i]) * a[2] +
+              to_float(c[3][i]) * a[3];
   }
 }
 
 /// The backward step on g (the supernode's entries of z₁, then x at its rows below):
 /// g₁ = L₁₁⁻ᵀ (g₁ − L₂₁ᵀ g₂) in place, four columns at a time from the last.
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backward(int nrow, int ncol,
-                                                                                    const float* l,
-                                                                                    float* g) {
+                                                                                    const Bf16* l, float* g) {
   for (int j = (ncol - 1) / 4 * 4; j >= 0; j -= 4) {
     const int width = std::min(4, ncol - j);
-    const float* c[4];
+    const Bf16* c[4];
     column_group(l, nrow, j, width, c);
     Floats s0{}, s1{}, s2{}, s3{};
     int i = j + width;
@@ -138,14 +173,35 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backw
     }
     float t[4] = {lane_sum(s0), lane_sum(s1), lane_sum(s2), lane_sum(s3)};
     for (; i < nrow; ++i) {
-      for (int k = 0; k < 4; ++k) t[k] += c[k][i] * g[i];
+      for (int k = 0; k < 4; ++k) t[k] += to_float(c[k][i]) * g[i];
     }
     for (int k = width - 1; k >= 0; --k) {
       float r = g[j + k] - t[k];
-      for (int q = k + 1; q < width; ++q) r -= c[k][j + q] * g[j + q];
-      g[j + k] = r * c[k][j + k];
+      for (int q = k + 1; q < width; ++q) r -= to_float(c[k][j + q]) * g[j + q];
+      g[j + k] = r * to_float(c[k][j + k]);
     }
   }
+}
+
+/// The supernode's block of L (nrow × ncol, column-major) in bfloat16: its entries on and below the
+/// diagonal, each diagonal entry replaced by its reciprocal (which supernode_forward and
+/// supernode_backward multiply by).
+/// @returns the first column whose pivot is not positive or that has an entry beyond bfloat16's
+/// range, or −1.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) int round_supernode(int nrow, int ncol,
+                                                                                const double* l, Bf16* out) {
+  for (int j = 0; j < ncol; ++j) {
+    const double* from = l + static_cast<std::ptrdiff_t>(j) * nrow;
+    Bf16* to = out + static_cast<std::ptrdiff_t>(j) * nrow;
+    to[j] = to_bf16(static_cast<float>(1.0 / from[j]));
+    unsigned overflow = finite(to[j]) ? 0u : 1u;
+    for (int i = j + 1; i < nrow; ++i) {
+      to[i] = to_bf16(static_cast<float>(from[i]));
+      overflow |= finite(to[i]) ? 0u : 1u;
+    }
+    if (!(from[j] > 0.0) || overflow != 0u) return j;
+  }
+  return -1;
 }
 
 }  // namespace
@@ -158,10 +214,11 @@ struct SparseCholesky::Impl {
   cholmod_dense* solution = nullptr;
   cholmod_dense* work_y = nullptr;
   cholmod_dense* work_e = nullptr;
-  // solve_single(): the supernodal values of `factor` in float, valid while single_current.
-  std::vector<float> single_values;
-  std::vector<float> single_x, single_work;
-  bool single_current = false;
+  // solve_approximate(): the supernodal values of `factor` in bfloat16 (round_supernode), valid
+  // while approximate_current.
+  std::vector<Bf16> approximate_values;
+  std::vector<float> approximate_x, approximate_work;
+  bool approximate_current = false;
 
   // numeric(): the supernodal factorisation on CHOLMOD's symbolic factor, see factorize().
   // Per supernode (entries value_ptr[S] .. value_ptr[S + 1] − 1), the matrix entries (index in
@@ -177,7 +234,7 @@ struct SparseCholesky::Impl {
   bool numeric(const double* values);
 
   void release_matrix() {
-    single_current = false;  // the copy belongs to the factor freed here
+    approximate_current = false;  // the copy belongs to the factor freed here
     if (factor) cholmod_free_factor(&factor, &common);
     if (matrix) cholmod_free_sparse(&matrix, &common);
     if (rhs) cholmod_free_dense(&rhs, &common);
@@ -383,7 +440,7 @@ bool SparseCholesky::analyzed() const {
 }
 
 bool SparseCholesky::factorize(const std::vector<double>& values) {
-  impl_->single_current = false;
+  impl_->approximate_current = false;
   if (impl_->own_numeric) return impl_->numeric(values.data());
   return factorize_with_cholmod(values);
 }
@@ -393,7 +450,7 @@ bool SparseCholesky::factorize_with_cholmod(const std::vector<double>& values) {
   std::memcpy(impl_->matrix->x, values.data(), values.size() * sizeof(double));
   c.quick_return_if_not_posdef = 1;
   const int ok = cholmod_factorize(impl_->matrix, impl_->factor, &c);
-  impl_->single_current = false;
+  impl_->approximate_current = false;
   return ok && c.status == CHOLMOD_OK;
 }
 
@@ -409,38 +466,32 @@ void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x)
   std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
 }
 
-void SparseCholesky::solve_single(const std::vector<double>& b, std::vector<double>& x) {
+void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector<double>& x) {
   Impl& m = *impl_;
   const cholmod_factor& L = *m.factor;
   if (!L.is_super || L.xtype != CHOLMOD_REAL) return solve(b, x);
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
-  if (!m.single_current) {
-    // L rounded to float, each diagonal entry replaced by its reciprocal (supernode_forward,
-    // supernode_backward multiply by it).
+  if (!m.approximate_current) {
     const double* values = static_cast<const double*>(L.x);
-    m.single_values.resize(L.xsize);
-    m.single_x.resize(static_cast<std::size_t>(n_));
+    m.approximate_values.resize(L.xsize);
+    m.approximate_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
     for (int sn = 0; sn < nsuper; ++sn) {
       const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
       max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
-      const double* source = values + px[sn];
-      float* out = m.single_values.data() + px[sn];
-      for (int j = 0; j < ncol; ++j) {
-        for (int i = j + 1; i < nrow; ++i) out[i + j * nrow] = static_cast<float>(source[i + j * nrow]);
-        const float pivot = static_cast<float>(source[j + j * nrow]);
-        if (!(pivot > 0.0f && std::isfinite(1.0f / pivot)))
-          throw SimulationError(
-              fmt::format("single-precision factor: pivot {} of supernode {} is {}", j, sn, pivot));
-        out[j + j * nrow] = 1.0f / pivot;
-      }
+      const int column = round_supernode(nrow, ncol, values + px[sn], m.approximate_values.data() + px[sn]);
+      if (column >= 0)
+        throw SimulationError(fmt::format(
+            "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
+            "bfloat16's range",
+            column, sn, values[px[sn] + column * (nrow + 1)]));
     }
-    m.single_work.resize(max_rows);
-    m.single_current = true;
+    m.approximate_work.resize(max_rows);
+    m.approximate_current = true;
   }
-  float* y = m.single_x.data();
-  float* w = m.single_work.data();
-  const float* lx = m.single_values.data();
+  float* y = m.approximate_x.data();
+  float* w = m.approximate_work.data();
+  const Bf16* lx = m.approximate_values.data();
   // P A Pᵀ = L Lᵀ with row k of P A Pᵀ row perm[k] of A: y = P b, L Lᵀ y' = y, x = Pᵀ y'.
   for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
   // Supernode columns k1..k1+ncol, rows: those columns, then `below` rows listed in L.s.

@@ -43,17 +43,20 @@ class SparseCholesky {
 
   /// Solves A x = b with the last factorisation.
   void solve(const std::vector<double>& b, std::vector<double>& x);
-  /// Solves A x ≈ b with a single-precision copy of the last (supernodal) factorisation: half the
-  /// memory traffic of solve(), for a preconditioner, where a relative error of ~1e-7 × cond(A)
-  /// only changes how fast the iteration converges. The copy (L rounded, its diagonal inverted) is
+  /// Solves A x ≈ b with a bfloat16 copy of the last (supernodal) factorisation, for a
+  /// preconditioner: a quarter of the memory traffic of solve(), where the copy's relative error of
+  /// ~4e-3 × cond(A) only changes how fast the iteration converges (on the bench's lifts PCG took as
+  /// many iterations as with a float copy, 646 against 647 over 30 default-mesh ticks: the lagged
+  /// factor's own error dominates; BENCHMARKS.md). The copy (L rounded, its diagonal inverted) is
   /// made at the first call after each factorize(); the triangular solves are our own kernels per
   /// supernode (four columns at a time: their small triangle, then a dense product with the rows
-  /// below; x86-64-v3 clones), which read only the entries on and below the diagonal. Before them
-  /// each supernode was turned into B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] by an strsm after each factorisation
-  /// and applied by sgemv (strsv / strmv on the diagonal blocks were slower still at these sizes):
-  /// the kernels on L need no such update and read as many entries as the products with B
-  /// (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
-  void solve_single(const std::vector<double>& b, std::vector<double>& x);
+  /// below, in float; x86-64-v3 clones), which read only the entries on and below the diagonal.
+  /// Before them each supernode was turned into B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] by an strsm after each
+  /// factorisation and applied by sgemv (strsv / strmv on the diagonal blocks were slower still at
+  /// these sizes): the kernels on L need no such update and read as many entries as the products
+  /// with B (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
+  /// @throws SimulationError when a pivot is not positive or an entry overflows bfloat16.
+  void solve_approximate(const std::vector<double>& b, std::vector<double>& x);
 
   /// Nonzeros in the factor L (after factorize).
   double factor_nonzeros() const;

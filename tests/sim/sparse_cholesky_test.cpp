@@ -1,5 +1,5 @@
 // The CHOLMOD wrapper: solves against a known solution, its own supernodal factorisation against
-// cholmod_factorize, the single-precision solve used as the Newton solver's preconditioner against
+// cholmod_factorize, the bfloat16 solve used as the Newton solver's preconditioner against
 // the double one, and the simplicial fallback.
 
 #include "sim/sparse_cholesky.hpp"
@@ -101,14 +101,14 @@ std::unique_ptr<SparseCholesky> factorized(const Matrix& m, Ordering ordering, F
   return cholesky;
 }
 
-/// The double and the single-precision solution of A x = b.
+/// The double and the bfloat16 factor's solution of A x = b.
 struct Solutions {
-  std::vector<double> exact, single;
+  std::vector<double> exact, approximate;
 };
 Solutions both_solves(SparseCholesky& cholesky, const std::vector<double>& b) {
   Solutions x;
   cholesky.solve(b, x.exact);
-  cholesky.solve_single(b, x.single);
+  cholesky.solve_approximate(b, x.approximate);
   return x;
 }
 
@@ -121,23 +121,24 @@ TEST(SparseCholesky, SolvesAKnownSystem) {
   EXPECT_LT(relative_difference(x, expected), 1e-10);
 }
 
-TEST(SparseCholesky, SingleSolveAgreesToSinglePrecision) {
+TEST(SparseCholesky, ApproximateSolveAgreesToBfloat16Precision) {
   const Matrix m = grid_operator(14, 0.1, 3);
   const auto cholesky = factorized(m, Ordering::amd, Factorization::supernodal);
   const std::vector<double> b = random_vector(m.n, 4);
   const Solutions x = both_solves(*cholesky, b);
-  const double difference = relative_difference(x.single, x.exact);
-  // float has a 6e-8 unit round-off and this operator a condition number of ~1e2 (measured 1.4e-7)
-  EXPECT_LT(difference, 1e-5);
-  EXPECT_GT(difference, 0.0) << "the single solve should not be the double one";
+  const double difference = relative_difference(x.approximate, x.exact);
+  // bfloat16 has a 3.9e-3 unit round-off and this operator a condition number of ~1e2 (measured
+  // 3.1e-3; a float copy gave 1.4e-7)
+  EXPECT_LT(difference, 2e-2);
+  EXPECT_GT(difference, 1e-5) << "the copy should be bfloat16, not float or double";
 
-  // A new factorisation (other values, same pattern) renews the single-precision copy.
+  // A new factorisation (other values, same pattern) renews the bfloat16 copy.
   Matrix shifted = m;
   for (int c = 0; c < m.n; ++c)
     shifted.values[static_cast<std::size_t>(m.col_ptr[static_cast<std::size_t>(c) + 1] - 1)] += 5.0;
   ASSERT_TRUE(cholesky->factorize(shifted.values));
   const Solutions renewed = both_solves(*cholesky, b);
-  EXPECT_LT(relative_difference(renewed.single, renewed.exact), 1e-5);
+  EXPECT_LT(relative_difference(renewed.approximate, renewed.exact), 2e-2);
   EXPECT_GT(relative_difference(renewed.exact, x.exact), 1e-3) << "the shift should change the solution";
 }
 
@@ -177,11 +178,11 @@ TEST(SparseCholesky, IndefiniteMatrixIsReportedAndTheNextFactorisationRecovers) 
   EXPECT_LT(relative_difference(x, expected), 1e-10);
 }
 
-TEST(SparseCholesky, SingleSolveOfASimplicialFactorIsTheDoubleOne) {
+TEST(SparseCholesky, ApproximateSolveOfASimplicialFactorIsTheDoubleOne) {
   const Matrix m = grid_operator(6, 0.1, 5);
   const auto cholesky = factorized(m, Ordering::amd, Factorization::simplicial);
   const Solutions x = both_solves(*cholesky, random_vector(m.n, 6));
-  EXPECT_EQ(x.single, x.exact);
+  EXPECT_EQ(x.approximate, x.exact);
 }
 
 TEST(SparseCholesky, LeastFillKeepsTheOrderingWithFewerNonzeros) {
