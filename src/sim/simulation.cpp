@@ -54,6 +54,16 @@ constexpr double kPcgTolerance = 0.1;
 constexpr int kPcgMaxIterations = 12;
 constexpr double kPcgAccept = 0.5;
 constexpr int kPcgRefactorIterations = 6;
+// The factorisations are in single precision (SparseCholesky::factorize, Precision::single: 3.3
+// against 5.2 ms on the default mesh, 22 against 38 ms on the fine one), so the step right after
+// one is PCG too, preconditioned by that fresh factor, to kFreshPcgTolerance: 2 iterations on the
+// bench's lifts (31 over 16 fresh steps in 30 default-mesh ticks), with the same Newton iterations
+// as the double factor's direct solve it replaces (121; 1e-5 took 4 iterations, no fewer Newton
+// ones). Should PCG not get there (negative curvature, or kFreshPcgMaxIterations), the factor's
+// direct solve is taken, with a float factor's accuracy. No double copy of the factor is made on
+// the way (on the fine mesh converting the float factor for solve() took ~8 ms).
+constexpr double kFreshPcgTolerance = 1e-3;
+constexpr int kFreshPcgMaxIterations = 50;
 // With a shifted or projected factor, the factor is also renewed while the residual falls by less
 // than this per step (the exact Hessian is retried at every refactorisation; kept at the 0.25
 // measured for the chord steps before PCG, for robustness on hard ticks next to APs).
@@ -648,7 +658,8 @@ struct TissueSimulation::Impl {
       csc_values[k] = a[static_cast<std::size_t>(csc_slot[k])];
     for (std::size_t p = 0; p < nodal.size(); ++p)
       csc_values[static_cast<std::size_t>(col_ptr[p + 1] - 1)] += nodal[p] + shift;
-    return with_cholmod ? cholesky->factorize_with_cholmod(csc_values) : cholesky->factorize(csc_values);
+    return with_cholmod ? cholesky->factorize_with_cholmod(csc_values)
+                        : cholesky->factorize(csc_values, Precision::single);
   }
 
   /// Solves (A + factor_shift I) step = rhs for the matrix A (see multiply()) by conjugate gradients
@@ -656,7 +667,8 @@ struct TissueSimulation::Impl {
   /// kPcgTolerance or after kPcgMaxIterations. Every iterate is a descent direction while the
   /// curvature along the search directions stays positive (Steihaug 1983).
   /// @returns the linear residual reached relative to |rhs|; +∞ on non-positive curvature.
-  double pcg_solve(const std::vector<double>& rhs, std::vector<double>& step) {
+  double pcg_solve(const std::vector<double>& rhs, std::vector<double>& step,
+                   double tolerance = kPcgTolerance, int max_iterations = kPcgMaxIterations) {
     const std::size_t nf = free_dofs.size();
     auto& r = pcg_residual;
     auto& z = pcg_preconditioned;
@@ -674,7 +686,7 @@ struct TissueSimulation::Impl {
     for (std::size_t p = 0; p < nf; ++p) rz += r[p] * z[p];
     double r_norm = rhs_norm;
     pcg_iterations = 0;
-    for (int k = 0; k < kPcgMaxIterations; ++k) {
+    for (int k = 0; k < max_iterations; ++k) {
       ++pcg_iterations;
       multiply(d, factor_shift, ad);
       double curvature = 0.0;
@@ -687,7 +699,7 @@ struct TissueSimulation::Impl {
         r[p] -= alpha * ad[p];
         r_norm += r[p] * r[p];
       }
-      if (r_norm <= kPcgTolerance * kPcgTolerance * rhs_norm || k + 1 == kPcgMaxIterations) break;
+      if (r_norm <= tolerance * tolerance * rhs_norm || k + 1 == max_iterations) break;
       cholesky->solve_approximate(r, z);
       double rz_next = 0.0;
       for (std::size_t p = 0; p < nf; ++p) rz_next += r[p] * z[p];
@@ -820,7 +832,9 @@ struct TissueSimulation::Impl {
         }
         skip_exact = projected && !skip_exact;
         if (!factor_valid) return false;
-        cholesky->solve(rhs, step);
+        // The step of a fresh factorisation (single precision, see kFreshPcgTolerance).
+        if (!(pcg_solve(rhs, step, kFreshPcgTolerance, kFreshPcgMaxIterations) <= kFreshPcgTolerance))
+          cholesky->solve(rhs, step);
       }
       ++iterations;
       double descent = 0.0, alpha_cap = std::numeric_limits<double>::infinity(), step_max = 0.0;

@@ -120,7 +120,8 @@ class TissueSimulation {
 
   /// Wall time (ms) of one numeric factorisation of the last Newton matrix, for comparing a tick
   /// with the cost of one factorisation: by cholmod_factorize (the default, DESIGN.md's factor_ms),
-  /// or by the solver's own supernodal factorisation on CHOLMOD's symbolic factor (SparseCholesky).
+  /// or by the solver's own supernodal factorisation on CHOLMOD's symbolic factor as the ticks use it
+  /// (SparseCholesky, in single precision where float does not break down).
   double time_factorization_ms(FactorizationTimer timer = FactorizationTimer::cholmod);
 
   /// Chooses CHOLMOD's fill-reducing ordering and factorisation kind (defaults chosen by

@@ -17,6 +17,7 @@
 
 extern "C" void openblas_set_num_threads(int threads);
 extern "C" void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info);
+extern "C" void spotrf_(const char* uplo, const int* n, float* a, const int* lda, int* info);
 
 namespace fras::sim {
 namespace {
@@ -91,6 +92,52 @@ using Words = std::uint32_t __attribute__((vector_size(32)));  // 8 floats' bits
   for (int l = 0; l < kFloats; ++l) s += v[l];
   return s;
 }
+
+/// The four BLAS / LAPACK calls of the numeric factorisation (column-major, lower triangle), in
+/// double or single precision.
+template <class Real>
+struct Blas;
+
+template <>
+struct Blas<double> {
+  /// C = A Aᵀ (lower triangle), A n × k.
+  static void syrk(int n, int k, const double* a, int lda, double* c, int ldc) {
+    cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, n, k, 1.0, a, lda, 0.0, c, ldc);
+  }
+  /// C = A Bᵀ, A m × k, B n × k.
+  static void gemm(int m, int n, int k, const double* a, int lda, const double* b, int ldb, double* c,
+                   int ldc) {
+    cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, m, n, k, 1.0, a, lda, b, ldb, 0.0, c, ldc);
+  }
+  /// A = L Lᵀ in place; LAPACK's info (0, or the column that is not positive definite, from 1).
+  static int potrf(int n, double* a, int lda) {
+    int info = 0;
+    dpotrf_("L", &n, a, &lda, &info);
+    return info;
+  }
+  /// B = B L⁻ᵀ, B m × n.
+  static void trsm(int m, int n, const double* l, int ldl, double* b, int ldb) {
+    cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, m, n, 1.0, l, ldl, b, ldb);
+  }
+};
+
+template <>
+struct Blas<float> {
+  static void syrk(int n, int k, const float* a, int lda, float* c, int ldc) {
+    cblas_ssyrk(CblasColMajor, CblasLower, CblasNoTrans, n, k, 1.0f, a, lda, 0.0f, c, ldc);
+  }
+  static void gemm(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c, int ldc) {
+    cblas_sgemm(CblasColMajor, CblasNoTrans, CblasTrans, m, n, k, 1.0f, a, lda, b, ldb, 0.0f, c, ldc);
+  }
+  static int potrf(int n, float* a, int lda) {
+    int info = 0;
+    spotrf_("L", &n, a, &lda, &info);
+    return info;
+  }
+  static void trsm(int m, int n, const float* l, int ldl, float* b, int ldb) {
+    cblas_strsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, m, n, 1.0f, l, ldl, b, ldb);
+  }
+};
 
 /// The arrays of CHOLMOD's supernodal factor, typed: supernode s has columns super[s] ..
 /// super[s + 1] − 1, rows rows[pi[s]] .. rows[pi[s + 1] − 1] (its own columns first) and its
@@ -188,18 +235,19 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backw
 /// supernode_backward multiply by).
 /// @returns the first column whose pivot is not positive or that has an entry beyond bfloat16's
 /// range, or −1.
+template <class Real>
 __attribute__((target_clones("arch=x86-64-v3", "default"))) int round_supernode(int nrow, int ncol,
-                                                                                const double* l, Bf16* out) {
+                                                                                const Real* l, Bf16* out) {
   for (int j = 0; j < ncol; ++j) {
-    const double* from = l + static_cast<std::ptrdiff_t>(j) * nrow;
+    const Real* from = l + static_cast<std::ptrdiff_t>(j) * nrow;
     Bf16* to = out + static_cast<std::ptrdiff_t>(j) * nrow;
-    to[j] = to_bf16(static_cast<float>(1.0 / from[j]));
+    to[j] = to_bf16(static_cast<float>(1.0 / static_cast<double>(from[j])));
     unsigned overflow = finite(to[j]) ? 0u : 1u;
     for (int i = j + 1; i < nrow; ++i) {
       to[i] = to_bf16(static_cast<float>(from[i]));
       overflow |= finite(to[i]) ? 0u : 1u;
     }
-    if (!(from[j] > 0.0) || overflow != 0u) return j;
+    if (!(from[j] > Real(0)) || overflow != 0u) return j;
   }
   return -1;
 }
@@ -229,9 +277,15 @@ struct SparseCholesky::Impl {
   std::vector<int> head, next, row_position, row_map;
   std::vector<double> update;  // one descendant's update of a supernode
   bool own_numeric = false;
+  // A single-precision factorisation (factorize(…, Precision::single)) is held in single_values
+  // (L->x's layout) and update_single; L->x then holds it too only once solve() converted it.
+  std::vector<float> single_values, update_single;
+  bool single_factor = false;  // the current factor is single_values
+  bool double_current = true;  // L->x holds the current factor
 
   void prepare_numeric();
-  bool numeric(const double* values);
+  template <class Real>
+  bool numeric(const double* values, Real* lx, Real* c);
 
   void release_matrix() {
     approximate_current = false;  // the copy belongs to the factor freed here
@@ -365,6 +419,10 @@ void SparseCholesky::Impl::prepare_numeric() {
   row_position.assign(static_cast<std::size_t>(nsuper), 0);
   row_map.assign(static_cast<std::size_t>(n), 0);
   update.resize(max_rows * max_cols);
+  update_single.resize(max_rows * max_cols);
+  single_values.resize(L.xsize);
+  single_factor = false;
+  double_current = true;
   own_numeric = true;
 }
 
@@ -374,20 +432,20 @@ void SparseCholesky::Impl::prepare_numeric() {
 // and one dgemm, then a scatter by S's row map), then is factorised (dpotrf on its diagonal
 // block, dtrsm below). The descendants of S wait in a linked list (head/next), each moved on to
 // the next supernode its remaining rows reach.
-bool SparseCholesky::Impl::numeric(const double* values) {
+template <class Real>
+bool SparseCholesky::Impl::numeric(const double* values, Real* lx, Real* c) {
   cholmod_factor& L = *factor;
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
-  auto* lx = static_cast<double*>(L.x);
   std::fill(head.begin(), head.end(), -1);
-  double* c = update.data();
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], k2 = super[sn + 1], ncol = k2 - k1, nrow = pi[sn + 1] - pi[sn];
-    double* block = lx + px[sn];
+    Real* block = lx + px[sn];
     // S's block of A, gathered here rather than for all of L first: it stays in cache for the updates.
-    std::fill_n(block, static_cast<std::size_t>(nrow) * static_cast<std::size_t>(ncol), 0.0);
+    std::fill_n(block, static_cast<std::size_t>(nrow) * static_cast<std::size_t>(ncol), Real(0));
     for (int k = value_ptr[static_cast<std::size_t>(sn)]; k < value_ptr[static_cast<std::size_t>(sn) + 1];
          ++k)
-      lx[value_slot[static_cast<std::size_t>(k)]] = values[value_source[static_cast<std::size_t>(k)]];
+      lx[value_slot[static_cast<std::size_t>(k)]] =
+          static_cast<Real>(values[value_source[static_cast<std::size_t>(k)]]);
     for (int i = 0; i < nrow; ++i) row_map[static_cast<std::size_t>(rows[pi[sn] + i])] = i;
     for (int d = head[static_cast<std::size_t>(sn)]; d >= 0;) {
       const int following = next[static_cast<std::size_t>(d)];
@@ -397,15 +455,15 @@ bool SparseCholesky::Impl::numeric(const double* values) {
       int ndrow1 = 0;  // D's rows in S's columns, then ndrow2 − ndrow1 below them
       while (p + ndrow1 < ndrow && drows[ndrow1] < k2) ++ndrow1;
       const int ndrow2 = ndrow - p;
-      const double* dblock = lx + px[d] + p;  // rows p.. of D, leading dimension ndrow
+      const Real* dblock = lx + px[d] + p;  // rows p.. of D, leading dimension ndrow
       // C = L_D(p:, :) L_D(p : p + ndrow1, :)ᵀ, ndrow2 × ndrow1 (its upper triangle unused).
-      cblas_dsyrk(CblasColMajor, CblasLower, CblasNoTrans, ndrow1, ndcol, 1.0, dblock, ndrow, 0.0, c, ndrow2);
+      Blas<Real>::syrk(ndrow1, ndcol, dblock, ndrow, c, ndrow2);
       if (ndrow2 > ndrow1)
-        cblas_dgemm(CblasColMajor, CblasNoTrans, CblasTrans, ndrow2 - ndrow1, ndrow1, ndcol, 1.0,
-                    dblock + ndrow1, ndrow, dblock, ndrow, 0.0, c + ndrow1, ndrow2);
+        Blas<Real>::gemm(ndrow2 - ndrow1, ndrow1, ndcol, dblock + ndrow1, ndrow, dblock, ndrow, c + ndrow1,
+                         ndrow2);
       for (int j = 0; j < ndrow1; ++j) {
-        double* column = block + static_cast<std::ptrdiff_t>(drows[j] - k1) * nrow;
-        const double* cj = c + static_cast<std::ptrdiff_t>(j) * ndrow2;
+        Real* column = block + static_cast<std::ptrdiff_t>(drows[j] - k1) * nrow;
+        const Real* cj = c + static_cast<std::ptrdiff_t>(j) * ndrow2;
         for (int i = j; i < ndrow2; ++i) column[row_map[static_cast<std::size_t>(drows[i])]] -= cj[i];
       }
       row_position[static_cast<std::size_t>(d)] = p + ndrow1;
@@ -416,15 +474,13 @@ bool SparseCholesky::Impl::numeric(const double* values) {
       }
       d = following;
     }
-    int info = 0;
-    dpotrf_("L", &ncol, block, &nrow, &info);
+    const int info = Blas<Real>::potrf(ncol, block, nrow);
     if (info != 0) {
       L.minor = static_cast<std::size_t>(k1 + info - 1);
       return false;
     }
     if (nrow > ncol) {
-      cblas_dtrsm(CblasColMajor, CblasRight, CblasLower, CblasTrans, CblasNonUnit, nrow - ncol, ncol, 1.0,
-                  block, nrow, block + ncol, nrow);
+      Blas<Real>::trsm(nrow - ncol, ncol, block, nrow, block + ncol, nrow);
       row_position[static_cast<std::size_t>(sn)] = ncol;
       const int to = column_super[static_cast<std::size_t>(rows[pi[sn] + ncol])];
       next[static_cast<std::size_t>(sn)] = head[static_cast<std::size_t>(to)];
@@ -439,10 +495,21 @@ bool SparseCholesky::analyzed() const {
   return impl_->factor != nullptr;
 }
 
-bool SparseCholesky::factorize(const std::vector<double>& values) {
-  impl_->approximate_current = false;
-  if (impl_->own_numeric) return impl_->numeric(values.data());
-  return factorize_with_cholmod(values);
+bool SparseCholesky::factorize(const std::vector<double>& values, Precision precision) {
+  Impl& m = *impl_;
+  m.approximate_current = false;
+  if (!m.own_numeric) return factorize_with_cholmod(values);
+  if (precision == Precision::single &&
+      m.numeric(values.data(), m.single_values.data(), m.update_single.data())) {
+    m.single_factor = true;
+    m.double_current = false;
+    return true;
+  }
+  // A breakdown in single precision (a definite but ill-conditioned matrix, or an indefinite one):
+  // double precision decides.
+  m.single_factor = false;
+  m.double_current = true;
+  return m.numeric(values.data(), static_cast<double*>(m.factor->x), m.update.data());
 }
 
 bool SparseCholesky::factorize_with_cholmod(const std::vector<double>& values) {
@@ -451,11 +518,18 @@ bool SparseCholesky::factorize_with_cholmod(const std::vector<double>& values) {
   c.quick_return_if_not_posdef = 1;
   const int ok = cholmod_factorize(impl_->matrix, impl_->factor, &c);
   impl_->approximate_current = false;
+  impl_->single_factor = false;
+  impl_->double_current = true;
   return ok && c.status == CHOLMOD_OK;
 }
 
 void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x) {
   auto& c = impl_->common;
+  if (!impl_->double_current) {
+    std::copy(impl_->single_values.begin(), impl_->single_values.end(),
+              static_cast<double*>(impl_->factor->x));
+    impl_->double_current = true;
+  }
   std::memcpy(impl_->rhs->x, b.data(), static_cast<std::size_t>(n_) * sizeof(double));
   // cholmod_solve2 reuses the solution and workspace buffers between calls.
   if (!cholmod_solve2(CHOLMOD_A, impl_->factor, impl_->rhs, nullptr, &impl_->solution, nullptr,
@@ -479,12 +553,17 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
     for (int sn = 0; sn < nsuper; ++sn) {
       const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
       max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
-      const int column = round_supernode(nrow, ncol, values + px[sn], m.approximate_values.data() + px[sn]);
+      Bf16* out = m.approximate_values.data() + px[sn];
+      const int column = m.single_factor ? round_supernode(nrow, ncol, m.single_values.data() + px[sn], out)
+                                         : round_supernode(nrow, ncol, values + px[sn], out);
       if (column >= 0)
         throw SimulationError(fmt::format(
             "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
             "bfloat16's range",
-            column, sn, values[px[sn] + column * (nrow + 1)]));
+            column, sn,
+            m.single_factor
+                ? static_cast<double>(m.single_values[static_cast<std::size_t>(px[sn] + column * (nrow + 1))])
+                : values[px[sn] + column * (nrow + 1)]));
     }
     m.approximate_work.resize(max_rows);
     m.approximate_current = true;

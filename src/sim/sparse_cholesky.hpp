@@ -16,6 +16,9 @@ namespace fras::sim {
 enum class Ordering { amd, metis, nesdis, natural, least_fill };
 /// Simplicial (up-looking, no BLAS) or supernodal (dense BLAS blocks) factorisation.
 enum class Factorization { automatic, simplicial, supernodal };
+/// The arithmetic of a (supernodal) numeric factorisation: double, or single precision where it
+/// does not break down (see SparseCholesky::factorize).
+enum class Precision { full, single };
 
 class SparseCholesky {
  public:
@@ -36,8 +39,15 @@ class SparseCholesky {
   /// regions per factorisation of the default mesh, each a libgomp team start and a futex wake
   /// even when inactive, 1.5–2 ms of its 7.7–8.1 ms (with the regions stubbed out by an LD_PRELOAD
   /// probe); ours takes 5.7–5.9 ms (BENCHMARKS.md). A simplicial factor goes to cholmod_factorize.
+  ///
+  /// Precision::single factorises in float (OpenBLAS ssyrk / sgemm / spotrf / strsm): 3.3 against
+  /// 5.2 ms on the default mesh, 22 against 38 ms on the fine one (BENCHMARKS.md), for a factor
+  /// used as a preconditioner; solve() then has a float factor's accuracy (a relative error of
+  /// ~6e-8 × cond(A)). Where float breaks down (a pivot ≤ 0 in rounding: an indefinite matrix, or a
+  /// definite one with a condition number near 1e7 and beyond) the matrix is factorised again in
+  /// double, which decides definiteness as for Precision::full.
   /// @returns false if the matrix is not positive definite.
-  bool factorize(const std::vector<double>& values);
+  bool factorize(const std::vector<double>& values, Precision precision = Precision::full);
   /// The same by cholmod_factorize (the reference factorize() is measured against).
   bool factorize_with_cholmod(const std::vector<double>& values);
 

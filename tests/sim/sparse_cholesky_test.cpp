@@ -1,6 +1,6 @@
 // The CHOLMOD wrapper: solves against a known solution, its own supernodal factorisation against
-// cholmod_factorize, the bfloat16 solve used as the Newton solver's preconditioner against
-// the double one, and the simplicial fallback.
+// cholmod_factorize, its single-precision variant with the fallback to double, the bfloat16 solve
+// used as the Newton solver's preconditioner against the double one, and the simplicial fallback.
 
 #include "sim/sparse_cholesky.hpp"
 
@@ -140,6 +140,60 @@ TEST(SparseCholesky, ApproximateSolveAgreesToBfloat16Precision) {
   const Solutions renewed = both_solves(*cholesky, b);
   EXPECT_LT(relative_difference(renewed.approximate, renewed.exact), 2e-2);
   EXPECT_GT(relative_difference(renewed.exact, x.exact), 1e-3) << "the shift should change the solution";
+}
+
+/// Precision::single: a float factorisation, solved to float accuracy, and its bfloat16 copy.
+TEST(SparseCholesky, SingleFactorisationSolvesToFloatAccuracy) {
+  const Matrix m = grid_operator(14, 0.1, 15);
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  ASSERT_TRUE(cholesky.factorize(m.values, Precision::single));
+  const std::vector<double> expected = random_vector(m.n, 16);
+  const std::vector<double> b = m.times(expected);
+  const Solutions x = both_solves(cholesky, b);
+  // float's unit round-off 6e-8 times this operator's condition number of ~1e2
+  EXPECT_LT(relative_difference(x.exact, expected), 1e-5);
+  EXPECT_GT(relative_difference(x.exact, expected), 1e-12) << "the factor should be float, not double";
+  EXPECT_LT(relative_difference(x.approximate, expected), 2e-2);
+  // A double factorisation after it replaces it.
+  ASSERT_TRUE(cholesky.factorize(m.values));
+  std::vector<double> full;
+  cholesky.solve(b, full);
+  EXPECT_LT(relative_difference(full, expected), 1e-10);
+}
+
+/// A definite matrix that float cannot factorise (pairs [[1, 1], [1, 1 + 1e-10]]: 1 + 1e-10 rounds
+/// to 1 in float, so the second pivot is 0) is factorised in double instead.
+TEST(SparseCholesky, SingleFactorisationFallsBackToDoubleWhereFloatBreaksDown) {
+  Matrix m;
+  m.n = 40;
+  m.col_ptr.push_back(0);
+  for (int c = 0; c < m.n; ++c) {
+    if (c % 2 == 1) {
+      m.row_index.push_back(c - 1);
+      m.values.push_back(1.0);
+    }
+    m.row_index.push_back(c);
+    m.values.push_back(c % 2 == 1 ? 1.0 + 1e-10 : 1.0);
+    m.col_ptr.push_back(static_cast<int>(m.row_index.size()));
+  }
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  ASSERT_TRUE(cholesky.factorize(m.values, Precision::single));
+  const std::vector<double> expected = random_vector(m.n, 17);
+  std::vector<double> x;
+  cholesky.solve(m.times(expected), x);
+  // condition number 4e10: double's 1e-16 leaves ~1e-6; float's factor would not exist
+  EXPECT_LT(relative_difference(x, expected), 1e-4);
+}
+
+/// Indefinite stays indefinite in single precision (float breaks down, then double does).
+TEST(SparseCholesky, SingleFactorisationReportsAnIndefiniteMatrix) {
+  Matrix m = grid_operator(8, 0.1, 18);
+  m.values[static_cast<std::size_t>(m.col_ptr[20] - 1)] = -1.0;
+  SparseCholesky cholesky(Ordering::amd, Factorization::supernodal);
+  cholesky.analyze(m.n, m.col_ptr, m.row_index);
+  EXPECT_FALSE(cholesky.factorize(m.values, Precision::single));
 }
 
 /// factorize() is our own supernodal factorisation on CHOLMOD's symbolic factor: it must give
