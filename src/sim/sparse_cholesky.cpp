@@ -159,7 +159,8 @@ Supernodes supernodes(const cholmod_factor& L) {
   for (int k = 0; k < 4; ++k) c[k] = l + static_cast<std::ptrdiff_t>(j + std::min(k, width - 1)) * nrow;
 }
 
-/// Rows i .. i + 7 of the four columns.
+/// Rows i .. i + 7 of the four columns; with `keep`, only the lanes it sets (the others 0). The
+/// lanes past a column's end read the next column, or the padding after the last supernode.
 [[gnu::always_inline]] inline void load_group(const Bf16* const (&c)[4], int i, Floats& b0, Floats& b1,
                                               Floats& b2, Floats& b3) {
   load_floats(b0, c[0] + i);
@@ -168,10 +169,29 @@ Supernodes supernodes(const cholmod_factor& L) {
   load_floats(b3, c[3] + i);
 }
 
-/// The supernode's forward step on w (nrow: its columns' entries, then its rows below) with its
-/// block L (nrow × ncol, column-major, leading dimension nrow; the diagonal holds 1 / L_jj):
-/// w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their 4 × 4 triangle, then the
-/// rows below it, so only entries on and below the diagonal are read.
+[[gnu::always_inline]] inline void load_group(const Bf16* const (&c)[4], int i, const Words& keep, Floats& b0,
+                                              Floats& b1, Floats& b2, Floats& b3) {
+  load_group(c, i, b0, b1, b2, b3);
+  for (Floats* b : {&b0, &b1, &b2, &b3}) {
+    Words bits;
+    std::memcpy(&bits, b, sizeof bits);
+    bits &= keep;
+    std::memcpy(b, &bits, sizeof bits);
+  }
+}
+
+/// keep: the lanes below `count` all bits set, the others 0.
+[[gnu::always_inline]] inline void first_lanes(int count, Words& keep) {
+  const Words lane = {0, 1, 2, 3, 4, 5, 6, 7};
+  keep = reinterpret_cast<Words>(lane < static_cast<std::uint32_t>(count));
+}
+
+/// The supernode's forward step on w (nrow: its columns' entries, then its rows below, then
+/// kFloats zeros) with its block L (nrow × ncol, column-major, leading dimension nrow), as
+/// round_supernode stores it: w₁ = L₁₁⁻¹ w₁ in place, w₂ −= L₂₁ w₁. Four columns at a time: their
+/// multipliers a = T⁻¹ w (T their 4 × 4 diagonal triangle, stored inverted: independent products
+/// where solving with T was a chain of dependent ones), then the rows below T, eight at a time (the
+/// last eight masked), so only entries on and below the diagonal are read.
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forward(int nrow, int ncol,
                                                                                    const Bf16* l, float* w) {
   for (int j = 0; j < ncol; j += 4) {
@@ -179,11 +199,10 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forwa
     const Bf16* c[4];
     column_group(l, nrow, j, width, c);
     float a[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-    for (int k = 0; k < width; ++k) {
-      a[k] = w[j + k] * to_float(c[k][j + k]);
-      for (int q = k + 1; q < width; ++q) w[j + q] -= to_float(c[k][j + q]) * a[k];
-      w[j + k] = a[k];
+    for (int q = 0; q < width; ++q) {
+      for (int k = 0; k <= q; ++k) a[q] += to_float(c[k][j + q]) * w[j + k];
     }
+    for (int q = 0; q < width; ++q) w[j + q] = a[q];
     // Spare columns of a narrow last group repeat its last column with a zero multiplier.
     const Floats v0 = Floats{} + a[0], v1 = Floats{} + a[1], v2 = Floats{} + a[2], v3 = Floats{} + a[3];
     int i = j + width;
@@ -193,14 +212,20 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_forwa
       load_group(c, i, b0, b1, b2, b3);
       store_floats(w + i, o - (b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3));
     }
-    for (; i < nrow; ++i)
-      w[i] -= to_float(c[0][i]) * a[0] + to_float(c[1][i]) * a[1] + to_float(c[2][i]) * a[2] +
-              to_float(c[3][i]) * a[3];
+    if (i < nrow) {
+      Floats o, b0, b1, b2, b3;
+      load_floats(o, w + i);
+      Words keep;
+      first_lanes(nrow - i, keep);
+      load_group(c, i, keep, b0, b1, b2, b3);
+      store_floats(w + i, o - (b0 * v0 + b1 * v1 + b2 * v2 + b3 * v3));
+    }
   }
 }
 
-/// The backward step on g (the supernode's entries of z₁, then x at its rows below):
-/// g₁ = L₁₁⁻ᵀ (g₁ − L₂₁ᵀ g₂) in place, four columns at a time from the last.
+/// The backward step on g (the supernode's entries of z₁, then x at its rows below, then kFloats
+/// zeros): g₁ = L₁₁⁻ᵀ (g₁ − L₂₁ᵀ g₂) in place, four columns at a time from the last: the rows below
+/// their triangle T (eight at a time, the last eight masked), then g = T⁻ᵀ (g − those products).
 __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backward(int nrow, int ncol,
                                                                                     const Bf16* l, float* g) {
   for (int j = (ncol - 1) / 4 * 4; j >= 0; j -= 4) {
@@ -218,36 +243,65 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void supernode_backw
       s2 += b2 * v;
       s3 += b3 * v;
     }
-    float t[4] = {lane_sum(s0), lane_sum(s1), lane_sum(s2), lane_sum(s3)};
-    for (; i < nrow; ++i) {
-      for (int k = 0; k < 4; ++k) t[k] += to_float(c[k][i]) * g[i];
+    if (i < nrow) {
+      Floats v, b0, b1, b2, b3;
+      load_floats(v, g + i);
+      Words keep;
+      first_lanes(nrow - i, keep);
+      load_group(c, i, keep, b0, b1, b2, b3);
+      s0 += b0 * v;
+      s1 += b1 * v;
+      s2 += b2 * v;
+      s3 += b3 * v;
     }
-    for (int k = width - 1; k >= 0; --k) {
-      float r = g[j + k] - t[k];
-      for (int q = k + 1; q < width; ++q) r -= to_float(c[k][j + q]) * g[j + q];
-      g[j + k] = r * to_float(c[k][j + k]);
+    float r[4];
+    const float t[4] = {lane_sum(s0), lane_sum(s1), lane_sum(s2), lane_sum(s3)};
+    for (int q = 0; q < width; ++q) r[q] = g[j + q] - t[q];
+    for (int k = 0; k < width; ++k) {
+      float sum = 0.0f;
+      for (int q = k; q < width; ++q) sum += to_float(c[k][j + q]) * r[q];
+      g[j + k] = sum;
     }
   }
 }
 
-/// The supernode's block of L (nrow × ncol, column-major) in bfloat16: its entries on and below the
-/// diagonal, each diagonal entry replaced by its reciprocal (which supernode_forward and
-/// supernode_backward multiply by).
+/// The supernode's block of L (nrow × ncol, column-major) in bfloat16, as the solve kernels take
+/// it: its entries on and below the diagonal, except that each group of four columns (j = 0, 4, …,
+/// the last one narrower) has the inverse of its diagonal triangle T (rows and columns j .. j + 3,
+/// lower triangular, computed in double) in place of T.
 /// @returns the first column whose pivot is not positive or that has an entry beyond bfloat16's
 /// range, or −1.
 template <class Real>
 __attribute__((target_clones("arch=x86-64-v3", "default"))) int round_supernode(int nrow, int ncol,
                                                                                 const Real* l, Bf16* out) {
-  for (int j = 0; j < ncol; ++j) {
-    const Real* from = l + static_cast<std::ptrdiff_t>(j) * nrow;
-    Bf16* to = out + static_cast<std::ptrdiff_t>(j) * nrow;
-    to[j] = to_bf16(static_cast<float>(1.0 / static_cast<double>(from[j])));
-    unsigned overflow = finite(to[j]) ? 0u : 1u;
-    for (int i = j + 1; i < nrow; ++i) {
-      to[i] = to_bf16(static_cast<float>(from[i]));
-      overflow |= finite(to[i]) ? 0u : 1u;
+  const auto at = [nrow](int i, int j) { return static_cast<std::ptrdiff_t>(j) * nrow + i; };
+  for (int j = 0; j < ncol; j += 4) {
+    const int width = std::min(4, ncol - j);
+    for (int k = 0; k < width; ++k) {
+      if (!(l[at(j + k, j + k)] > Real(0))) return j + k;
     }
-    if (!(from[j] > Real(0)) || overflow != 0u) return j;
+    // X = T⁻¹ column by column: X_kk = 1 / T_kk, X_qk = −(Σ_{k ≤ m < q} T_qm X_mk) / T_qq.
+    double x[4][4] = {};
+    for (int k = 0; k < width; ++k) {
+      x[k][k] = 1.0 / static_cast<double>(l[at(j + k, j + k)]);
+      for (int q = k + 1; q < width; ++q) {
+        double sum = 0.0;
+        for (int m = k; m < q; ++m) sum += static_cast<double>(l[at(j + q, j + m)]) * x[m][k];
+        x[q][k] = -sum / static_cast<double>(l[at(j + q, j + q)]);
+      }
+    }
+    for (int k = 0; k < width; ++k) {
+      unsigned overflow = 0u;
+      for (int q = k; q < width; ++q) {
+        out[at(j + q, j + k)] = to_bf16(static_cast<float>(x[q][k]));
+        overflow |= finite(out[at(j + q, j + k)]) ? 0u : 1u;
+      }
+      for (int i = j + width; i < nrow; ++i) {
+        out[at(i, j + k)] = to_bf16(static_cast<float>(l[at(i, j + k)]));
+        overflow |= finite(out[at(i, j + k)]) ? 0u : 1u;
+      }
+      if (overflow != 0u) return j + k;
+    }
   }
   return -1;
 }
@@ -547,7 +601,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
   if (!m.approximate_current) {
     const double* values = static_cast<const double*>(L.x);
-    m.approximate_values.resize(L.xsize);
+    m.approximate_values.resize(L.xsize + kFloats);  // the kernels' last masked loads read past L
     m.approximate_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
     for (int sn = 0; sn < nsuper; ++sn) {
@@ -565,7 +619,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
                 ? static_cast<double>(m.single_values[static_cast<std::size_t>(px[sn] + column * (nrow + 1))])
                 : values[px[sn] + column * (nrow + 1)]));
     }
-    m.approximate_work.resize(max_rows);
+    m.approximate_work.resize(max_rows + kFloats);
     m.approximate_current = true;
   }
   float* y = m.approximate_x.data();
@@ -578,7 +632,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
   for (int sn = 0; sn < nsuper; ++sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
     std::copy(y + k1, y + k1 + ncol, w);
-    std::fill(w + ncol, w + nrow, 0.0f);
+    std::fill(w + ncol, w + nrow + kFloats, 0.0f);
     supernode_forward(nrow, ncol, lx + px[sn], w);
     std::copy(w, w + ncol, y + k1);
     const int* r = rows + pi[sn] + ncol;
@@ -590,6 +644,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
     std::copy(y + k1, y + k1 + ncol, w);
     const int* r = rows + pi[sn] + ncol;
     for (int i = 0; i < below; ++i) w[ncol + i] = y[r[i]];
+    std::fill(w + nrow, w + nrow + kFloats, 0.0f);
     supernode_backward(nrow, ncol, lx + px[sn], w);
     std::copy(w, w + ncol, y + k1);
   }

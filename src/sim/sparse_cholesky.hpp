@@ -57,10 +57,11 @@ class SparseCholesky {
   /// preconditioner: a quarter of the memory traffic of solve(), where the copy's relative error of
   /// ~4e-3 × cond(A) only changes how fast the iteration converges (on the bench's lifts PCG took as
   /// many iterations as with a float copy, 646 against 647 over 30 default-mesh ticks: the lagged
-  /// factor's own error dominates; BENCHMARKS.md). The copy (L rounded, its diagonal inverted) is
-  /// made at the first call after each factorize(); the triangular solves are our own kernels per
-  /// supernode (four columns at a time: their small triangle, then a dense product with the rows
-  /// below, in float; x86-64-v3 clones), which read only the entries on and below the diagonal.
+  /// factor's own error dominates; BENCHMARKS.md). The copy (L rounded, each group of four columns'
+  /// diagonal 4 × 4 triangle inverted) is made at the first call after each factorize(); the
+  /// triangular solves are our own kernels per supernode (four columns at a time: their inverted
+  /// triangle, then a dense product with the rows below, eight rows at a time with the last eight
+  /// masked, in float; x86-64-v3 clones), which read only the entries on and below the diagonal.
   /// Before them each supernode was turned into B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] by an strsm after each
   /// factorisation and applied by sgemv (strsv / strmv on the diagonal blocks were slower still at
   /// these sizes): the kernels on L need no such update and read as many entries as the products
