@@ -95,6 +95,11 @@ using Words = std::uint32_t __attribute__((vector_size(32)));  // 8 floats' bits
 
 /// The four BLAS / LAPACK calls of the numeric factorisation (column-major, lower triangle), in
 /// double or single precision.
+/// A pivot below −kIndefinitePivot × its diagonal entry of A means an indefinite matrix in any
+/// precision: for a definite one, rounding moves a pivot by ~n ε A_jj at most (the squares of the
+/// factor's row sum to A_jj), 2e-5 in float for the few hundred updates a column gets here.
+constexpr double kIndefinitePivot = 1e-3;
+
 template <class Real>
 struct Blas;
 
@@ -336,6 +341,10 @@ struct SparseCholesky::Impl {
   std::vector<float> single_values, update_single;
   bool single_factor = false;  // the current factor is single_values
   bool double_current = true;  // L->x holds the current factor
+  // numeric(): the supernode's diagonal entries of A, and whether its last breakdown was at a pivot
+  // below −kIndefinitePivot × its entry of A (see factorize()).
+  std::vector<double> diagonal;
+  bool clearly_indefinite = false;
 
   void prepare_numeric();
   template <class Real>
@@ -474,6 +483,7 @@ void SparseCholesky::Impl::prepare_numeric() {
   row_map.assign(static_cast<std::size_t>(n), 0);
   update.resize(max_rows * max_cols);
   update_single.resize(max_rows * max_cols);
+  diagonal.resize(max_cols);
   single_values.resize(L.xsize);
   single_factor = false;
   double_current = true;
@@ -500,6 +510,9 @@ bool SparseCholesky::Impl::numeric(const double* values, Real* lx, Real* c) {
          ++k)
       lx[value_slot[static_cast<std::size_t>(k)]] =
           static_cast<Real>(values[value_source[static_cast<std::size_t>(k)]]);
+    for (int k = 0; k < ncol; ++k)
+      diagonal[static_cast<std::size_t>(k)] =
+          static_cast<double>(block[k + static_cast<std::ptrdiff_t>(k) * nrow]);
     for (int i = 0; i < nrow; ++i) row_map[static_cast<std::size_t>(rows[pi[sn] + i])] = i;
     for (int d = head[static_cast<std::size_t>(sn)]; d >= 0;) {
       const int following = next[static_cast<std::size_t>(d)];
@@ -530,7 +543,12 @@ bool SparseCholesky::Impl::numeric(const double* values, Real* lx, Real* c) {
     }
     const int info = Blas<Real>::potrf(ncol, block, nrow);
     if (info != 0) {
-      L.minor = static_cast<std::size_t>(k1 + info - 1);
+      // LAPACK leaves the pivot it rejected on the diagonal (the entries after it hold partial
+      // Schur complements, which only overestimate their pivots).
+      const int k = info - 1;
+      clearly_indefinite = static_cast<double>(block[k + static_cast<std::ptrdiff_t>(k) * nrow]) <
+                           -kIndefinitePivot * std::abs(diagonal[static_cast<std::size_t>(k)]);
+      L.minor = static_cast<std::size_t>(k1 + k);
       return false;
     }
     if (nrow > ncol) {
@@ -560,7 +578,8 @@ bool SparseCholesky::factorize(const std::vector<double>& values, Precision prec
     return true;
   }
   // A breakdown in single precision (a definite but ill-conditioned matrix, or an indefinite one):
-  // double precision decides.
+  // double precision decides, unless the pivot float rejected is clearly negative.
+  if (precision == Precision::single && m.clearly_indefinite) return false;
   m.single_factor = false;
   m.double_current = true;
   return m.numeric(values.data(), static_cast<double*>(m.factor->x), m.update.data());
