@@ -334,6 +334,7 @@ struct SparseCholesky::Impl {
   std::vector<std::size_t> value_slot;
   std::vector<int> column_super;  // permuted column → its supernode
   std::vector<int> head, next, row_position, row_map;
+  std::vector<int> relative;  // one descendant's rows: their positions in S's block
   std::vector<double> update;  // one descendant's update of a supernode
   bool own_numeric = false;
   // A single-precision factorisation (factorize(…, Precision::single)) is held in single_values
@@ -481,6 +482,7 @@ void SparseCholesky::Impl::prepare_numeric() {
   next.assign(static_cast<std::size_t>(nsuper), -1);
   row_position.assign(static_cast<std::size_t>(nsuper), 0);
   row_map.assign(static_cast<std::size_t>(n), 0);
+  relative.resize(max_rows);
   update.resize(max_rows * max_cols);
   update_single.resize(max_rows * max_cols);
   diagonal.resize(max_cols);
@@ -528,10 +530,12 @@ bool SparseCholesky::Impl::numeric(const double* values, Real* lx, Real* c) {
       if (ndrow2 > ndrow1)
         Blas<Real>::gemm(ndrow2 - ndrow1, ndrow1, ndcol, dblock + ndrow1, ndrow, dblock, ndrow, c + ndrow1,
                          ndrow2);
+      int* at = relative.data();
+      for (int i = 0; i < ndrow2; ++i) at[i] = row_map[static_cast<std::size_t>(drows[i])];
       for (int j = 0; j < ndrow1; ++j) {
         Real* column = block + static_cast<std::ptrdiff_t>(drows[j] - k1) * nrow;
         const Real* cj = c + static_cast<std::ptrdiff_t>(j) * ndrow2;
-        for (int i = j; i < ndrow2; ++i) column[row_map[static_cast<std::size_t>(drows[i])]] -= cj[i];
+        for (int i = j; i < ndrow2; ++i) column[at[i]] -= cj[i];
       }
       row_position[static_cast<std::size_t>(d)] = p + ndrow1;
       if (ndrow2 > ndrow1) {
