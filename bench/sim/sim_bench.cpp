@@ -26,11 +26,14 @@ void BM_Tick(benchmark::State& state) {
     factorizations += r.factorizations;
     benchmark::DoNotOptimize(r.tool_force_n[0]);
   }
+  // Each timer's five runs back to back: alternated, each evicted the other's factor from the cache
+  // (CHOLMOD's double one 6.7 MB, the single-precision one 3.3 MB) and cholmod_factorize took 9.2–9.6
+  // instead of 7.7 ms.
   double factor_ms = 1e300, solver_factor_ms = 1e300;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 5; ++k)
     factor_ms = std::min(factor_ms, s.time_factorization_ms(sim::FactorizationTimer::cholmod));
+  for (int k = 0; k < 5; ++k)
     solver_factor_ms = std::min(solver_factor_ms, s.time_factorization_ms(sim::FactorizationTimer::solver));
-  }
   state.counters["newton_per_tick"] =
       static_cast<double>(iterations) / static_cast<double>(state.iterations());
   state.counters["factor_ms"] = factor_ms;             // cholmod_factorize

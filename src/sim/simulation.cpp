@@ -1248,10 +1248,15 @@ double TissueSimulation::time_factorization_ms(FactorizationTimer timer) {
   if (s.pattern_dirty) s.build_pattern();
   double energy = 0.0;
   if (!s.assemble(s.x, true, true, energy)) throw SimulationError("time_factorization_ms: invalid state");
+  // One untimed factorisation first: the ticks factorise in single precision and never write the
+  // double factor, so the first cholmod_factorize after them faults its 6.7 MB in (28 against 9 ms
+  // on the default mesh, measured on the 2-core VM).
+  const bool with_cholmod = timer == FactorizationTimer::cholmod;
+  s.factorize_values(0.0, with_cholmod);
   const double start = now_ms();
   // The timed factor replaces the lagged one that newton() would precondition with next (both
   // timers fill the same factor).
-  s.factor_valid = s.factorize_values(0.0, timer == FactorizationTimer::cholmod);
+  s.factor_valid = s.factorize_values(0.0, with_cholmod);
   s.factor_projected = true;
   s.factor_shift = 0.0;
   const double elapsed = now_ms() - start;
