@@ -334,7 +334,7 @@ struct SparseCholesky::Impl {
   std::vector<std::size_t> value_slot;
   std::vector<int> column_super;  // permuted column → its supernode
   std::vector<int> head, next, row_position, row_map;
-  std::vector<int> relative;  // one descendant's rows: their positions in S's block
+  std::vector<int> relative;   // one descendant's rows: their positions in S's block
   std::vector<double> update;  // one descendant's update of a supernode
   bool own_numeric = false;
   // A single-precision factorisation (factorize(…, Precision::single)) is held in single_values
