@@ -41,8 +41,8 @@ constexpr double kStepTolerance = 1e-7;  // m
 // triangular solve costs ~1/20 of a numeric factorisation on both bench meshes, so a few
 // iterations buy a near-Newton step without a factorisation (measured, BENCHMARKS.md issue 3).
 // The preconditioner solves use a bfloat16 copy of the factor (SparseCholesky::solve_approximate):
-// memory-bound, they take less than half the time of double ones at no extra PCG iterations; a
-// Newton step taken from a fresh factorisation, and the residual, stay in double precision.
+// memory-bound, they take less than half the time of double ones at no extra PCG iterations; PCG's
+// products and vectors, and the residual, stay in double precision.
 // kPcgTolerance: the forcing term η of inexact Newton (Eisenstat & Walker 1996); even exact
 // Newton steps cut the residual only 3–7× per iteration on the lift (tent and contact
 // nonlinearity), so η = 0.1 costs no iterations and 1e-3 needed 2× the solves. A PCG stopped at
