@@ -93,13 +93,13 @@ using Words = std::uint32_t __attribute__((vector_size(32)));  // 8 floats' bits
   return s;
 }
 
-/// The four BLAS / LAPACK calls of the numeric factorisation (column-major, lower triangle), in
-/// double or single precision.
 /// A pivot below −kIndefinitePivot × its diagonal entry of A means an indefinite matrix in any
 /// precision: for a definite one, rounding moves a pivot by ~n ε A_jj at most (the squares of the
 /// factor's row sum to A_jj), 2e-5 in float for the few hundred updates a column gets here.
 constexpr double kIndefinitePivot = 1e-3;
 
+/// The four BLAS / LAPACK calls of the numeric factorisation (column-major, lower triangle), in
+/// double or single precision.
 template <class Real>
 struct Blas;
 
@@ -623,25 +623,26 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
   if (!L.is_super || L.xtype != CHOLMOD_REAL) return solve(b, x);
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
   if (!m.approximate_current) {
-    const double* values = static_cast<const double*>(L.x);
     m.approximate_values.resize(L.xsize + kFloats);  // the kernels' last masked loads read past L
     m.approximate_x.resize(static_cast<std::size_t>(n_));
     std::size_t max_rows = 0;
-    for (int sn = 0; sn < nsuper; ++sn) {
-      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
-      max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
-      Bf16* out = m.approximate_values.data() + px[sn];
-      const int column = m.single_factor ? round_supernode(nrow, ncol, m.single_values.data() + px[sn], out)
-                                         : round_supernode(nrow, ncol, values + px[sn], out);
-      if (column >= 0)
-        throw SimulationError(fmt::format(
-            "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
-            "bfloat16's range",
-            column, sn,
-            m.single_factor
-                ? static_cast<double>(m.single_values[static_cast<std::size_t>(px[sn] + column * (nrow + 1))])
-                : values[px[sn] + column * (nrow + 1)]));
-    }
+    // From the current factor: the single-precision one, or CHOLMOD's L->x.
+    const auto round_factor = [&](const auto* values) {
+      for (int sn = 0; sn < nsuper; ++sn) {
+        const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
+        max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
+        const int column = round_supernode(nrow, ncol, values + px[sn], m.approximate_values.data() + px[sn]);
+        if (column >= 0)
+          throw SimulationError(fmt::format(
+              "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
+              "bfloat16's range",
+              column, sn, static_cast<double>(values[px[sn] + column * (nrow + 1)])));
+      }
+    };
+    if (m.single_factor)
+      round_factor(m.single_values.data());
+    else
+      round_factor(static_cast<const double*>(L.x));
     m.approximate_work.resize(max_rows + kFloats);
     m.approximate_current = true;
   }
