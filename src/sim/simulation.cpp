@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <thread>
 
@@ -64,6 +65,17 @@ constexpr int kPcgRefactorIterations = 6;
 // the way (on the fine mesh converting the float factor for solve() took ~8 ms).
 constexpr double kFreshPcgTolerance = 1e-3;
 constexpr int kFreshPcgMaxIterations = 50;
+// Nodes lifting off the support lose most of the barrier's stiffness (~100× the elastic one) within
+// a tick or two; the lagged factor still has it, so the preconditioned matrix has an eigenvalue far
+// below 1 per such node, which PCG pays for in iterations and, through kPcgRefactorIterations, in
+// refactorisations. Each lagged PCG therefore preconditions with the factored matrix whose
+// diagonal is lowered to the current nodal terms where they fell by more than kNodalDrop of that
+// diagonal (SparseCholesky::set_diagonal_change, exact by Woodbury), the kMaxNodalDrops largest
+// relative falls. On the bench's lift (30 default-mesh ticks): PCG iterations 521 → 365 and
+// factorisations 11 → 5 in the first measurement (BENCHMARKS.md); the nodal terms that rose
+// (nodes settling onto the support) changed nothing measurable, so only falls are followed.
+constexpr double kNodalDrop = 0.1;
+constexpr int kMaxNodalDrops = 64;
 // With a shifted or projected factor, the factor is also renewed while the residual falls by less
 // than this per step (the exact Hessian is retried at every refactorisation; kept at the 0.25
 // measured for the chord steps before PCG, for robustness on hard ticks next to APs).
@@ -188,6 +200,11 @@ struct TissueSimulation::Impl {
   double factor_shift = 0.0;      // ... plus this τ on the diagonal (N/m), see newton()
   int pcg_iterations = 0;
   std::vector<double> pcg_residual, pcg_preconditioned, pcg_direction, pcg_product;  // PCG work
+  // The nodal terms and the diagonal of the last factorised matrix, and the falls since (kNodalDrop).
+  std::vector<double> factored_nodal, factored_diagonal;
+  std::vector<std::pair<double, int>> nodal_drops;
+  std::vector<int> drop_rows;
+  std::vector<double> drop_sizes;
   long factorizations = 0;
   double gravity_scale = 1.0;  // < 1 only while a zero-increment settle is ramped
   bool need_solve = true;
@@ -656,10 +673,39 @@ struct TissueSimulation::Impl {
     const std::vector<double>& a = *elastic;
     for (std::size_t k = 0; k < csc_slot.size(); ++k)
       csc_values[k] = a[static_cast<std::size_t>(csc_slot[k])];
-    for (std::size_t p = 0; p < nodal.size(); ++p)
-      csc_values[static_cast<std::size_t>(col_ptr[p + 1] - 1)] += nodal[p] + shift;
+    factored_diagonal.resize(nodal.size());
+    for (std::size_t p = 0; p < nodal.size(); ++p) {
+      double& diagonal = csc_values[static_cast<std::size_t>(col_ptr[p + 1] - 1)];
+      diagonal += nodal[p] + shift;
+      factored_diagonal[p] = diagonal;
+    }
+    factored_nodal = nodal;
     return with_cholmod ? cholesky->factorize_with_cholmod(csc_values)
                         : cholesky->factorize(csc_values, Precision::single);
+  }
+
+  /// Lowers the lagged factor's diagonal to the current nodal terms where they fell (kNodalDrop).
+  /// Where the lowered matrix would not be definite (an exact Hessian that only the barrier made
+  /// definite) the factor stays as it is.
+  void follow_nodal_drops() {
+    nodal_drops.clear();
+    for (std::size_t p = 0; p < nodal.size(); ++p) {
+      const double fall = factored_nodal[p] - nodal[p];
+      if (fall > kNodalDrop * factored_diagonal[p])
+        nodal_drops.emplace_back(fall / factored_diagonal[p], static_cast<int>(p));
+    }
+    if (nodal_drops.size() > static_cast<std::size_t>(kMaxNodalDrops)) {
+      std::nth_element(nodal_drops.begin(), nodal_drops.begin() + kMaxNodalDrops, nodal_drops.end(),
+                       std::greater<>());
+      nodal_drops.resize(static_cast<std::size_t>(kMaxNodalDrops));
+    }
+    drop_rows.clear();
+    drop_sizes.clear();
+    for (const auto& [relative, p] : nodal_drops) {
+      drop_rows.push_back(p);
+      drop_sizes.push_back(factored_nodal[static_cast<std::size_t>(p)] - nodal[static_cast<std::size_t>(p)]);
+    }
+    cholesky->set_diagonal_change(drop_rows, drop_sizes);
   }
 
   /// Solves (A + factor_shift I) step = rhs for the matrix A (see multiply()) by conjugate gradients
@@ -786,6 +832,7 @@ struct TissueSimulation::Impl {
         // Short of the tolerance the step is kept if it got within kPcgAccept (a descent
         // direction that reduced the model residual: the solves are not wasted) and the factor
         // is renewed at the next iterate; a worse one is replaced by a fresh factorisation now.
+        follow_nodal_drops();
         const double reached = pcg_solve(rhs, step);
         if (reached > kPcgAccept)
           refactor = true;

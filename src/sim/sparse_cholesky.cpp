@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <vector>
 
 extern "C" void openblas_set_num_threads(int threads);
@@ -91,6 +93,36 @@ using Words = std::uint32_t __attribute__((vector_size(32)));  // 8 floats' bits
   float s = 0.0f;
   for (int l = 0; l < kFloats; ++l) s += v[l];
   return s;
+}
+
+/// Σ a[i] b[i], i < count, eight lanes at a time.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) float dot_floats(const float* a, const float* b,
+                                                                             int count) {
+  Floats sum{};
+  int i = 0;
+  for (; i + kFloats <= count; i += kFloats) {
+    Floats x, y;
+    load_floats(x, a + i);
+    load_floats(y, b + i);
+    sum += x * y;
+  }
+  float total = lane_sum(sum);
+  for (; i < count; ++i) total += a[i] * b[i];
+  return total;
+}
+
+/// y[i] += t a[i], i < count.
+__attribute__((target_clones("arch=x86-64-v3", "default"))) void add_floats(float t, const float* a, float* y,
+                                                                            int count) {
+  const Floats scale = Floats{} + t;
+  int i = 0;
+  for (; i + kFloats <= count; i += kFloats) {
+    Floats x, o;
+    load_floats(x, a + i);
+    load_floats(o, y + i);
+    store_floats(y + i, o + scale * x);
+  }
+  for (; i < count; ++i) y[i] += t * a[i];
 }
 
 /// A pivot below −kIndefinitePivot × its diagonal entry of A means an indefinite matrix in any
@@ -326,6 +358,23 @@ struct SparseCholesky::Impl {
   std::vector<Bf16> approximate_values;
   std::vector<float> approximate_x, approximate_work;
   bool approximate_current = false;
+  // set_diagonal_change(): per column slot (a matrix row whose diagonal changed) w = L̃⁻¹ e (L̃ the
+  // bfloat16 factor, e that row's unit vector in the permuted order), nonzero only on the
+  // supernodes from the row's to the root: their column segments, concatenated. Valid for the
+  // current copy (cleared with it), so a slot is computed once per factorisation.
+  struct ChangeColumn {
+    std::vector<int> path;    // supernodes, ascending
+    std::vector<int> offset;  // of each one's segment in values
+    std::vector<float> values;
+  };
+  std::vector<ChangeColumn> change_columns;
+  std::vector<int> change_slot;                  // matrix row → its slot, or −1
+  std::vector<std::vector<double>> change_gram;  // wₐ · w_b for b ≤ a (NaN: not yet computed)
+  std::vector<int> change_active;                // the slots of the change applied now
+  std::vector<double> change_factor;             // Cholesky factor of C (k × k, row-major, lower)
+  std::vector<double> change_u;
+  std::vector<float> change_scratch;  // zero between uses (n)
+  std::vector<int> inverse_perm;      // matrix row → its position in the permuted order
 
   // numeric(): the supernodal factorisation on CHOLMOD's symbolic factor, see factorize().
   // Per supernode (entries value_ptr[S] .. value_ptr[S + 1] − 1), the matrix entries (index in
@@ -350,9 +399,22 @@ struct SparseCholesky::Impl {
   void prepare_numeric();
   template <class Real>
   bool numeric(const double* values, Real* lx, Real* c);
+  void make_approximate();
+  int change_column(int row);
+  double gram(int a, int b);
+  void apply_change(float* y);
+
+  /// A new factor: its bfloat16 copy and any diagonal change belong to the old one.
+  void invalidate_approximate() {
+    approximate_current = false;
+    change_columns.clear();
+    change_gram.clear();
+    change_active.clear();
+    std::fill(change_slot.begin(), change_slot.end(), -1);
+  }
 
   void release_matrix() {
-    approximate_current = false;  // the copy belongs to the factor freed here
+    invalidate_approximate();  // the copy belongs to the factor freed here
     if (factor) cholmod_free_factor(&factor, &common);
     if (matrix) cholmod_free_sparse(&matrix, &common);
     if (rhs) cholmod_free_dense(&rhs, &common);
@@ -441,8 +503,11 @@ void SparseCholesky::Impl::prepare_numeric() {
     max_rows = std::max(max_rows, static_cast<std::size_t>(pi[sn + 1] - pi[sn]));
     max_cols = std::max(max_cols, static_cast<std::size_t>(super[sn + 1] - super[sn]));
   }
-  std::vector<int> inverse(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) inverse[static_cast<std::size_t>(perm[k])] = k;
+  inverse_perm.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) inverse_perm[static_cast<std::size_t>(perm[k])] = k;
+  const std::vector<int>& inverse = inverse_perm;
+  change_slot.assign(static_cast<std::size_t>(n), -1);
+  change_scratch.assign(static_cast<std::size_t>(n), 0.0f);
   // Entry (i, j), i ≤ j, of A is entry (r, c) = (max, min) of the permuted lower triangle: column
   // c of its supernode, at the position of row r in the supernode's sorted row list.
   const int* col_ptr = static_cast<const int*>(matrix->p);
@@ -573,7 +638,7 @@ bool SparseCholesky::analyzed() const {
 
 bool SparseCholesky::factorize(const std::vector<double>& values, Precision precision) {
   Impl& m = *impl_;
-  m.approximate_current = false;
+  m.invalidate_approximate();
   if (!m.own_numeric) return factorize_with_cholmod(values);
   if (precision == Precision::single &&
       m.numeric(values.data(), m.single_values.data(), m.update_single.data())) {
@@ -594,7 +659,7 @@ bool SparseCholesky::factorize_with_cholmod(const std::vector<double>& values) {
   std::memcpy(impl_->matrix->x, values.data(), values.size() * sizeof(double));
   c.quick_return_if_not_posdef = 1;
   const int ok = cholmod_factorize(impl_->matrix, impl_->factor, &c);
-  impl_->approximate_current = false;
+  impl_->invalidate_approximate();
   impl_->single_factor = false;
   impl_->double_current = true;
   return ok && c.status == CHOLMOD_OK;
@@ -617,35 +682,166 @@ void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x)
   std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
 }
 
+void SparseCholesky::Impl::make_approximate() {
+  const cholmod_factor& L = *factor;
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
+  approximate_values.resize(L.xsize + kFloats);  // the kernels' last masked loads read past L
+  approximate_x.resize(L.n);
+  std::size_t max_rows = 0;
+  // From the current factor: the single-precision one, or CHOLMOD's L->x.
+  const auto round_factor = [&](const auto* values) {
+    for (int sn = 0; sn < nsuper; ++sn) {
+      const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
+      max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
+      const int column = round_supernode(nrow, ncol, values + px[sn], approximate_values.data() + px[sn]);
+      if (column >= 0)
+        throw SimulationError(fmt::format(
+            "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
+            "bfloat16's range",
+            column, sn, static_cast<double>(values[px[sn] + column * (nrow + 1)])));
+    }
+  };
+  if (single_factor)
+    round_factor(single_values.data());
+  else
+    round_factor(static_cast<const double*>(L.x));
+  approximate_work.resize(max_rows + kFloats);
+  approximate_current = true;
+}
+
+/// The slot of row's column w = L̃⁻¹ e_row (permuted), computed on first use: solve_approximate's
+/// forward solve restricted to the supernodes it reaches, the path from the row's supernode to the
+/// root (a supernode's rows below its columns are rows of its ancestors; the first one is in its
+/// parent).
+int SparseCholesky::Impl::change_column(int row) {
+  int& slot = change_slot[static_cast<std::size_t>(row)];
+  if (slot >= 0) return slot;
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(*factor);
+  ChangeColumn column;
+  float* y = change_scratch.data();
+  float* w = approximate_work.data();
+  const int k = inverse_perm[static_cast<std::size_t>(row)];
+  y[k] = 1.0f;
+  for (int sn = column_super[static_cast<std::size_t>(k)]; sn >= 0;) {
+    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+    std::copy(y + k1, y + k1 + ncol, w);
+    std::fill(w + ncol, w + nrow + kFloats, 0.0f);
+    supernode_forward(nrow, ncol, approximate_values.data() + px[sn], w);
+    const int* r = rows + pi[sn] + ncol;
+    for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
+    column.path.push_back(sn);
+    column.offset.push_back(static_cast<int>(column.values.size()));
+    column.values.insert(column.values.end(), w, w + ncol);
+    std::fill(y + k1, y + k1 + ncol, 0.0f);
+    sn = below > 0 ? column_super[static_cast<std::size_t>(r[0])] : -1;
+  }
+  slot = static_cast<int>(change_columns.size());
+  change_columns.push_back(std::move(column));
+  change_gram.emplace_back(change_columns.size(), std::numeric_limits<double>::quiet_NaN());
+  return slot;
+}
+
+/// wₐ · w_b over the supernodes both paths share (where they meet, up to the root), cached.
+double SparseCholesky::Impl::gram(int a, int b) {
+  if (b > a) std::swap(a, b);
+  double& g = change_gram[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+  if (!std::isnan(g)) return g;
+  const int* super = static_cast<const int*>(factor->super);
+  const ChangeColumn& p = change_columns[static_cast<std::size_t>(a)];
+  const ChangeColumn& q = change_columns[static_cast<std::size_t>(b)];
+  double sum = 0.0;
+  for (std::size_t i = 0, j = 0; i < p.path.size() && j < q.path.size();) {
+    if (p.path[i] < q.path[j]) {
+      ++i;
+    } else if (q.path[j] < p.path[i]) {
+      ++j;
+    } else {
+      const int sn = p.path[i];
+      sum +=
+          dot_floats(p.values.data() + p.offset[i], q.values.data() + q.offset[j], super[sn + 1] - super[sn]);
+      ++i;
+      ++j;
+    }
+  }
+  g = sum;
+  return g;
+}
+
+/// y += W C⁻¹ Wᵀ y (see set_diagonal_change), between the forward and the backward solve.
+void SparseCholesky::Impl::apply_change(float* y) {
+  const int* super = static_cast<const int*>(factor->super);
+  const std::size_t k = change_active.size();
+  const auto each_segment = [&](std::size_t i, const auto& f) {
+    const ChangeColumn& c = change_columns[static_cast<std::size_t>(change_active[i])];
+    for (std::size_t s = 0; s < c.path.size(); ++s) {
+      const int sn = c.path[s];
+      f(c.values.data() + c.offset[s], y + super[sn], super[sn + 1] - super[sn]);
+    }
+  };
+  change_u.assign(k, 0.0);
+  for (std::size_t i = 0; i < k; ++i)
+    each_segment(i,
+                 [&](const float* w, const float* v, int count) { change_u[i] += dot_floats(w, v, count); });
+  // C t = u with C's Cholesky factor R (lower): R v = u, then Rᵀ t = v.
+  const double* r = change_factor.data();
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = 0; j < i; ++j) change_u[i] -= r[i * k + j] * change_u[j];
+    change_u[i] /= r[i * k + i];
+  }
+  for (std::size_t i = k; i-- > 0;) {
+    for (std::size_t j = i + 1; j < k; ++j) change_u[i] -= r[j * k + i] * change_u[j];
+    change_u[i] /= r[i * k + i];
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    const auto t = static_cast<float>(change_u[i]);
+    each_segment(i, [&](const float* w, float* v, int count) { add_floats(t, w, v, count); });
+  }
+}
+
+bool SparseCholesky::set_diagonal_change(const std::vector<int>& rows, const std::vector<double>& decrease) {
+  Impl& m = *impl_;
+  m.change_active.clear();
+  if (rows.size() != decrease.size())
+    throw std::invalid_argument("SparseCholesky::set_diagonal_change: expected one decrease per row");
+  if (rows.empty()) return true;
+  if (!m.factor || !m.factor->is_super || m.factor->xtype != CHOLMOD_REAL) return false;
+  if (!m.approximate_current) m.make_approximate();
+  const std::size_t k = rows.size();
+  std::vector<int> active(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    if (rows[i] < 0 || rows[i] >= n_ || !(decrease[i] > 0.0))
+      throw std::invalid_argument(fmt::format(
+          "SparseCholesky::set_diagonal_change: row {} (expected 0 .. {}) with decrease {} (expected > 0)",
+          rows[i], n_ - 1, decrease[i]));
+    active[i] = m.change_column(rows[i]);
+  }
+  // C = diag(1 / δ) − Wᵀ W: positive definite exactly when M − Σ δᵢ eᵢ eᵢᵀ is (Haynsworth's inertia
+  // additivity on [[I, W], [Wᵀ, −diag(1 / δ)]]); its Cholesky factor, row by row.
+  auto& r = m.change_factor;
+  r.assign(k * k, 0.0);
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = 0; j <= i; ++j) {
+      double sum = (i == j ? 1.0 / decrease[i] : 0.0) - m.gram(active[i], active[j]);
+      for (std::size_t q = 0; q < j; ++q) sum -= r[i * k + q] * r[j * k + q];
+      if (j < i) {
+        r[i * k + j] = sum / r[j * k + j];
+      } else if (sum > 0.0) {
+        r[i * k + i] = std::sqrt(sum);
+      } else {
+        return false;
+      }
+    }
+  }
+  m.change_active = std::move(active);
+  return true;
+}
+
 void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector<double>& x) {
   Impl& m = *impl_;
   const cholmod_factor& L = *m.factor;
   if (!L.is_super || L.xtype != CHOLMOD_REAL) return solve(b, x);
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(L);
-  if (!m.approximate_current) {
-    m.approximate_values.resize(L.xsize + kFloats);  // the kernels' last masked loads read past L
-    m.approximate_x.resize(static_cast<std::size_t>(n_));
-    std::size_t max_rows = 0;
-    // From the current factor: the single-precision one, or CHOLMOD's L->x.
-    const auto round_factor = [&](const auto* values) {
-      for (int sn = 0; sn < nsuper; ++sn) {
-        const int ncol = super[sn + 1] - super[sn], nrow = pi[sn + 1] - pi[sn];
-        max_rows = std::max(max_rows, static_cast<std::size_t>(nrow));
-        const int column = round_supernode(nrow, ncol, values + px[sn], m.approximate_values.data() + px[sn]);
-        if (column >= 0)
-          throw SimulationError(fmt::format(
-              "bfloat16 factor: column {} of supernode {} has pivot {} (expected > 0) or an entry beyond "
-              "bfloat16's range",
-              column, sn, static_cast<double>(values[px[sn] + column * (nrow + 1)])));
-      }
-    };
-    if (m.single_factor)
-      round_factor(m.single_values.data());
-    else
-      round_factor(static_cast<const double*>(L.x));
-    m.approximate_work.resize(max_rows + kFloats);
-    m.approximate_current = true;
-  }
+  if (!m.approximate_current) m.make_approximate();
   float* y = m.approximate_x.data();
   float* w = m.approximate_work.data();
   const Bf16* lx = m.approximate_values.data();
@@ -662,6 +858,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
     const int* r = rows + pi[sn] + ncol;
     for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
   }
+  if (!m.change_active.empty()) m.apply_change(y);
   // Backward (Lᵀ x = z): x₁ = L₁₁⁻ᵀ (z₁ − L₂₁ᵀ x₂).
   for (int sn = nsuper - 1; sn >= 0; --sn) {
     const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;

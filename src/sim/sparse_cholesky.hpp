@@ -68,6 +68,18 @@ class SparseCholesky {
   /// with B (BENCHMARKS.md). Falls back to solve() for a simplicial factor.
   /// @throws SimulationError when a pivot is not positive or an entry overflows bfloat16.
   void solve_approximate(const std::vector<double>& b, std::vector<double>& x);
+  /// From now until the next factorisation, solve_approximate() solves with M − Σᵢ δᵢ eᵢ eᵢᵀ
+  /// instead of the bfloat16 copy's M = L̃ L̃ᵀ: the factored matrix with its diagonal entry at each
+  /// of `rows` lowered by `decrease` (> 0), exactly (Woodbury: M⁻¹ + L̃⁻ᵀ W C⁻¹ Wᵀ L̃⁻¹, W = L̃⁻¹ E,
+  /// C = diag(1 / δ) − Wᵀ W). Each wᵢ is the forward solve of a unit vector, nonzero only on the
+  /// supernodes from its row's to the root, computed once per factorisation and row; each
+  /// solve then costs two passes over the k columns' entries (~600 each on the default mesh, a
+  /// solve reads ~1.3 M) and a k × k triangular pair. For a preconditioner that follows a diagonal
+  /// term that fell since the factorisation (the support barrier of nodes lifting off, see
+  /// simulation.cpp). Empty rows remove the change.
+  /// @returns false, and no change applied, where M − Σ δᵢ eᵢ eᵢᵀ is not positive definite (C is
+  /// not) or the factor is simplicial.
+  bool set_diagonal_change(const std::vector<int>& rows, const std::vector<double>& decrease);
 
   /// Nonzeros in the factor L (after factorize).
   double factor_nonzeros() const;

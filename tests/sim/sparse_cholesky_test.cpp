@@ -1,6 +1,7 @@
 // The CHOLMOD wrapper: solves against a known solution, its own supernodal factorisation against
 // cholmod_factorize, its single-precision variant with the fallback to double, the bfloat16 solve
-// used as the Newton solver's preconditioner against the double one, and the simplicial fallback.
+// used as the Newton solver's preconditioner against the double one (also with a lowered diagonal,
+// set_diagonal_change), and the simplicial fallback.
 
 #include "sim/sparse_cholesky.hpp"
 
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -140,6 +142,89 @@ TEST(SparseCholesky, ApproximateSolveAgreesToBfloat16Precision) {
   const Solutions renewed = both_solves(*cholesky, b);
   EXPECT_LT(relative_difference(renewed.approximate, renewed.exact), 2e-2);
   EXPECT_GT(relative_difference(renewed.exact, x.exact), 1e-3) << "the shift should change the solution";
+}
+
+/// The matrix with an extra diagonal term (5 to 20, the diagonal is ~6) at every `stride`-th row,
+/// as the support barrier adds to the nodes resting on it, and the rows and amounts by which
+/// `lowered`, the matrix without them, falls from it.
+struct Lowering {
+  Matrix stiff, lowered;
+  std::vector<int> rows;
+  std::vector<double> decrease;
+};
+Lowering lowering(int side, int stride, unsigned seed) {
+  Lowering l;
+  l.lowered = grid_operator(side, 0.1, seed);
+  l.stiff = l.lowered;
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> amount(5.0, 20.0);
+  for (int c = 0; c < l.stiff.n; c += stride) {
+    const auto diagonal = static_cast<std::size_t>(l.stiff.col_ptr[static_cast<std::size_t>(c) + 1] - 1);
+    l.rows.push_back(c);
+    l.decrease.push_back(amount(rng));
+    l.stiff.values[diagonal] += l.decrease.back();
+  }
+  return l;
+}
+
+/// set_diagonal_change: the bfloat16 solve of the factored matrix with its diagonal lowered at 55
+/// scattered rows (the rows' columns w reach different paths of the elimination tree, which meet
+/// towards the root), to bfloat16 precision of the lowered matrix, as if it had been factorised.
+TEST(SparseCholesky, DiagonalChangeSolvesTheLoweredMatrix) {
+  const Lowering l = lowering(14, 50, 21);
+  const auto stiff = factorized(l.stiff, Ordering::amd, Factorization::supernodal);
+  const auto lowered = factorized(l.lowered, Ordering::amd, Factorization::supernodal);
+  const std::vector<double> b = random_vector(l.stiff.n, 22);
+  std::vector<double> expected, plain, changed;
+  lowered->solve(b, expected);
+  stiff->solve_approximate(b, plain);
+  ASSERT_GT(relative_difference(plain, expected), 0.1) << "the change should matter";
+  ASSERT_TRUE(stiff->set_diagonal_change(l.rows, l.decrease));
+  stiff->solve_approximate(b, changed);
+  // The bfloat16 copy's error is relative to the factored matrix, up to 4× the lowered one's
+  // diagonal here: measured 6.9e-3 (a factorisation of the lowered matrix: 3.1e-3, see
+  // ApproximateSolveAgreesToBfloat16Precision); uncorrected 0.28.
+  EXPECT_LT(relative_difference(changed, expected), 2e-2);
+  // Another change replaces it: half the rows, the factored matrix elsewhere.
+  const std::vector<int> half_rows(l.rows.begin(), l.rows.begin() + 27);
+  const std::vector<double> half_decrease(l.decrease.begin(), l.decrease.begin() + 27);
+  ASSERT_TRUE(stiff->set_diagonal_change(half_rows, half_decrease));
+  Matrix half = l.stiff;
+  for (std::size_t i = 0; i < half_rows.size(); ++i)
+    half.values[static_cast<std::size_t>(half.col_ptr[static_cast<std::size_t>(half_rows[i]) + 1] - 1)] -=
+        half_decrease[i];
+  const auto half_factor = factorized(half, Ordering::amd, Factorization::supernodal);
+  std::vector<double> half_expected, half_changed;
+  half_factor->solve(b, half_expected);
+  stiff->solve_approximate(b, half_changed);
+  EXPECT_LT(relative_difference(half_changed, half_expected), 2e-2);
+  // No rows: the factored matrix again; so after a new factorisation, which drops the change.
+  ASSERT_TRUE(stiff->set_diagonal_change({}, {}));
+  std::vector<double> again;
+  stiff->solve_approximate(b, again);
+  EXPECT_EQ(again, plain);
+  ASSERT_TRUE(stiff->set_diagonal_change(l.rows, l.decrease));
+  ASSERT_TRUE(stiff->factorize(l.stiff.values));
+  stiff->solve_approximate(b, again);
+  EXPECT_EQ(again, plain);
+}
+
+/// A change that would leave the matrix indefinite is refused and not applied; bad arguments throw.
+TEST(SparseCholesky, DiagonalChangeOfADefiniteMatrixIntoAnIndefiniteOneIsRefused) {
+  Lowering l = lowering(10, 30, 23);
+  const auto stiff = factorized(l.stiff, Ordering::amd, Factorization::supernodal);
+  const std::vector<double> b = random_vector(l.stiff.n, 24);
+  std::vector<double> plain, after;
+  stiff->solve_approximate(b, plain);
+  // Row 30's diagonal lowered past zero.
+  const auto diagonal = static_cast<std::size_t>(l.stiff.col_ptr[31] - 1);
+  l.decrease[1] = l.stiff.values[diagonal] + 1.0;
+  EXPECT_FALSE(stiff->set_diagonal_change(l.rows, l.decrease));
+  stiff->solve_approximate(b, after);
+  EXPECT_EQ(after, plain);
+  EXPECT_THROW(stiff->set_diagonal_change({0, 1}, {1.0}), std::invalid_argument);
+  EXPECT_THROW(stiff->set_diagonal_change({0}, {-1.0}), std::invalid_argument);
+  EXPECT_THROW(stiff->set_diagonal_change({l.stiff.n}, {1.0}), std::invalid_argument);
 }
 
 /// Precision::single: a float factorisation, solved to float accuracy, and its bfloat16 copy.
