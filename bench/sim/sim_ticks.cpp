@@ -50,8 +50,10 @@ int main(int argc, char** argv) try {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
     fmt::print(
-        "tick {} lift {} mm: {} Newton iterations, {} factorisations, {:.2f} ms, tool force {:.15g} N\n", k,
-        10 + k, r.newton_iterations, r.factorizations, ms, r.tool_force_n[0]);
+        "tick {} lift {} mm: {} Newton iterations, {} factorisations, {} PCG iterations, {:.2f} ms, tool "
+        "force "
+        "{:.15g} N\n",
+        k, 10 + k, r.newton_iterations, r.factorizations, r.pcg_iterations, ms, r.tool_force_n[0]);
   }
   FRAS_TOGGLE_COLLECT();
   fmt::print("{} mm mesh, {} tets: {:.2f} ms per tick\n", element_mm, s.mesh().tet_count(), total_ms / ticks);

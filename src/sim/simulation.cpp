@@ -198,7 +198,8 @@ struct TissueSimulation::Impl {
   bool factor_valid = false;      // the factor holds a definite matrix of the current pattern
   bool factor_projected = false;  // ... of the per-element projected Hessian (else the exact one)
   double factor_shift = 0.0;      // ... plus this τ on the diagonal (N/m), see newton()
-  int pcg_iterations = 0;
+  int pcg_iterations = 0;         // of the last pcg_solve
+  long pcg_total = 0;             // of all
   std::vector<double> pcg_residual, pcg_preconditioned, pcg_direction, pcg_product;  // PCG work
   // The nodal terms and the diagonal of the last factorised matrix, and the falls since (kNodalDrop).
   std::vector<double> factored_nodal, factored_diagonal;
@@ -734,6 +735,7 @@ struct TissueSimulation::Impl {
     pcg_iterations = 0;
     for (int k = 0; k < max_iterations; ++k) {
       ++pcg_iterations;
+      ++pcg_total;
       multiply(d, factor_shift, ad);
       double curvature = 0.0;
       for (std::size_t p = 0; p < nf; ++p) curvature += d[p] * ad[p];
@@ -1099,6 +1101,8 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   if (!moved && !s.need_solve && !s.solver.dynamic) {
     TickResult unchanged = s.result;
     unchanged.newton_iterations = 0;
+    unchanged.factorizations = 0;
+    unchanged.pcg_iterations = 0;
     unchanged.halvings = 0;
     unchanged.solved = false;
     unchanged.wall_ms = now_ms() - start_ms;
@@ -1110,7 +1114,7 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   const Eigen::VectorXd x_tick_start = s.x;
   const std::array<Eigen::Vector3d, 2> tip_start{s.grasp_tip[0], s.grasp_tip[1]};
   TickResult out;
-  const long factorizations_start = s.factorizations;
+  const long factorizations_start = s.factorizations, pcg_start = s.pcg_total;
   double fraction = 0.0, h = 1.0, residual = 0.0;
   Eigen::VectorXd resume;  // empty unless the last try stalled (see below)
   int depth = 0;
@@ -1201,6 +1205,7 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   s.result.newton_iterations = out.newton_iterations;
   s.result.halvings = out.halvings;
   s.result.factorizations = static_cast<int>(s.factorizations - factorizations_start);
+  s.result.pcg_iterations = static_cast<int>(s.pcg_total - pcg_start);
   s.result.wall_ms = now_ms() - start_ms;
   return s.result;
 }

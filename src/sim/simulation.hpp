@@ -55,6 +55,7 @@ struct TickResult {
   int newton_iterations = 0;      ///< over all sub-steps of this tick
   int halvings = 0;               ///< tool-increment halvings needed (0 = the full increment solved)
   int factorizations = 0;         ///< CHOLMOD numeric factorisations in this tick (incl. failed ones)
+  int pcg_iterations = 0;         ///< conjugate-gradient iterations of this tick's Newton steps
   double residual = 0.0;          ///< final free-node force residual / tissue weight
   double wall_ms = 0.0;
   bool solved = false;  ///< false when nothing changed and the previous state was returned
