@@ -49,12 +49,14 @@ constexpr double kStepTolerance = 1e-7;  // m
 // nonlinearity), so η = 0.1 costs no iterations and 1e-3 needed 2× the solves. A PCG stopped at
 // kPcgMaxIterations within kPcgAccept is still taken (its solves are not wasted) and the factor
 // renewed at the next iterate, as after a PCG that needed more than kPcgRefactorIterations (the
-// factor is stale: a fresh one costs less than the solves it saves); worse, or negative
+// factor is stale: a fresh one costs less than the solves it saves; 4 since the preconditioner
+// follows the barrier, see kNodalDrop: 322 PCG iterations and 6 factorisations over the bench's 30
+// default-mesh ticks against 385 and 5 at 6, 4.5 against 4.8 ms per tick); worse, or negative
 // curvature, refactorises at once. The convergence test itself (solver.tolerance) is unchanged.
 constexpr double kPcgTolerance = 0.1;
 constexpr int kPcgMaxIterations = 12;
 constexpr double kPcgAccept = 0.5;
-constexpr int kPcgRefactorIterations = 6;
+constexpr int kPcgRefactorIterations = 4;
 // The factorisations are in single precision (SparseCholesky::factorize, Precision::single: 3.3
 // against 5.2 ms on the default mesh, 22 against 38 ms on the fine one), so the step right after
 // one is PCG too, preconditioned by that fresh factor, to kFreshPcgTolerance: 2 iterations on the
@@ -65,15 +67,19 @@ constexpr int kPcgRefactorIterations = 6;
 // the way (on the fine mesh converting the float factor for solve() took ~8 ms).
 constexpr double kFreshPcgTolerance = 1e-3;
 constexpr int kFreshPcgMaxIterations = 50;
-// Nodes lifting off the support lose most of the barrier's stiffness (~100× the elastic one) within
-// a tick or two; the lagged factor still has it, so the preconditioned matrix has an eigenvalue far
-// below 1 per such node, which PCG pays for in iterations and, through kPcgRefactorIterations, in
-// refactorisations. Each lagged PCG therefore preconditions with the factored matrix whose
-// diagonal is lowered to the current nodal terms where they fell by more than kNodalDrop of that
-// diagonal (SparseCholesky::set_diagonal_change, exact by Woodbury), the kMaxNodalDrops largest
-// relative falls. On the bench's lift (30 default-mesh ticks): PCG iterations 521 → 365 and
-// factorisations 11 → 5 in the first measurement (BENCHMARKS.md); the nodal terms that rose
-// (nodes settling onto the support) changed nothing measurable, so only falls are followed.
+// Nodes lifting off the support lose the barrier's stiffness (near the support up to ~100× the
+// elastic one) within a tick or two; the lagged factor still has it, so the preconditioned matrix
+// has an eigenvalue well below 1 per such node, which PCG pays for in iterations and, through
+// kPcgRefactorIterations, in refactorisations: with the nodal terms of the current state in an
+// otherwise lagged factor, PCG took 390 instead of 521 iterations and 4 instead of 11
+// factorisations over the bench's 30 default-mesh ticks, with the elastic Hessian of the current
+// state and the lagged nodal terms 562 and 8 (probes). Each lagged PCG therefore preconditions with
+// the factored matrix whose diagonal is lowered to the current nodal terms where they fell by more
+// than kNodalDrop of that diagonal (SparseCholesky::set_diagonal_change, exact by Woodbury), the
+// kMaxNodalDrops largest relative falls: 385 iterations and 5 factorisations (kPcgRefactorIterations
+// 6), tool forces within the solver's tolerance of before. Following the terms that rose (nodes
+// settling onto the support) too changed nothing (521 and 11); falls above 0.03 gave 370 and 5, the
+// 128 largest 440 and 4 (BENCHMARKS.md).
 constexpr double kNodalDrop = 0.1;
 constexpr int kMaxNodalDrops = 64;
 // With a shifted or projected factor, the factor is also renewed while the residual falls by less
