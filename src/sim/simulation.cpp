@@ -526,9 +526,9 @@ struct TissueSimulation::Impl {
         const int count = static_cast<int>(std::min<std::ptrdiff_t>(kLanes, ntets - first));
         lanes.geometry = &lane_geometry[static_cast<std::size_t>(group)];
         LaneDeformation& known_deformation = deformation[static_cast<std::size_t>(group)];
-        if (known) {
-          static_cast<LaneDeformation&>(lanes) = known_deformation;
-        } else {
+        // F, det F and the energy: those cached of `at`, or computed here (and cached).
+        const LaneDeformation& d = known ? known_deformation : static_cast<const LaneDeformation&>(lanes);
+        if (!known) {
           for (int l = 0; l < kLanes; ++l) {
             // The last group's spare lanes repeat its last tet (their results are not used).
             const auto& tet = mesh.tets[static_cast<std::size_t>(first + std::min(l, count - 1))];
@@ -544,14 +544,14 @@ struct TissueSimulation::Impl {
           const std::ptrdiff_t e = first + l;
           const auto& tet = mesh.tets[static_cast<std::size_t>(e)];
           // Inverted or degenerate: det F = det(x_a − x_0) / det(X_a − X_0), the rest volume > 0.
-          const double J = lanes.J[l];
+          const double J = d.J[l];
           if (!(J > 0.0)) {
             // The pending tets' F is already cached: their Hessians must be too (kHessianReuse).
             if (pending_count > 0) flush_pending();
             thread_valid[static_cast<std::size_t>(t)] = 0;
             return;
           }
-          local_energy += lanes.energy[l];
+          local_energy += d.energy[l];
           if (want_gradient) {
             for (int a = 0; a < 4; ++a) {
               double* node = g.data() + 3 * tet[static_cast<std::size_t>(a)];
@@ -560,7 +560,7 @@ struct TissueSimulation::Impl {
           }
           if (!want_hessian) continue;
           Mat3 f;
-          for (int k = 0; k < 9; ++k) f.data()[k] = lanes.f[k][l];
+          for (int k = 0; k < 9; ++k) f.data()[k] = d.f[k][l];
           if (!lazy) {
             material->element_at(lanes.geometry->tet(l), f, nullptr, nullptr, &element_hessian,
                                  project_hessian);
@@ -573,7 +573,7 @@ struct TissueSimulation::Impl {
             continue;
           cached = f;
           pending.geometry.set(pending_count, lanes.geometry->tet(l));
-          for (int k = 0; k < 9; ++k) pending.f[k][pending_count] = lanes.f[k][l];
+          for (int k = 0; k < 9; ++k) pending.f[k][pending_count] = d.f[k][l];
           pending_tets[static_cast<std::size_t>(pending_count)] = e;
           if (++pending_count == kLanes) flush_pending();
         }
