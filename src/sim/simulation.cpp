@@ -691,6 +691,50 @@ struct TissueSimulation::Impl {
                         : cholesky->factorize(csc_values, Precision::single);
   }
 
+  /// With no Dirichlet node, quasi-statically on the frictionless support, sliding and turning in the
+  /// plane cost nothing: x and y translation and rotation about the vertical axis are exact
+  /// symmetries of the energy (elastic, gravity, barrier), so the net in-plane force and torque
+  /// vanish and an exact Newton step of the regularised Hessian (kRegularisation: the mass metric) has
+  /// no mass-weighted component along them. An inexact one (PCG to η, a lagged factor) has, and the
+  /// line search cannot see it, the energy being flat that way: a tissue settling under gravity
+  /// without APs slid 8–16 mm and turned, and whether `fras sim`'s grasp caught 6 or 8 nodes depended
+  /// on the solver's round-off (measured). Removed from every step, that component cannot accumulate;
+  /// the step's descent, g · step, is unchanged (g has none of it).
+  void remove_rigid_slide(std::vector<double>& step) const {
+    if (solver.dynamic || !support || free_dofs.size() != static_cast<std::size_t>(3 * n)) return;
+    double total = 0.0, cx = 0.0, cy = 0.0;
+    for (int i = 0; i < n; ++i) {
+      total += mass(i);
+      cx += mass(i) * x(3 * i);
+      cy += mass(i) * x(3 * i + 1);
+    }
+    if (!(total > 0.0)) return;
+    cx /= total;
+    cy /= total;
+    // Components along the M-orthogonal modes: translations, and the rotation (−ry, rx) about the
+    // mass centroid.
+    double tx = 0.0, ty = 0.0, turn = 0.0, inertia = 0.0;
+    const auto at = [&](int dof) -> double& {
+      return step[static_cast<std::size_t>(free_index[static_cast<std::size_t>(dof)])];
+    };
+    for (int i = 0; i < n; ++i) {
+      const double m = mass(i), rx = x(3 * i) - cx, ry = x(3 * i + 1) - cy;
+      const double sx = at(3 * i), sy = at(3 * i + 1);
+      tx += m * sx;
+      ty += m * sy;
+      turn += m * (rx * sy - ry * sx);
+      inertia += m * (rx * rx + ry * ry);
+    }
+    tx /= total;
+    ty /= total;
+    const double w = inertia > 0.0 ? turn / inertia : 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double rx = x(3 * i) - cx, ry = x(3 * i + 1) - cy;
+      at(3 * i) -= tx - w * ry;
+      at(3 * i + 1) -= ty + w * rx;
+    }
+  }
+
   /// Lowers the lagged factor's diagonal to the current nodal terms where they fell (kNodalDrop).
   /// Where the lowered matrix would not be definite (an exact Hessian that only the barrier made
   /// definite) the factor stays as it is.
@@ -891,6 +935,7 @@ struct TissueSimulation::Impl {
         if (!(pcg_solve(rhs, step, kFreshPcgTolerance, kFreshPcgMaxIterations) <= kFreshPcgTolerance))
           cholesky->solve(rhs, step);
       }
+      remove_rigid_slide(step);
       ++iterations;
       double descent = 0.0, alpha_cap = std::numeric_limits<double>::infinity(), step_max = 0.0;
       for (int p = 0; p < nf; ++p) {

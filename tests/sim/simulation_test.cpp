@@ -124,6 +124,27 @@ TEST(StaticBalance, RestingTissueLiesInTheContactLayer) {
   EXPECT_GT(high, 0.0) << "the barrier carries the tissue above the plane";
 }
 
+TEST(StaticBalance, SettlingWithoutAttachmentsDoesNotSlide) {
+  // Without APs or a grasp, sliding and turning on the frictionless support cost no energy; the
+  // tissue compresses under its weight (~1.6 %) and spreads by Poisson (~0.4 mm at the edges) but
+  // does not move as a whole. Inexact Newton steps used to slide it 8–16 mm (solver-dependent).
+  Config c;
+  c.solver.threads = 1;
+  const TetMesh mesh = make_box_mesh(c.tissue);
+  TissueSimulation s(c, mesh, {});
+  ASSERT_TRUE(s.step({Vec3::Zero(), Vec3::Zero()}).solved);
+  const auto p = s.positions_mm();
+  double spread = 0.0, centre = 1e300;
+  for (std::size_t v = 0; v < p.size(); ++v) {
+    const Vec3& rest = mesh.rest_mm[v];
+    const double moved = std::hypot(p[v].x() - rest.x(), p[v].y() - rest.y());
+    spread = std::max(spread, moved);
+    if (std::hypot(rest.x(), rest.y()) < 1e-9) centre = std::min(centre, moved);
+  }
+  EXPECT_LT(centre, 0.01) << "the node columns at the centre, in-plane, mm";
+  EXPECT_LT(spread, 1.0) << "the largest in-plane displacement, mm";
+}
+
 TEST(StaticBalance, HangingFromOneGraspToolForceEqualsTheWeight) {
   Config c = small_config(20.0, 20.0);
   c.tissue.support = false;
