@@ -400,6 +400,7 @@ struct SparseCholesky::Impl {
   template <class Real>
   bool numeric(const double* values, Real* lx, Real* c);
   void make_approximate();
+  void forward_step(int sn, float* y);
   int change_column(int row);
   double gram(int a, int b);
   void apply_change(float* y);
@@ -505,7 +506,6 @@ void SparseCholesky::Impl::prepare_numeric() {
   }
   inverse_perm.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) inverse_perm[static_cast<std::size_t>(perm[k])] = k;
-  const std::vector<int>& inverse = inverse_perm;
   change_slot.assign(static_cast<std::size_t>(n), -1);
   change_scratch.assign(static_cast<std::size_t>(n), 0.0f);
   // Entry (i, j), i ≤ j, of A is entry (r, c) = (max, min) of the permuted lower triangle: column
@@ -517,7 +517,8 @@ void SparseCholesky::Impl::prepare_numeric() {
   std::vector<std::size_t> entry_slot(entries);
   for (int j = 0; j < n; ++j) {
     for (int k = col_ptr[j]; k < col_ptr[j + 1]; ++k) {
-      const int a = inverse[static_cast<std::size_t>(row_index[k])], b = inverse[static_cast<std::size_t>(j)];
+      const int a = inverse_perm[static_cast<std::size_t>(row_index[k])],
+                b = inverse_perm[static_cast<std::size_t>(j)];
       const int r = std::max(a, b), col = std::min(a, b);
       const int sn = column_super[static_cast<std::size_t>(col)];
       const int* first = rows + pi[sn];
@@ -709,6 +710,20 @@ void SparseCholesky::Impl::make_approximate() {
   approximate_current = true;
 }
 
+/// Supernode sn's step of the forward solve L̃ z = y (permuted order): y₁ = L̃₁₁⁻¹ y₁ at its columns,
+/// y₂ −= L̃₂₁ y₁ at its rows below.
+void SparseCholesky::Impl::forward_step(int sn, float* y) {
+  const auto [nsuper, super, pi, px, rows, perm] = supernodes(*factor);
+  const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
+  float* w = approximate_work.data();
+  std::copy(y + k1, y + k1 + ncol, w);
+  std::fill(w + ncol, w + nrow + kFloats, 0.0f);
+  supernode_forward(nrow, ncol, approximate_values.data() + px[sn], w);
+  std::copy(w, w + ncol, y + k1);
+  const int* r = rows + pi[sn] + ncol;
+  for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
+}
+
 /// The slot of row's column w = L̃⁻¹ e_row (permuted), computed on first use: solve_approximate's
 /// forward solve restricted to the supernodes it reaches, the path from the row's supernode to the
 /// root (a supernode's rows below its columns are rows of its ancestors; the first one is in its
@@ -719,21 +734,16 @@ int SparseCholesky::Impl::change_column(int row) {
   const auto [nsuper, super, pi, px, rows, perm] = supernodes(*factor);
   ChangeColumn column;
   float* y = change_scratch.data();
-  float* w = approximate_work.data();
   const int k = inverse_perm[static_cast<std::size_t>(row)];
   y[k] = 1.0f;
   for (int sn = column_super[static_cast<std::size_t>(k)]; sn >= 0;) {
-    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    std::copy(y + k1, y + k1 + ncol, w);
-    std::fill(w + ncol, w + nrow + kFloats, 0.0f);
-    supernode_forward(nrow, ncol, approximate_values.data() + px[sn], w);
-    const int* r = rows + pi[sn] + ncol;
-    for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
+    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn];
+    forward_step(sn, y);
     column.path.push_back(sn);
     column.offset.push_back(static_cast<int>(column.values.size()));
-    column.values.insert(column.values.end(), w, w + ncol);
+    column.values.insert(column.values.end(), y + k1, y + k1 + ncol);
     std::fill(y + k1, y + k1 + ncol, 0.0f);
-    sn = below > 0 ? column_super[static_cast<std::size_t>(r[0])] : -1;
+    sn = nrow > ncol ? column_super[static_cast<std::size_t>(rows[pi[sn] + ncol])] : -1;
   }
   slot = static_cast<int>(change_columns.size());
   change_columns.push_back(std::move(column));
@@ -849,15 +859,7 @@ void SparseCholesky::solve_approximate(const std::vector<double>& b, std::vector
   for (int k = 0; k < n_; ++k) y[k] = static_cast<float>(b[static_cast<std::size_t>(perm[k])]);
   // Supernode columns k1..k1+ncol, rows: those columns, then `below` rows listed in L.s.
   // Forward (L z = y): z₁ = L₁₁⁻¹ y₁, y₂ −= L₂₁ z₁.
-  for (int sn = 0; sn < nsuper; ++sn) {
-    const int k1 = super[sn], ncol = super[sn + 1] - k1, nrow = pi[sn + 1] - pi[sn], below = nrow - ncol;
-    std::copy(y + k1, y + k1 + ncol, w);
-    std::fill(w + ncol, w + nrow + kFloats, 0.0f);
-    supernode_forward(nrow, ncol, lx + px[sn], w);
-    std::copy(w, w + ncol, y + k1);
-    const int* r = rows + pi[sn] + ncol;
-    for (int i = 0; i < below; ++i) y[r[i]] += w[ncol + i];
-  }
+  for (int sn = 0; sn < nsuper; ++sn) m.forward_step(sn, y);
   if (!m.change_active.empty()) m.apply_change(y);
   // Backward (Lᵀ x = z): x₁ = L₁₁⁻ᵀ (z₁ − L₂₁ᵀ x₂).
   for (int sn = nsuper - 1; sn >= 0; --sn) {
