@@ -21,6 +21,10 @@ packages=(
   gringo
   libopenmpi-dev openmpi-bin
   gnuplot-nox clang-format clang-tidy dpkg-dev
+  libpugixml-dev libcpp-httplib-dev
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  clang libclang-rt-14-dev
+  chromium nodejs
 )
 
 sudo_cmd=()
@@ -66,14 +70,18 @@ if [[ ! -f "$hdr" || ! -f "${deps}/clingo/clingo.hh" || "$(header_version "$hdr"
   trap 'rm -rf "$work"' EXIT
   mkdir -p "$work/etc/sources.list.d" "$work/etc/preferences.d" "$work/state/lists/partial" \
            "$work/cache/archives/partial"
-  # A private deb-src entry mirroring the system's Debian sources (URIs and suites).
-  uris="http://deb.debian.org/debian"
-  suites="bookworm bookworm-updates"
+  # A private deb-src entry mirroring the system's configured Debian sources (URIs and suites of
+  # the first deb822 stanza, or of the first "deb" line of sources.list). No host is assumed.
+  uris="" suites=""
   if [[ -f /etc/apt/sources.list.d/debian.sources ]]; then
-    u=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources)
-    s=$(awk '/^Suites:/ {$1=""; print; exit}' /etc/apt/sources.list.d/debian.sources)
-    [[ -n "$u" ]] && uris="$u"
-    [[ -n "$s" ]] && suites="$s"
+    uris=$(awk '/^URIs:/ {print $2; exit}' /etc/apt/sources.list.d/debian.sources)
+    suites=$(awk '/^Suites:/ {$1=""; print; exit}' /etc/apt/sources.list.d/debian.sources)
+  elif [[ -f /etc/apt/sources.list ]]; then
+    read -r uris suites < <(awk '$1 == "deb" && $2 !~ /^\[/ {print $2, $3; exit}' /etc/apt/sources.list) || true
+  fi
+  if [[ -z "$uris" || -z "$suites" ]]; then
+    echo "setup: error: no Debian package source configured (/etc/apt/sources.list.d/debian.sources or /etc/apt/sources.list): needed to fetch the gringo source package for clingo's headers" >&2
+    exit 1
   fi
   cat >"$work/etc/sources.list.d/src.sources" <<SRC
 Types: deb-src
