@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -87,6 +88,28 @@ SituationAwareness::SituationAwareness(const AwarenessConfig& awareness, const F
                     "be under the tissue (for a tissue thicker than that, set awareness.close_points: all)",
                     awareness.close_radius_mm, mm3(initial.roi_mm)));
   }
+  // Block points: the top node nearest each block centre at rest, followed from then on.
+  if (initial.top_points_mm.empty()) throw InputError("observation: no top-surface points (P_t is empty)");
+  const std::vector<Vec3>& rest = initial.rest_top_points_mm.size() == initial.top_points_mm.size()
+                                      ? initial.rest_top_points_mm
+                                      : initial.top_points_mm;
+  require_finite(rest, "top-surface node at rest");
+  top_count_ = rest.size();
+  for (int j = 1; j <= grid_.n(); ++j) {
+    for (int i = 1; i <= grid_.n(); ++i) {
+      const Vec3 centre = grid_.centre({i, j});
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < rest.size(); ++k) {
+        const double d = xy_distance_sq(rest[k], centre);
+        if (d < best) {
+          best = d;
+          nearest = k;
+        }
+      }
+      block_nodes_.push_back(nearest);
+    }
+  }
 }
 
 std::pair<std::size_t, std::size_t> SituationAwareness::visible_count(
@@ -108,8 +131,10 @@ std::pair<std::size_t, std::size_t> SituationAwareness::visible_count(
 
 Context SituationAwareness::compute_fluents(const TissueObservation& observation,
                                             const RobotState& robot) const {
-  if (observation.top_points_mm.empty())
-    throw InputError("observation: no top-surface points (P_t is empty)");
+  if (observation.top_points_mm.size() != top_count_) {
+    throw InputError(fmt::format("observation: {} top-surface points, but the block points were chosen on {}",
+                                 observation.top_points_mm.size(), top_count_));
+  }
   require_finite(observation.top_points_mm, "top-surface node");
   for (Arm arm : kArms) {
     if (!robot.tip_mm[arm_index(arm)].allFinite() || !std::isfinite(robot.jaw_deg[arm_index(arm)])) {
@@ -145,15 +170,7 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
     for (int i = 1; i <= grid_.n(); ++i) {
       BlockFacts block;
       block.id = {i, j};
-      const Vec3 centre = grid_.centre(block.id);
-      double best = std::numeric_limits<double>::infinity();
-      for (const Vec3& p : observation.top_points_mm) {
-        const double d = xy_distance_sq(p, centre);
-        if (d < best) {
-          best = d;
-          block.point_mm = p;
-        }
-      }
+      block.point_mm = observation.top_points_mm[block_nodes_[context.blocks.size()]];
       // Lines 16–17.
       block.above_roi = roi_block == block.id;
       // Lines 19–20, with the kinematic check.
@@ -170,6 +187,8 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
       }
       // Lines 22–23.
       block.fixed = fixed[static_cast<std::size_t>((j - 1) * grid_.n() + (i - 1))];
+      block.failed =
+          std::find(failed_blocks_.begin(), failed_blocks_.end(), block.id) != failed_blocks_.end();
       context.blocks.push_back(std::move(block));
     }
   }
@@ -185,8 +204,13 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
         facts.at = block.id;
       }
     }
-    if (facts.at && facts.closed_gripper) facts.in_hand = facts.at;
+    // Lines 29–30: the tissue in hand is the block grasped, as long as the jaw stays closed.
+    if (facts.closed_gripper)
+      facts.in_hand = grasped_block_[arm_index(arm)] ? grasped_block_[arm_index(arm)] : facts.at;
+    facts.max_height = max_height_[arm_index(arm)];
+    facts.moved = moved_[arm_index(arm)];
   }
+  context.ignore_aps = ignore_aps_;
   return context;
 }
 
@@ -204,6 +228,65 @@ bool SituationAwareness::check_failure(const TissueObservation& observation, Arm
   const double force = measured_force_n(observation, arm);
   if (force_.limit_n == 0.0) return false;  // ε = 0: no limit (Scenario nolimit)
   return force >= force_.limit_n;
+}
+
+std::optional<std::string> SituationAwareness::action_failure(const TissueObservation& observation,
+                                                              const Action& action, double lift_mm) {
+  const int arm = arm_index(action.arm);
+  const double force = measured_force_n(observation, action.arm);
+  if (action.kind == ActionKind::pull && check_failure(observation, action.arm)) {
+    max_height_[arm] = true;
+    return fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force, force_.limit_n,
+                       lift_mm);
+  }
+  if (action.kind != ActionKind::move || force_.limit_n == 0.0) return std::nullopt;
+  if (move_start_force_n_ < 0.0) move_start_force_n_ = force;
+  const double start = std::max(force_.limit_n, move_start_force_n_);
+  if (force < start + 0.1 * force_.limit_n) return std::nullopt;
+  max_height_[arm] = true;
+  return fmt::format("force limit during the lateral move: {:.3f} N, 10% of ε above its start at {:.3f} N",
+                     force, start);
+}
+
+void SituationAwareness::note_action_start(const Action& /*action*/) {
+  move_start_force_n_ = -1.0;
+}
+
+void SituationAwareness::note_grasp(Arm arm, const Context& after, std::optional<BlockId> target,
+                                    bool captured) {
+  ignore_aps_ = false;  // Scenario C ignores the APs for the first grasp only
+  if (!captured) {
+    if (target) note_failed(*target);
+    return;
+  }
+  grasped_block_[arm_index(arm)] = target ? target : after.arms[arm_index(arm)].at;
+}
+
+void SituationAwareness::note_release(Arm arm, std::optional<BlockId> target) {
+  // The tissue slips out as the jaws open; the block is not chosen again (Scenario C).
+  const std::optional<BlockId> held =
+      grasped_block_[arm_index(arm)] ? grasped_block_[arm_index(arm)] : target;
+  if (held) note_failed(*held);
+  grasped_block_[arm_index(arm)].reset();
+  max_height_[arm_index(arm)] = false;
+  moved_[arm_index(arm)] = false;
+}
+
+void SituationAwareness::note_completed_without_exposure(Arm arm) {
+  max_height_[arm_index(arm)] = true;  // pulled to h (or moved) and still hidden: no higher
+}
+
+void SituationAwareness::note_moved(Arm arm) {
+  moved_[arm_index(arm)] = true;
+}
+
+void SituationAwareness::note_failed(BlockId block) {
+  if (std::find(failed_blocks_.begin(), failed_blocks_.end(), block) == failed_blocks_.end())
+    failed_blocks_.push_back(block);
+}
+
+void SituationAwareness::set_ignore_aps_until_first_grasp(bool on) {
+  ignore_aps_ = on;
 }
 
 Vec3 SituationAwareness::compute_target(const Action& action, const Context& context,

@@ -8,8 +8,12 @@
 ///   (TissueObservation::top_points_mm; with awareness.close_points = all, every FE node), strictly
 ///   within close_radius of p_ROI at task start (Alg. 1 line 3), tracked by index.
 /// - Blocks are the N × N cells of the rest x–y extent (x_min…x_max, y_min…y_max); a point on a
-///   border belongs to the higher-index block (BlockGrid). The block point is the current
-///   top-surface node nearest the block centre in x–y (ties: lowest node index).
+///   border belongs to the higher-index block (BlockGrid). The block point is a material point of
+///   the tissue: the top-surface node nearest the block centre in x–y at rest (ties: lowest node
+///   index), chosen once and followed as the tissue deforms, so that a grasped block stays the
+///   tissue that was grasped through pulls and lateral moves. The cells themselves stay where they
+///   are at rest: fixed(b) and above_roi(b) are read on them, since the APs and p_ROI lie on the
+///   anatomy under the tissue and do not move with it.
 /// - fixed(b): an AP disc centre (TissueObservation::attachment_points_mm, x–y) lies in b. The
 ///   scenario generator puts exactly one disc in each chosen block, its radius at most half a
 ///   block, so fixed blocks are exactly the f · N² chosen blocks; discs spilling over a border do
@@ -18,7 +22,13 @@
 ///   PSM1; the block is then refused (no arm) if the reach check of A_j names a reason. There is
 ///   no fallback to the other arm (Alg. 2 line 19 assigns one arm per block).
 /// - at(A_i, b): ||p_i − b||₂ < at_radius with b the 3-D block point; when several blocks
-///   qualify, the nearest. in_hand(A_i, b): at(A_i, b) and the jaw below jaw_closed_deg.
+///   qualify, the nearest. in_hand(A_i, b): the block whose tissue A_i grasped (remembered from the
+///   grasp) while the jaw stays below jaw_closed_deg, or at(A_i, b) with the jaw closed.
+/// - What the loop must remember between contexts (Alg. 1 keeps it implicit): max_height(A) after
+///   the force limit stopped A or a pull/move of A ended with the ROI still covered; moved(A) after
+///   A's lateral move; failed(b) for a block released (wherever the tool then is), a grasp that
+///   captured nothing, or a plan the supervisor vetoed; Scenario C's first-grasp flag. The
+///   note_*() calls record these events, compute_fluents() puts them into the context.
 /// - visible_ROI: |P_v| / |P_close| > δ strictly (Alg. 2 line 6), P_v = points of P_close now
 ///   strictly farther than close_radius from p_ROI (line 4).
 
@@ -53,8 +63,8 @@ class SituationAwareness {
                      const TissueObservation& initial, std::array<double, 2> arm_base_y_mm,
                      ReachCheck reach_check = {});
 
-  /// Alg. 2: the context fluents for the current state. Leaves ArmFacts::max_height,
-  /// BlockFacts::failed and Context::ignore_aps false (the episode loop sets them).
+  /// Alg. 2: the context fluents for the current state, with the remembered ones (max_height,
+  /// moved, failed, ignore_aps) from the note_*() events so far.
   /// @throws InputError when the node count differs from the initial observation;
   ///         SimulationError for a non-finite point.
   Context compute_fluents(const TissueObservation& observation, const RobotState& robot) const;
@@ -64,6 +74,25 @@ class SituationAwareness {
   /// paper's max nodal force (force.measure = max_node). ε = 0 disables the check.
   /// @throws SimulationError for a non-finite force.
   bool check_failure(const TissueObservation& observation, Arm arm) const;
+
+  /// The failure flag of Alg. 1 for the running action, checked every tick: during pull the force
+  /// limit (check_failure); during move (fras's guard: the lateral move drags the lifted tissue and
+  /// can load the APs more than the pull did) the force rising 10% of ε above the larger of ε and
+  /// the force at the move's start, which is at the limit since that is why the move was planned.
+  /// Other actions are not guarded. Records max_height(A) when it trips.
+  /// @returns why the action must stop, or nullopt.
+  std::optional<std::string> action_failure(const TissueObservation& observation, const Action& action,
+                                            double lift_mm);
+
+  /// Events the context must remember (see the header comment).
+  void note_action_start(const Action& action);
+  void note_grasp(Arm arm, const Context& after, std::optional<BlockId> target, bool captured);
+  void note_release(Arm arm, std::optional<BlockId> target);
+  void note_completed_without_exposure(Arm arm);
+  void note_moved(Arm arm);
+  void note_failed(BlockId block);
+  /// Scenario C: the first grasp ignores the APs (reasoner.ignore_aps_first_grasp).
+  void set_ignore_aps_until_first_grasp(bool on);
   /// The force check_failure compares with ε, N.
   double measured_force_n(const TissueObservation& observation, Arm arm) const;
 
@@ -94,8 +123,18 @@ class SituationAwareness {
   Vec3 roi_mm_;
   std::size_t node_count_;
   std::vector<std::size_t> p_close_;
+  std::size_t top_count_ = 0;             ///< |P_t|
+  std::vector<std::size_t> block_nodes_;  ///< per block, index into P_t of its material point
   std::array<double, 2> arm_base_y_mm_;
   ReachCheck reach_check_;
+
+  // Remembered between contexts.
+  std::array<bool, 2> max_height_{false, false};
+  std::array<bool, 2> moved_{false, false};
+  std::array<std::optional<BlockId>, 2> grasped_block_;
+  std::vector<BlockId> failed_blocks_;
+  bool ignore_aps_ = false;
+  double move_start_force_n_ = -1.0;  ///< force at the running move's first tick; < 0 before it
 };
 
 }  // namespace fras::awareness

@@ -2,25 +2,114 @@
 /// The FRAS loop of the paper's Fig. 2 as one episode: situation awareness → task reasoner →
 /// motion control → simulated PSMs → FE tissue simulation → situation awareness.
 
+#include "awareness/situation_awareness.hpp"
 #include "core/config.hpp"
 #include "framework/episode.hpp"
+#include "framework/scenario.hpp"
 #include "framework/trace.hpp"
+#include "framework/world.hpp"
+#include "reasoner/reasoner.hpp"
 
+#include <chrono>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 
+namespace fras::sim {
+class VtkSeriesWriter;
+}
+
 namespace fras::framework {
+
+enum class PlanVerdict { approve, reject };
+
+/// The supervisor's hold on the loop (Fig. 2's expert supervisor: the console, a test, a script).
+/// The default never interferes.
+class EpisodeControl {
+ public:
+  virtual ~EpisodeControl() = default;
+  /// Called before every control tick; may block (pause, pacing).
+  /// @returns false to abort the episode now: motion stops, the episode ends "aborted by the
+  ///          supervisor", observers get on_end as usual.
+  virtual bool before_tick(int /*tick*/, double /*t_s*/) { return true; }
+  /// Called with each new plan before it runs. reject: the plan's grasp block is marked failed and
+  /// the reasoner re-plans (a re-plan whose trigger says the supervisor vetoed the plan).
+  virtual PlanVerdict review_plan(const Context& /*context*/, const Plan& /*plan*/) {
+    return PlanVerdict::approve;
+  }
+};
 
 struct EpisodeOptions {
   ScenarioKind scenario = ScenarioKind::standard;
   std::uint64_t seed = 1;
   std::string vtk_dir;                  ///< "" = no VTU/PVD output
   EpisodeObserver* observer = nullptr;  ///< trace, recorder; may be null
+  EpisodeControl* control = nullptr;    ///< supervisor; may be null
   double max_episode_s = 600.0;         ///< simulated-time safety stop
 };
 
+/// One episode as an object. run() is the Fig. 2 loop; sense(), plan() and execute() are its
+/// steps, public so that a caller (the Python environment, a test) can drive the loop itself.
+/// The result is a function of (config, scenario, seed) and the actions executed.
+class Episode {
+ public:
+  /// Builds the environment of `options.seed`, the world, awareness and the reasoner for
+  /// scenario_config(config, options.scenario).
+  /// @throws InputError for a bad config, mesh or environment.
+  Episode(const Config& config, const EpisodeOptions& options);
+  ~Episode();
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
+  /// Sense → plan → act until the reasoner finds the goal reached or gives up, then finish().
+  EpisodeResult run();
+
+  /// Situation awareness (Alg. 1–2) on the current state, with the remembered fluents.
+  Context sense() const;
+  /// The task reasoner on the current context; reported to the observers with `trigger`.
+  Plan plan(const std::string& trigger);
+  /// Motion control runs the action's primitive tick by tick on the simulated PSMs and tissue,
+  /// with the failure check of Alg. 1.
+  /// @returns why a re-plan is needed (force limit, refused target, missing expected effect,
+  ///          abort), or nothing when the action had its expected effect.
+  std::optional<std::string> execute(const Action& action);
+  /// Ends the episode: final visibility, timings, observers' on_end. Call once.
+  EpisodeResult finish(const std::string& end_reason);
+
+  bool aborted() const { return aborted_; }
+  int ticks() const { return ticks_; }
+  double t_s() const { return t_s_; }
+  const Config& config() const { return config_; }
+  const Environment& environment() const { return environment_; }
+  const World& world() const { return world_; }
+  const awareness::SituationAwareness& awareness() const { return awareness_; }
+
+ private:
+  std::optional<std::string> missing_effect(const Action& action, const Context& after);
+  double report_tick(const Action& action, double progress, const TissueObservation& observation,
+                     double lift_mm);
+
+  Config config_;
+  EpisodeOptions options_;
+  Environment environment_;
+  World world_;
+  awareness::SituationAwareness awareness_;
+  reasoner::Reasoner reasoner_;
+  std::unique_ptr<sim::VtkSeriesWriter> vtk_;
+  EpisodeObserver silent_;
+  EpisodeObserver* observer_ = &silent_;
+  EpisodeControl no_control_;
+  EpisodeControl* control_ = &no_control_;
+  EpisodeResult result_;
+  Context last_context_;  ///< the context of the last plan() call
+  std::chrono::steady_clock::time_point start_;
+  bool aborted_ = false;
+  int ticks_ = 0, solved_ticks_ = 0, plans_ = 0;
+  double t_s_ = 0.0, sim_ms_ = 0.0;
+};
+
 /// Runs one episode of `options.scenario` on the environment of `options.seed`.
-/// The result is a function of (config, scenario, seed) only.
 /// @throws InputError for a bad config, mesh or environment; a simulation failure inside the
 ///         episode ends it with a "safe stop" reason instead.
 EpisodeResult run_episode(const Config& config, const EpisodeOptions& options);

@@ -120,7 +120,7 @@ TEST(SituationAwareness, GripperIsClosedStrictlyBelowTheJawThreshold) {
   EXPECT_FALSE(c.arms[1].closed_gripper);
 }
 
-TEST(SituationAwareness, BlockPointIsTheTopNodeNearestTheCentre) {
+TEST(SituationAwareness, BlockPointIsTheTopNodeNearestTheCentreAtRest) {
   TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
   Context c = sa.compute_fluents(o, parked());
@@ -128,14 +128,46 @@ TEST(SituationAwareness, BlockPointIsTheTopNodeNearestTheCentre) {
   EXPECT_EQ(c.grid, 5);
   EXPECT_TRUE(c.block({2, 4}).point_mm.isApprox(Vec3(-20.0, 24.0, 5.0)));
   EXPECT_EQ(c.blocks[c.index({2, 4})].id, (BlockId{2, 4}));
-  // Deform: the node at the centre of block (4,2) is lifted and shifted 1 mm, another node moves
-  // to 0.5 mm of the centre. Nearest in x–y of the current positions, whatever its height.
+}
+
+TEST(SituationAwareness, BlockPointIsAMaterialPointFollowedAsTheTissueDeforms) {
+  TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
+  const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
+  // The node at the centre of block (4,2) is carried 30 mm sideways and lifted; another node moves
+  // onto the centre. The block point stays the tissue chosen at rest, wherever it is now.
   for (Vec3& p : o.top_points_mm) {
-    if (p.isApprox(Vec3(20.0, -24.0, 5.0))) p = Vec3(21.0, -24.0, 40.0);
-    if (p.isApprox(Vec3(25.0, -24.0, 5.0))) p = Vec3(20.0, -23.5, 30.0);
+    if (p.isApprox(Vec3(20.0, -24.0, 5.0))) p = Vec3(-10.0, -24.0, 40.0);
+    if (p.isApprox(Vec3(25.0, -24.0, 5.0))) p = Vec3(20.0, -24.0, 30.0);
   }
-  c = sa.compute_fluents(o, parked());
-  EXPECT_TRUE(c.block({4, 2}).point_mm.isApprox(Vec3(20.0, -23.5, 30.0)));
+  const Context c = sa.compute_fluents(o, parked());
+  EXPECT_TRUE(c.block({4, 2}).point_mm.isApprox(Vec3(-10.0, -24.0, 40.0)));
+  // fixed and above_roi stay on the cells at rest: the ROI is still under block (3,3).
+  EXPECT_TRUE(c.block({3, 3}).above_roi);
+}
+
+TEST(SituationAwareness, GraspedBlockStaysInHandWhereverTheTissueIsCarried) {
+  TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
+  SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
+  RobotState r = parked();
+  r.tip_mm[0] = Vec3(20.0, 24.0, 5.0);  // at block (4,4)'s point
+  r.jaw_deg[0] = 10.0;
+  sa.note_grasp(Arm::psm1, sa.compute_fluents(o, r), BlockId{4, 4}, true);
+  // The grasp lifts the block's tissue 20 mm and carries it 25 mm toward the ROI.
+  for (Vec3& p : o.top_points_mm) {
+    if (p.isApprox(Vec3(20.0, 24.0, 5.0))) p = Vec3(-5.0, 24.0, 25.0);
+  }
+  r.tip_mm[0] = Vec3(-5.0, 24.0, 25.0);
+  Context c = sa.compute_fluents(o, r);
+  EXPECT_EQ(c.arms[0].at, (BlockId{4, 4}));
+  EXPECT_EQ(c.arms[0].in_hand, (BlockId{4, 4}));
+  // Released elsewhere: the grasped block is marked failed, not the one under the tool.
+  r.tip_mm[0] = Vec3(-20.0, 24.0, 5.0);
+  sa.note_release(Arm::psm1, std::nullopt);
+  r.jaw_deg[0] = 60.0;
+  c = sa.compute_fluents(o, r);
+  EXPECT_TRUE(c.block({4, 4}).failed);
+  EXPECT_FALSE(c.block({2, 4}).failed);
+  EXPECT_FALSE(c.arms[0].in_hand);
 }
 
 TEST(SituationAwareness, AboveRoiMarksTheBlockHoldingTheRoi) {
@@ -248,12 +280,47 @@ TEST(SituationAwareness, AtPicksTheNearestOfSeveralBlocksInRange) {
   EXPECT_EQ(c.arms[0].at, (BlockId{6, 6}));
 }
 
-TEST(SituationAwareness, LoopOwnedFluentsStayUnset) {
+TEST(SituationAwareness, RememberedFluentsStartUnset) {
   const TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
   const Context c = sa.compute_fluents(o, parked());
   EXPECT_FALSE(c.arms[0].max_height || c.arms[1].max_height || c.ignore_aps);
   for (const BlockFacts& b : c.blocks) EXPECT_FALSE(b.failed);
+}
+
+TEST(SituationAwareness, RemembersForceStopsMovesFailedGraspsAndTheFirstGraspOfScenarioC) {
+  TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
+  SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
+  sa.set_ignore_aps_until_first_grasp(true);
+  EXPECT_TRUE(sa.compute_fluents(o, parked()).ignore_aps);
+  sa.note_grasp(Arm::psm2, sa.compute_fluents(o, parked()), BlockId{2, 2}, false);  // captured nothing
+  Context c = sa.compute_fluents(o, parked());
+  EXPECT_FALSE(c.ignore_aps);
+  EXPECT_TRUE(c.block({2, 2}).failed);
+  Action pull;
+  pull.kind = ActionKind::pull;
+  pull.block = BlockId{4, 4};
+  o.tool_force_n = {0.49, 0.0};
+  EXPECT_FALSE(sa.action_failure(o, pull, 10.0));
+  o.tool_force_n = {0.5, 0.0};
+  EXPECT_TRUE(sa.action_failure(o, pull, 11.0));
+  EXPECT_TRUE(sa.compute_fluents(o, parked()).arms[0].max_height);
+  // The lateral move starts at the limit and is stopped 10% of ε above its start.
+  Action move;
+  move.kind = ActionKind::move;
+  move.block = BlockId{3, 3};
+  sa.note_action_start(move);
+  o.tool_force_n = {0.6, 0.0};
+  EXPECT_FALSE(sa.action_failure(o, move, 0.0));
+  o.tool_force_n = {0.64, 0.0};
+  EXPECT_FALSE(sa.action_failure(o, move, 0.0));
+  o.tool_force_n = {0.65, 0.0};
+  EXPECT_TRUE(sa.action_failure(o, move, 0.0));
+  sa.note_moved(Arm::psm1);
+  EXPECT_TRUE(sa.compute_fluents(o, parked()).arms[0].moved);
+  sa.note_release(Arm::psm1, std::nullopt);
+  c = sa.compute_fluents(o, parked());
+  EXPECT_FALSE(c.arms[0].max_height || c.arms[0].moved);
 }
 
 TEST(SituationAwareness, CheckFailureOnToolForceByDefault) {
