@@ -31,7 +31,9 @@ if(FRAS_SANITIZE)
   target_link_options(fras_warnings INTERFACE -fsanitize=${FRAS_SANITIZE})
 endif()
 
-# The single library: each module's CMakeLists adds its sources to it.
+# One library target per module (cmake/FrasModule.cmake), each seeing only the headers of the
+# modules below it; libfras (fras::fras, installed for consumers) is made of all of them.
+include(FrasModule)
 add_library(fras SHARED)
 add_library(fras::fras ALIAS fras)
 set_target_properties(fras PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -39,13 +41,17 @@ set_target_properties(fras PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PRO
 target_include_directories(fras PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fras>)
 target_link_libraries(fras PUBLIC Eigen3::Eigen PRIVATE fras_warnings)
-target_compile_definitions(fras PRIVATE FRAS_VERSION="${PROJECT_VERSION}"
-                                        FRAS_ASP_BUILD_DIR="${PROJECT_SOURCE_DIR}/asp"
-                                        FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")
 
-# Modules in DESIGN.md's dependency order.
-foreach(module core sim robot awareness reasoner motion framework experiments)
-  add_subdirectory(src/${module})
+# Modules in DESIGN.md's dependency order; each src/<module>/CMakeLists.txt declares its target
+# with fras_module(<module> DEPENDS ...). Folders not (yet) in the tree are skipped.
+foreach(module core sim robot awareness reasoner motion safety framework experiments monitor)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+get_property(fras_modules GLOBAL PROPERTY FRAS_MODULES)
+foreach(module IN LISTS fras_modules)
+  target_link_libraries(fras PRIVATE fras_${module})
 endforeach()
 add_subdirectory(apps/fras)
 

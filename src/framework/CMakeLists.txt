@@ -1,2 +1,4 @@
-target_sources(fras PRIVATE scenario.cpp episode.cpp trace.cpp world.cpp fras_loop.cpp)
-target_link_libraries(fras PRIVATE nlohmann_json::nlohmann_json)
+# Module framework: the episode loop (Fig. 2), scenario generation, the world.
+fras_module(framework DEPENDS core sim robot awareness reasoner motion)
+target_sources(fras_framework PRIVATE scenario.cpp episode.cpp trace.cpp world.cpp fras_loop.cpp)
+target_link_libraries(fras_framework PRIVATE nlohmann_json::nlohmann_json)
