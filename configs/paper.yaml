@@ -14,6 +14,8 @@ tissue:
 attachments:
   fraction: 0.3              # f: share of the N×N blocks holding an AP disc (§IV-B)
   patch_radius_mm: 5         # AP disc radius, at most half a block
+  model: bottom              # bottom (bottom nodes in a disc fixed) | through (all nodes in it fixed) | spring
+  spring_stiffness_n_m: 1000 # spring: one AP disc's stiffness, N/m, shared equally by its nodes
 roi:
   margin_mm: 15              # ROI at least this far inside the tissue edges
   attachment_clearance_mm: 10 # ...and this far from every AP disc edge (0 = just outside)
@@ -26,9 +28,11 @@ awareness:
   at_radius_mm: 5            # Alg. 2
 force:
   limit_n: 0.5               # ε (§IV-A); 0 = no limit
-  measure: tool              # tool | max_node (the paper's literal max over nodes)
+  measure: tool              # tool | max_node (the paper's literal max over nodes) | ap_reaction (most loaded AP disc)
 grasp:
   capture_radius_mm: 5       # §III-B.4
+  model: rigid               # rigid (captured nodes follow the tip) | spring (pulled to it by springs)
+  spring_stiffness_n_m: 1000 # spring: the whole grasp's stiffness, N/m, shared equally by its nodes
 motion:
   pull_height_mm: 50         # h (§III-B.3)
   speed_mm_s: 10

@@ -182,6 +182,12 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("attachments.fraction", FRAS_MEMBER(attachments.fraction), 0, 1));
   f.push_back(
       number_field("attachments.patch_radius_mm", FRAS_MEMBER(attachments.patch_radius_mm), 0, kInf, true));
+  f.push_back(enum_field<AttachmentModel>("attachments.model", FRAS_MEMBER(attachments.model),
+                                          {{"bottom", AttachmentModel::bottom},
+                                           {"through", AttachmentModel::through},
+                                           {"spring", AttachmentModel::spring}}));
+  f.push_back(number_field("attachments.spring_stiffness_n_m", FRAS_MEMBER(attachments.spring_stiffness_n_m),
+                           0, kInf, true));
   f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
   f.push_back(number_field("roi.attachment_clearance_mm", FRAS_MEMBER(roi.attachment_clearance_mm), 0, kInf));
   f.push_back(integer_field("awareness.grid", FRAS_MEMBER(awareness.grid), 2, 64));
@@ -195,8 +201,14 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("awareness.at_radius_mm", FRAS_MEMBER(awareness.at_radius_mm), 0, kInf, true));
   f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
   f.push_back(enum_field<ForceMeasure>("force.measure", FRAS_MEMBER(force.measure),
-                                       {{"tool", ForceMeasure::tool}, {"max_node", ForceMeasure::max_node}}));
+                                       {{"tool", ForceMeasure::tool},
+                                        {"max_node", ForceMeasure::max_node},
+                                        {"ap_reaction", ForceMeasure::ap_reaction}}));
   f.push_back(number_field("grasp.capture_radius_mm", FRAS_MEMBER(grasp.capture_radius_mm), 0, kInf, true));
+  f.push_back(enum_field<GraspModel>("grasp.model", FRAS_MEMBER(grasp.model),
+                                     {{"rigid", GraspModel::rigid}, {"spring", GraspModel::spring}}));
+  f.push_back(
+      number_field("grasp.spring_stiffness_n_m", FRAS_MEMBER(grasp.spring_stiffness_n_m), 0, kInf, true));
   f.push_back(number_field("motion.pull_height_mm", FRAS_MEMBER(motion.pull_height_mm), 0, kInf, true));
   f.push_back(number_field("motion.speed_mm_s", FRAS_MEMBER(motion.speed_mm_s), 0, kInf, true));
   f.push_back(number_field("motion.accel_mm_s2", FRAS_MEMBER(motion.accel_mm_s2), 0, kInf, true));
@@ -344,7 +356,23 @@ const char* to_string(MaterialModel model) {
   return "?";
 }
 const char* to_string(ForceMeasure measure) {
-  return measure == ForceMeasure::tool ? "tool" : "max_node";
+  switch (measure) {
+    case ForceMeasure::tool: return "tool";
+    case ForceMeasure::max_node: return "max_node";
+    case ForceMeasure::ap_reaction: return "ap_reaction";
+  }
+  return "?";
+}
+const char* to_string(AttachmentModel model) {
+  switch (model) {
+    case AttachmentModel::bottom: return "bottom";
+    case AttachmentModel::through: return "through";
+    case AttachmentModel::spring: return "spring";
+  }
+  return "?";
+}
+const char* to_string(GraspModel model) {
+  return model == GraspModel::rigid ? "rigid" : "spring";
 }
 const char* to_string(ClosePoints points) {
   return points == ClosePoints::top ? "top" : "all";

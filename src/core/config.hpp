@@ -12,7 +12,11 @@
 namespace fras {
 
 enum class MaterialModel { stvk, neo_hookean, corotated };
-enum class ForceMeasure { tool, max_node };
+enum class ForceMeasure { tool, max_node, ap_reaction };
+/// How an attachment point (AP) disc holds the tissue (attachments.model).
+enum class AttachmentModel { bottom, through, spring };
+/// How a closed gripper holds the captured nodes (grasp.model).
+enum class GraspModel { rigid, spring };
 /// Which tissue points P_close is drawn from (Alg. 1 line 3): the top-surface point cloud P_t,
 /// as the paper writes it, or every FE node (the bottom nodes lying on the ROI included).
 enum class ClosePoints { top, all };
@@ -34,6 +38,14 @@ struct TissueConfig {
 struct AttachmentConfig {
   double fraction = 0.3;         ///< f: share of the N×N blocks that hold an AP disc
   double patch_radius_mm = 5.0;  ///< AP disc radius; clamped to half a block on fine grids
+  /// bottom: the bottom-surface nodes inside a disc are fixed; through: every node inside the disc
+  /// (x–y), through the thickness, is fixed; spring: the bottom-surface nodes inside a disc are held
+  /// at their rest positions by zero-length springs (spring_stiffness_n_m).
+  AttachmentModel model = AttachmentModel::bottom;
+  /// spring: the stiffness of one whole AP disc, N/m, shared equally by its nodes, so that an AP
+  /// holds the same way on every mesh resolution (a per-node stiffness would make a disc stiffer
+  /// the finer the mesh).
+  double spring_stiffness_n_m = 1000.0;
 };
 
 struct RoiConfig {
@@ -54,12 +66,21 @@ struct AwarenessConfig {
 };
 
 struct ForceConfig {
-  double limit_n = 0.5;                       ///< ε; 0 disables the force limit
-  ForceMeasure measure = ForceMeasure::tool;  ///< tool force, or the paper's max nodal force
+  double limit_n = 0.5;  ///< ε; 0 disables the force limit
+  /// tool force, the paper's max nodal force, or the AP reaction (the largest |Σ reaction| of one
+  /// AP disc)
+  ForceMeasure measure = ForceMeasure::tool;
 };
 
 struct GraspConfig {
   double capture_radius_mm = 5.0;  ///< nodes within this of the tool tip follow the tool
+  /// rigid: the captured nodes follow the tool tip exactly; spring: each is pulled toward its grasped
+  /// offset from the tip by a zero-length spring (spring_stiffness_n_m), and the tool force is the
+  /// springs' sum.
+  GraspModel model = GraspModel::rigid;
+  /// spring: the stiffness of the whole grasp, N/m, shared equally by the captured nodes (the jaw's
+  /// stiffness, the same however many nodes the mesh puts between the jaws).
+  double spring_stiffness_n_m = 1000.0;
 };
 
 struct MotionConfig {
@@ -124,5 +145,7 @@ const char* to_string(MaterialModel model);
 const char* to_string(ForceMeasure measure);
 const char* to_string(ClosePoints points);
 const char* to_string(Objective objective);
+const char* to_string(AttachmentModel model);
+const char* to_string(GraspModel model);
 
 }  // namespace fras

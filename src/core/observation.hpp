@@ -18,6 +18,7 @@ struct TissueObservation {
   Vec3 roi_mm = Vec3::Zero();                    ///< p_ROI
   std::array<double, 2> tool_force_n{0.0, 0.0};  ///< |sum of reactions over grasped nodes|, per arm
   double max_node_force_n = 0.0;                 ///< max over Dirichlet nodes of |reaction| (paper's max Σ)
+  double ap_reaction_n = 0.0;                    ///< max over AP discs of |Σ reactions of its nodes|, N
   std::array<int, 2> grasped_nodes{0, 0};        ///< nodes captured by each arm's grasp
   double x_min_mm = -50.0, x_max_mm = 50.0;      ///< tissue x–y extent at rest (block grid)
   double y_min_mm = -60.0, y_max_mm = 60.0;

@@ -112,7 +112,17 @@ constexpr double kHessianReuse = 1e-3;
 constexpr double kHessianReuseMinJ = 0.5;
 constexpr int kHessianRebuild = 100;
 
+/// What holds a node: nothing, an AP, or an arm's grasp (fixed as a Dirichlet node, or by a spring:
+/// TissueSimulation::Impl::fixed, springs).
 enum NodeKind : std::uint8_t { kFree = 0, kAttached = 1, kGraspPsm1 = 2, kGraspPsm2 = 3 };
+
+/// A zero-length spring holding a free node toward an anchor: energy k/2 |x − anchor|².
+struct NodeSpring {
+  int node = 0;
+  double stiffness_n_m = 0.0;
+  Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();  ///< grasp: anchor − tip at grasp time
+  Eigen::Vector3d anchor_m = Eigen::Vector3d::Zero();  ///< x̄: the rest position (AP), tip + offset (grasp)
+};
 
 double now_ms() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
@@ -172,6 +182,7 @@ struct TissueSimulation::Impl {
   TissueConfig tissue;
   SolverConfig solver;
   GraspConfig grasp_config;
+  AttachmentConfig attachment_config;
   TetMesh mesh;
   std::vector<AttachmentDisc> discs;
   std::unique_ptr<Material> material;
@@ -187,8 +198,16 @@ struct TissueSimulation::Impl {
   double kappa = 0.0;                       // barrier stiffness, N/m
   bool support = true;
 
-  std::vector<std::uint8_t> kind;
+  std::vector<std::uint8_t> kind;   // NodeKind: what holds the node
+  std::vector<std::uint8_t> fixed;  // 1: a Dirichlet node (not a Newton unknown)
   std::vector<int> ap_nodes;
+  std::vector<int> ap_group;        // per node, its AP disc (fix_nodes(): discs.size()); −1: none
+  bool has_fixed_nodes = false;     // fix_nodes() was used
+  bool spring_attachments = false;  // attachments.model = spring  // Spring-held nodes (attachments.model /
+                                    // grasp.model = spring): the AP springs, then per arm its
+  // grasp's (spring_arm: −1 AP, else the arm).
+  std::vector<NodeSpring> springs;
+  std::vector<int> spring_arm;
   std::array<std::vector<int>, 2> grasped;
   std::array<std::vector<Eigen::Vector3d>, 2> grasp_offset;  // m
   std::array<Eigen::Vector3d, 2> grasp_tip{Eigen::Vector3d::Zero(),
@@ -279,10 +298,12 @@ struct TissueSimulation::Impl {
   int tick = 0;
 
   Impl(const TissueConfig& tissue_config, const SolverConfig& solver_config,
-       const GraspConfig& grasp_settings, TetMesh tet_mesh, std::vector<AttachmentDisc> attachment_discs)
+       const GraspConfig& grasp_settings, const AttachmentConfig& attachment_settings, TetMesh tet_mesh,
+       std::vector<AttachmentDisc> attachment_discs)
       : tissue(tissue_config),
         solver(solver_config),
         grasp_config(grasp_settings),
+        attachment_config(attachment_settings),
         mesh(std::move(tet_mesh)),
         discs(std::move(attachment_discs)) {
     validate_mesh(mesh);
@@ -292,6 +313,10 @@ struct TissueSimulation::Impl {
     if (solver.max_newton_iterations < 1) throw InputError("solver.max_newton_iterations: expected >= 1");
     if (solver.max_halvings < 0) throw InputError("solver.max_halvings: expected >= 0");
     if (solver.dynamic && !(solver.dt_s > 0.0)) throw InputError("solver.dt_s: expected > 0");
+    if (attachment_config.model == AttachmentModel::spring && !(attachment_config.spring_stiffness_n_m > 0.0))
+      throw InputError("attachments.spring_stiffness_n_m: expected > 0");
+    if (grasp_config.model == GraspModel::spring && !(grasp_config.spring_stiffness_n_m > 0.0))
+      throw InputError("grasp.spring_stiffness_n_m: expected > 0");
     material =
         make_material(tissue.material, lame_from_young(tissue.young_modulus_kpa * 1e3, tissue.poisson_ratio));
     n = mesh.node_count();
@@ -326,18 +351,7 @@ struct TissueSimulation::Impl {
     const double load = std::max(weight, mass.sum() * 9.81) / bottom;
     kappa = 10.0 * load / std::abs(barrier.d1(0.5 * barrier.gap));
 
-    kind.assign(static_cast<std::size_t>(n), kFree);
-    for (int v : mesh.bottom_nodes) {
-      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
-      for (const auto& disc : discs) {
-        if (std::hypot(p.x() - disc.centre_mm.x(), p.y() - disc.centre_mm.y()) <=
-            disc.radius_mm * (1.0 + 1e-12)) {
-          kind[static_cast<std::size_t>(v)] = kAttached;
-          ap_nodes.push_back(v);
-          break;
-        }
-      }
-    }
+    attach_discs();
     threads = solver.threads > 0 ? solver.threads
                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::max(1, std::min(threads, static_cast<int>(mesh.tets.size() / 256) + 1));
@@ -357,7 +371,72 @@ struct TissueSimulation::Impl {
     reactions.assign(static_cast<std::size_t>(n), Vec3::Zero());
   }
 
-  bool dirichlet(int node) const { return kind[static_cast<std::size_t>(node)] != kFree; }
+  /// Marks the nodes each AP disc holds (attachments.model): the bottom-surface nodes inside it
+  /// (x–y distance to the centre ≤ radius), fixed or spring-held, or every node inside it, fixed.
+  void attach_discs() {
+    kind.assign(static_cast<std::size_t>(n), kFree);
+    fixed.assign(static_cast<std::size_t>(n), 0);
+    ap_group.assign(static_cast<std::size_t>(n), -1);
+    std::vector<int> all_nodes;
+    if (attachment_config.model == AttachmentModel::through) {
+      all_nodes.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) all_nodes[static_cast<std::size_t>(i)] = i;
+    }
+    const std::vector<int>& candidates =
+        attachment_config.model == AttachmentModel::through ? all_nodes : mesh.bottom_nodes;
+    std::vector<int> disc_nodes(discs.size(), 0);
+    for (int v : candidates) {
+      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+      for (std::size_t d = 0; d < discs.size(); ++d) {
+        const auto& disc = discs[d];
+        if (std::hypot(p.x() - disc.centre_mm.x(), p.y() - disc.centre_mm.y()) <=
+            disc.radius_mm * (1.0 + 1e-12)) {
+          kind[static_cast<std::size_t>(v)] = kAttached;
+          ap_group[static_cast<std::size_t>(v)] = static_cast<int>(d);
+          ++disc_nodes[d];
+          ap_nodes.push_back(v);
+          break;
+        }
+      }
+    }
+    if (attachment_config.model != AttachmentModel::spring) {
+      for (int v : ap_nodes) fixed[static_cast<std::size_t>(v)] = 1;
+      return;
+    }
+    spring_attachments = true;
+    // A disc's stiffness is shared equally by its nodes (AttachmentConfig::spring_stiffness_n_m).
+    for (int v : ap_nodes) {
+      NodeSpring spring;
+      spring.node = v;
+      spring.stiffness_n_m = attachment_config.spring_stiffness_n_m /
+                             disc_nodes[static_cast<std::size_t>(ap_group[static_cast<std::size_t>(v)])];
+      spring.anchor_m = rest.segment<3>(3 * v);
+      springs.push_back(spring);
+      spring_arm.push_back(-1);
+    }
+  }
+
+  bool dirichlet(int node) const { return fixed[static_cast<std::size_t>(node)] != 0; }
+  /// Whether the support's barrier acts on a free node: unless an AP's spring holds it (a spring-held
+  /// AP node is glued to the plane as a fixed one is: only its spring holds it).
+  bool barrier_acts(int free_node) const {
+    return support && !(spring_attachments && kind[static_cast<std::size_t>(free_node)] == kAttached);
+  }
+  bool in_contact(int node) const { return !dirichlet(node) && barrier_acts(node); }
+
+  /// Removes the springs for which drop(spring, its arm or −1) holds.
+  template <typename Predicate>
+  void remove_springs(const Predicate& drop) {
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < springs.size(); ++k) {
+      if (drop(springs[k], spring_arm[k])) continue;
+      springs[kept] = springs[k];
+      spring_arm[kept] = spring_arm[k];
+      ++kept;
+    }
+    springs.resize(kept);
+    spring_arm.resize(kept);
+  }
 
   void build_pattern() {
     free_index.assign(static_cast<std::size_t>(3 * n), -1);
@@ -638,7 +717,7 @@ struct TissueSimulation::Impl {
           nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])] +=
               mass(i) * kRegularisation;
       }
-      if (support) {
+      if (barrier_acts(i)) {
         const double d = barrier.distance(z);
         if (d <= 0.0) return false;
         if (barrier.active(d)) {
@@ -658,6 +737,17 @@ struct TissueSimulation::Impl {
           for (int k = 0; k < 3; ++k)
             nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * i + k)])] += 2.0 * w;
         }
+      }
+    }
+    // Zero-length springs k/2 |x − x̄|² (spring-held AP and grasped nodes, all free).
+    for (const NodeSpring& spring : springs) {
+      const Eigen::Vector3d dx = at.segment<3>(3 * spring.node) - spring.anchor_m;
+      energy += 0.5 * spring.stiffness_n_m * dx.squaredNorm();
+      if (want_gradient) gradient.segment<3>(3 * spring.node) += spring.stiffness_n_m * dx;
+      if (want_hessian) {
+        for (int k = 0; k < 3; ++k)
+          nodal[static_cast<std::size_t>(free_index[static_cast<std::size_t>(3 * spring.node + k)])] +=
+              spring.stiffness_n_m;
       }
     }
     return std::isfinite(energy);
@@ -701,7 +791,8 @@ struct TissueSimulation::Impl {
   /// on the solver's round-off (measured). Removed from every step, that component cannot accumulate;
   /// the step's descent, g · step, is unchanged (g has none of it).
   void remove_rigid_slide(std::vector<double>& step) const {
-    if (solver.dynamic || !support || free_dofs.size() != static_cast<std::size_t>(3 * n)) return;
+    if (solver.dynamic || !support || !springs.empty() || free_dofs.size() != static_cast<std::size_t>(3 * n))
+      return;
     double total = 0.0, cx = 0.0, cy = 0.0;
     for (int i = 0; i < n; ++i) {
       total += mass(i);
@@ -945,7 +1036,7 @@ struct TissueSimulation::Impl {
         descent += gradient(dof) * s;
         step_max = std::max(step_max, std::abs(s));
         // Never reach the barrier's singularity d = 0: move at most 90 % of the way there.
-        if (support && dof % 3 == 2 && s < 0.0)
+        if (dof % 3 == 2 && s < 0.0 && barrier_acts(dof / 3))
           alpha_cap = std::min(alpha_cap, 0.9 * barrier.distance(x(dof)) / -s);
       }
       double alpha = std::min(1.0, alpha_cap);
@@ -1025,15 +1116,24 @@ struct TissueSimulation::Impl {
     }
   }
 
+  /// Puts the fixed nodes at their targets for tool tips `tips_m` and the grasp springs' anchors
+  /// at theirs.
   void set_dirichlet_targets(const std::array<Eigen::Vector3d, 2>& tips_m) {
     for (int arm = 0; arm < 2; ++arm) {
       const auto& nodes = grasped[static_cast<std::size_t>(arm)];
+      if (grasp_config.model != GraspModel::rigid) continue;
       for (std::size_t k = 0; k < nodes.size(); ++k) {
         x.segment<3>(3 * nodes[k]) =
             tips_m[static_cast<std::size_t>(arm)] + grasp_offset[static_cast<std::size_t>(arm)][k];
       }
     }
-    for (int v : ap_nodes) x.segment<3>(3 * v) = rest.segment<3>(3 * v);
+    for (std::size_t k = 0; k < springs.size(); ++k) {
+      if (spring_arm[k] >= 0)
+        springs[k].anchor_m = tips_m[static_cast<std::size_t>(spring_arm[k])] + springs[k].offset_m;
+    }
+    for (int v : ap_nodes) {
+      if (dirichlet(v)) x.segment<3>(3 * v) = rest.segment<3>(3 * v);
+    }
   }
 
   /// Whether `at` is a valid state (no inverted element, no free node at the support barrier's
@@ -1044,14 +1144,23 @@ struct TissueSimulation::Impl {
     // At equilibrium the free-node gradient vanishes; at a Dirichlet node the constraint must
     // supply r = ∂E/∂x_i to balance it (r is the force on the tissue; DESIGN.md: the negated
     // residual). Σ_i r_i = total weight when nothing else holds the tissue.
+    // A spring-held node's reaction is its spring's force on it, −k (x − x̄).
     result.tool_force_vec_n = {Vec3::Zero(), Vec3::Zero()};
     result.max_node_force_n = 0.0;
     result.max_ap_force_n = 0.0;
+    result.ap_reaction_vec_n.assign(discs.size() + (has_fixed_nodes ? 1 : 0), Vec3::Zero());
+    for (int i = 0; i < n; ++i)
+      reactions[static_cast<std::size_t>(i)] = dirichlet(i) ? Vec3(gradient.segment<3>(3 * i)) : Vec3::Zero();
+    for (const NodeSpring& spring : springs) {
+      reactions[static_cast<std::size_t>(spring.node)] =
+          -spring.stiffness_n_m * (x.segment<3>(3 * spring.node) - spring.anchor_m);
+    }
     for (int i = 0; i < n; ++i) {
       const std::uint8_t k = kind[static_cast<std::size_t>(i)];
-      Vec3& r = reactions[static_cast<std::size_t>(i)];
-      r = k == kFree ? Vec3::Zero() : Vec3(gradient.segment<3>(3 * i));
+      const Vec3& r = reactions[static_cast<std::size_t>(i)];
       if (k == kFree) continue;
+      if (k == kAttached)
+        result.ap_reaction_vec_n[static_cast<std::size_t>(ap_group[static_cast<std::size_t>(i)])] += r;
       const double magnitude = r.norm();
       result.max_node_force_n = std::max(result.max_node_force_n, magnitude);
       if (k == kAttached) result.max_ap_force_n = std::max(result.max_ap_force_n, magnitude);
@@ -1062,17 +1171,22 @@ struct TissueSimulation::Impl {
       result.tool_force_n[static_cast<std::size_t>(arm)] =
           result.tool_force_vec_n[static_cast<std::size_t>(arm)].norm();
     }
+    result.ap_reaction_n = 0.0;
+    for (std::size_t d = 0; d < discs.size(); ++d)
+      result.ap_reaction_n = std::max(result.ap_reaction_n, result.ap_reaction_vec_n[d].norm());
   }
 };
 
 TissueSimulation::TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver,
-                                   const GraspConfig& grasp, TetMesh mesh,
+                                   const GraspConfig& grasp, const AttachmentConfig& attachment, TetMesh mesh,
                                    std::vector<AttachmentDisc> attachments)
-    : impl_(std::make_unique<Impl>(tissue, solver, grasp, std::move(mesh), std::move(attachments))) {}
+    : impl_(std::make_unique<Impl>(tissue, solver, grasp, attachment, std::move(mesh),
+                                   std::move(attachments))) {}
 
 TissueSimulation::TissueSimulation(const Config& config, TetMesh mesh,
                                    std::vector<AttachmentDisc> attachments)
-    : TissueSimulation(config.tissue, config.solver, config.grasp, std::move(mesh), std::move(attachments)) {}
+    : TissueSimulation(config.tissue, config.solver, config.grasp, config.attachments, std::move(mesh),
+                       std::move(attachments)) {}
 
 TissueSimulation::~TissueSimulation() = default;
 TissueSimulation::TissueSimulation(TissueSimulation&&) noexcept = default;
@@ -1089,6 +1203,7 @@ int TissueSimulation::grasp(Arm arm, const Vec3& tip_mm) {
   // under the tip sit at exactly the radius at rest and a few hundredths of a mm further once
   // the tissue has settled under gravity; they count as captured.
   const double radius = s.grasp_config.capture_radius_mm * kMm * 1.02;
+  const bool rigid = s.grasp_config.model == GraspModel::rigid;
   for (int i = 0; i < s.n; ++i) {
     if (s.kind[static_cast<std::size_t>(i)] != kFree) continue;
     const Eigen::Vector3d offset = s.x.segment<3>(3 * i) - tip;
@@ -1096,6 +1211,19 @@ int TissueSimulation::grasp(Arm arm, const Vec3& tip_mm) {
       s.grasped[a].push_back(i);
       s.grasp_offset[a].push_back(offset);
       s.kind[static_cast<std::size_t>(i)] = arm == Arm::psm1 ? kGraspPsm1 : kGraspPsm2;
+      if (rigid) s.fixed[static_cast<std::size_t>(i)] = 1;
+    }
+  }
+  if (!rigid) {
+    // The grasp's stiffness is shared equally by its nodes (GraspConfig::spring_stiffness_n_m).
+    for (std::size_t k = 0; k < s.grasped[a].size(); ++k) {
+      NodeSpring spring;
+      spring.node = s.grasped[a][k];
+      spring.stiffness_n_m = s.grasp_config.spring_stiffness_n_m / static_cast<double>(s.grasped[a].size());
+      spring.offset_m = s.grasp_offset[a][k];
+      spring.anchor_m = tip + spring.offset_m;
+      s.springs.push_back(spring);
+      s.spring_arm.push_back(static_cast<int>(a));
     }
   }
   s.grasp_tip[a] = tip;
@@ -1110,12 +1238,19 @@ void TissueSimulation::fix_nodes(const std::vector<int>& nodes) {
   auto& s = *impl_;
   for (int v : nodes) {
     if (v < 0 || v >= s.n) throw InputError(fmt::format("fix_nodes: node {} out of range [0, {})", v, s.n));
-    if (s.kind[static_cast<std::size_t>(v)] == kAttached) continue;
-    if (s.kind[static_cast<std::size_t>(v)] != kFree) {
+    if (s.kind[static_cast<std::size_t>(v)] == kAttached && s.dirichlet(v)) continue;
+    if (s.kind[static_cast<std::size_t>(v)] != kFree && s.kind[static_cast<std::size_t>(v)] != kAttached) {
       throw InputError(fmt::format("fix_nodes: node {} is held by a grasp", v));
     }
-    s.kind[static_cast<std::size_t>(v)] = kAttached;
-    s.ap_nodes.push_back(v);
+    if (s.kind[static_cast<std::size_t>(v)] == kFree) {
+      s.kind[static_cast<std::size_t>(v)] = kAttached;
+      s.ap_nodes.push_back(v);
+      s.ap_group[static_cast<std::size_t>(v)] = static_cast<int>(s.discs.size());
+      s.has_fixed_nodes = true;
+    } else {
+      s.remove_springs([v](const NodeSpring& spring, int) { return spring.node == v; });
+    }
+    s.fixed[static_cast<std::size_t>(v)] = 1;
     s.x.segment<3>(3 * v) = s.rest.segment<3>(3 * v);
   }
   s.pattern_dirty = true;
@@ -1126,7 +1261,11 @@ void TissueSimulation::release(Arm arm) {
   auto& s = *impl_;
   const auto a = static_cast<std::size_t>(arm_index(arm));
   if (s.grasped[a].empty()) return;
-  for (int v : s.grasped[a]) s.kind[static_cast<std::size_t>(v)] = kFree;
+  for (int v : s.grasped[a]) {
+    s.kind[static_cast<std::size_t>(v)] = kFree;
+    s.fixed[static_cast<std::size_t>(v)] = 0;
+  }
+  s.remove_springs([a](const NodeSpring&, int holder) { return holder == static_cast<int>(a); });
   s.grasped[a].clear();
   s.grasp_offset[a].clear();
   s.pattern_dirty = true;
@@ -1306,7 +1445,7 @@ int TissueSimulation::tick() const {
 }
 int TissueSimulation::free_dofs() const {
   int count = 0;
-  for (std::uint8_t k : impl_->kind) count += k == kFree ? 3 : 0;
+  for (std::uint8_t f : impl_->fixed) count += f == 0 ? 3 : 0;
   return count;
 }
 
@@ -1315,7 +1454,7 @@ std::vector<Vec3> TissueSimulation::support_forces_n() const {
   std::vector<Vec3> out(static_cast<std::size_t>(s.n), Vec3::Zero());
   if (!s.support) return out;
   for (int i = 0; i < s.n; ++i) {
-    if (s.kind[static_cast<std::size_t>(i)] != kFree) continue;
+    if (!s.in_contact(i)) continue;
     const double d = s.barrier.distance(s.x(3 * i + 2));
     if (s.barrier.active(d)) out[static_cast<std::size_t>(i)].z() = -s.kappa * s.barrier.d1(d);
   }
@@ -1335,6 +1474,7 @@ TissueObservation TissueSimulation::observe(const Vec3& roi_mm) const {
   o.roi_mm = roi_mm;
   o.tool_force_n = s.result.tool_force_n;
   o.max_node_force_n = s.result.max_node_force_n;
+  o.ap_reaction_n = s.result.ap_reaction_n;
   for (int arm = 0; arm < 2; ++arm) {
     o.grasped_nodes[static_cast<std::size_t>(arm)] =
         static_cast<int>(s.grasped[static_cast<std::size_t>(arm)].size());
@@ -1365,6 +1505,36 @@ double TissueSimulation::time_factorization_ms(FactorizationTimer timer) {
   const double elapsed = now_ms() - start;
   if (!s.factor_valid) throw SimulationError("time_factorization_ms: matrix not positive definite");
   return elapsed;
+}
+
+PotentialProbe TissueSimulation::probe_potential(const std::vector<Vec3>& positions_mm, bool with_hessian) {
+  auto& s = *impl_;
+  if (positions_mm.size() != static_cast<std::size_t>(s.n))
+    throw InputError(fmt::format("probe_potential: expected {} positions, got {}", s.n, positions_mm.size()));
+  if (s.pattern_dirty) s.build_pattern();
+  Eigen::VectorXd at(3 * s.n);
+  for (int i = 0; i < s.n; ++i) at.segment<3>(3 * i) = positions_mm[static_cast<std::size_t>(i)] * kMm;
+  s.hessian_cache_valid = false;  // every element Hessian exact at `at`
+  PotentialProbe probe;
+  probe.valid = s.assemble(at, true, with_hessian, probe.energy_j, false);
+  if (!probe.valid) return probe;
+  probe.gradient_n = s.gradient;
+  probe.free_dofs = s.free_dofs;
+  const std::size_t nf = s.free_dofs.size();
+  probe.regularisation_n_m.resize(static_cast<Eigen::Index>(nf));
+  for (std::size_t p = 0; p < nf; ++p)
+    probe.regularisation_n_m(static_cast<Eigen::Index>(p)) = s.mass(s.free_dofs[p] / 3) * kRegularisation;
+  if (!with_hessian) return probe;
+  probe.free_hessian_n_m.resize(static_cast<Eigen::Index>(nf), static_cast<Eigen::Index>(nf));
+  std::vector<double> unit(nf, 0.0), column(nf, 0.0);
+  for (std::size_t q = 0; q < nf; ++q) {
+    unit[q] = 1.0;
+    s.multiply(unit, 0.0, column);
+    unit[q] = 0.0;
+    for (std::size_t p = 0; p < nf; ++p)
+      probe.free_hessian_n_m(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(q)) = column[p];
+  }
+  return probe;
 }
 
 void TissueSimulation::set_linear_solver(Ordering ordering, Factorization kind) {

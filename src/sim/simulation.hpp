@@ -3,7 +3,10 @@
 /// move by one increment and the tissue's equilibrium is found by minimising the incremental
 /// potential
 ///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + d̂) [+ Σ_i m_i/(2Δt²)|x_i − x̃_i|²]
-/// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions.
+/// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions, or
+/// (attachments.model / grasp.model = spring) held by zero-length springs, energy terms
+/// Σ_s k_s/2 |x_s − x̄_s|² of the same potential with x̄_s the node's rest position (AP) or its
+/// grasped offset from the tool tip.
 /// Projected Newton with CHOLMOD (between refactorisations, conjugate gradients on the current
 /// Hessian preconditioned by the lagged factor), backtracking line search that never inverts an
 /// element and never lets a node reach the barrier's singularity. Positions at the API are in mm
@@ -36,7 +39,8 @@
 namespace fras::sim {
 
 /// An attachment point: bottom-surface nodes whose x–y distance to centre_mm is at most
-/// radius_mm are fixed (DESIGN.md domain table).
+/// radius_mm are fixed (DESIGN.md domain table); see AttachmentConfig::model for the other ways
+/// a disc can hold the tissue.
 struct AttachmentDisc {
   Vec3 centre_mm = Vec3::Zero();  ///< tissue frame, mm (z ignored)
   double radius_mm = 5.0;
@@ -50,15 +54,34 @@ struct TickResult {
   std::array<double, 2> tool_force_n{0.0, 0.0};  ///< |Σ reactions over the arm's grasped nodes|, N
   std::array<Vec3, 2> tool_force_vec_n{Vec3::Zero(),
                                        Vec3::Zero()};  ///< the sum itself (force on the tissue), N
-  double max_node_force_n = 0.0;  ///< max over all Dirichlet nodes of |reaction| (paper's max Σ), N
-  double max_ap_force_n = 0.0;    ///< max over AP nodes of |reaction|, N
-  int newton_iterations = 0;      ///< over all sub-steps of this tick
-  int halvings = 0;               ///< tool-increment halvings needed (0 = the full increment solved)
-  int factorizations = 0;         ///< CHOLMOD numeric factorisations in this tick (incl. failed ones)
-  int pcg_iterations = 0;         ///< conjugate-gradient iterations of this tick's Newton steps
-  double residual = 0.0;          ///< final free-node force residual / tissue weight
+  double max_node_force_n =
+      0.0;  ///< max over held (Dirichlet or spring) nodes of |reaction| (the paper's max Σ), N
+  double max_ap_force_n = 0.0;  ///< max over AP (fixed or spring) nodes of |reaction|, N
+  /// Per AP disc (then, if fix_nodes() was used, one entry for those nodes): Σ of the reactions
+  /// (or spring forces) of its nodes, the force that AP exerts on the tissue, N.
+  std::vector<Vec3> ap_reaction_vec_n;
+  /// max over the AP discs of |ap_reaction_vec_n|: the load of the most loaded attachment, N.
+  double ap_reaction_n = 0.0;
+  int newton_iterations = 0;  ///< over all sub-steps of this tick
+  int halvings = 0;           ///< tool-increment halvings needed (0 = the full increment solved)
+  int factorizations = 0;     ///< CHOLMOD numeric factorisations in this tick (incl. failed ones)
+  int pcg_iterations = 0;     ///< conjugate-gradient iterations of this tick's Newton steps
+  double residual = 0.0;      ///< final free-node force residual / tissue weight
   double wall_ms = 0.0;
   bool solved = false;  ///< false when nothing changed and the previous state was returned
+};
+
+/// The incremental potential and its derivatives at given positions (TissueSimulation::
+/// probe_potential), for checking the assembly by finite differences.
+struct PotentialProbe {
+  bool valid = false;          ///< false: an inverted element or a node at the barrier's singularity
+  double energy_j = 0.0;       ///< E, J
+  Eigen::VectorXd gradient_n;  ///< ∂E/∂x over all 3 × nodes dofs (node-major), N
+  /// The Newton matrix on the free dofs (dense; free dofs in node-major order, free_dofs): the exact
+  /// Hessian of every term plus the Hessian-only regularisation on the diagonal.
+  Eigen::MatrixXd free_hessian_n_m;
+  Eigen::VectorXd regularisation_n_m;  ///< that regularisation, per free dof, N/m
+  std::vector<int> free_dofs;          ///< free dof → dof
 };
 
 class TissueSimulation {
@@ -66,7 +89,7 @@ class TissueSimulation {
   /// @param mesh rest mesh in mm (validated here); @param attachments AP discs.
   /// @throws InputError for invalid material parameters or mesh.
   TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp,
-                   TetMesh mesh, std::vector<AttachmentDisc> attachments);
+                   const AttachmentConfig& attachment, TetMesh mesh, std::vector<AttachmentDisc> attachments);
   TissueSimulation(const Config& config, TetMesh mesh, std::vector<AttachmentDisc> attachments);
   ~TissueSimulation();
   TissueSimulation(TissueSimulation&&) noexcept;
@@ -74,7 +97,8 @@ class TissueSimulation {
 
   /// Captures the free nodes within grasp.capture_radius_mm of tip_mm (current positions; AP
   /// nodes and nodes held by the other arm excluded). They then follow this arm's tip rigidly,
-  /// keeping their offset at grasp time. Replaces a previous grasp of the arm.
+  /// keeping their offset at grasp time (grasp.model = rigid), or are pulled toward that offset by
+  /// springs sharing grasp.spring_stiffness_n_m (spring). Replaces a previous grasp of the arm.
   /// @returns the number of captured nodes; 0 is a valid answer (nothing is held).
   int grasp(Arm arm, const Vec3& tip_mm);
   /// Holds extra nodes fixed at their rest positions (e.g. a clamped end); they are treated as
@@ -103,8 +127,8 @@ class TissueSimulation {
   const std::vector<AttachmentDisc>& attachments() const;
   const std::vector<int>& grasped_nodes(Arm arm) const;
   bool grasping(Arm arm) const;
-  /// Reaction force at every node (N; force the constraint exerts on the tissue): nonzero at
-  /// AP and grasped nodes only.
+  /// Reaction force at every node (N; force the constraint or spring exerts on the tissue):
+  /// nonzero at AP and grasped nodes only.
   const std::vector<Vec3>& reaction_forces_n() const;
   /// Contact force of the support on every node (N, along +z).
   std::vector<Vec3> support_forces_n() const;
@@ -124,6 +148,12 @@ class TissueSimulation {
   /// or by the solver's own supernodal factorisation on CHOLMOD's symbolic factor as the ticks use it
   /// (SparseCholesky, in single precision where float does not break down).
   double time_factorization_ms(FactorizationTimer timer = FactorizationTimer::cholmod);
+
+  /// E, its gradient and (with_hessian) its Newton matrix at positions_mm (one per node, mm; the
+  /// held nodes as given), with the current Dirichlet targets, spring anchors and load. Changes no
+  /// state but the solver's caches (the next tick's round-off may differ in the last digits).
+  /// @throws InputError when positions_mm has not one entry per node.
+  PotentialProbe probe_potential(const std::vector<Vec3>& positions_mm, bool with_hessian = true);
 
   /// Chooses CHOLMOD's fill-reducing ordering and factorisation kind (defaults chosen by
   /// measurement, BENCHMARKS.md); redoes the symbolic analysis at the next solve.

@@ -84,6 +84,30 @@ TEST(Config, OutOfRangeValuesAreReportedWithTheRange) {
             std::string::npos);
 }
 
+TEST(Config, AttachmentAndGraspModelsAreParsedAndValidated) {
+  const Config c =
+      load_config("", {"attachments.model=spring", "attachments.spring_stiffness_n_m=250",
+                       "grasp.model=spring", "grasp.spring_stiffness_n_m=40", "force.measure=ap_reaction"});
+  EXPECT_EQ(c.attachments.model, AttachmentModel::spring);
+  EXPECT_DOUBLE_EQ(c.attachments.spring_stiffness_n_m, 250.0);
+  EXPECT_EQ(c.grasp.model, GraspModel::spring);
+  EXPECT_DOUBLE_EQ(c.grasp.spring_stiffness_n_m, 40.0);
+  EXPECT_EQ(c.force.measure, ForceMeasure::ap_reaction);
+  EXPECT_EQ(load_config("", {"attachments.model=through"}).attachments.model, AttachmentModel::through);
+  const auto path = write_yaml("models", dump_config(c));
+  EXPECT_EQ(dump_config(load_config(path)), dump_config(c));
+  EXPECT_NE(error_of("", {"attachments.spring_stiffness_n_m=0"})
+                .find("attachments.spring_stiffness_n_m: expected a number > 0, got 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"grasp.spring_stiffness_n_m=-5"}).find("grasp.spring_stiffness_n_m: expected"),
+            std::string::npos);
+  EXPECT_NE(error_of(write_yaml("amodel", "attachments: {model: glue}\n"))
+                .find("attachments.model: expected one of bottom, through, spring, got 'glue'"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"grasp.model=magnet"}).find("grasp.model: expected one of rigid, spring"),
+            std::string::npos);
+}
+
 TEST(Config, CrossFieldRoiMarginBelowHalfTheTissue) {
   const std::string error = error_of(write_yaml("margin", "roi: {margin_mm: 50}\n"));
   EXPECT_NE(error.find("roi.margin_mm: expected less than half the smaller tissue side"), std::string::npos)
