@@ -77,9 +77,13 @@ int run_sim(const SimOptions& options) {
   const Arm arm = gy >= 0.0 ? Arm::psm1 : Arm::psm2;  // PSM1 on the +y side (§III-A)
   const Vec3 start(gx, gy, tip_z);
   std::array<Vec3, 2> tips{start, start};
-  simulation.step(tips);  // settle under gravity on the support
-  if (vtk) vtk->write(simulation, 0.0);
+  // Settle under gravity on the support or the APs, then grasp; a tissue that nothing else holds
+  // is grasped at rest and settles hanging from the tool.
+  const bool held = config.tissue.support || !simulation.attachment_nodes().empty();
+  if (held) simulation.step(tips);
   const int captured = simulation.grasp(arm, start);
+  if (!held) simulation.step(tips);
+  if (vtk) vtk->write(simulation, 0.0);
   fmt::print(
       "fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n",
       nodes, tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);

@@ -108,6 +108,18 @@ constexpr double kRegularisation = 1.0;  // s⁻², see assemble()
 // anyway (BENCHMARKS.md), and the next iterate recomputes what moved. On the bench's lift 117 →
 // 120 Newton iterations over 30 default-mesh ticks, but 5 700 fewer element Hessians per tick;
 // a whole `fras run --scenario nolimit --seed 1` 10.65 → 10.19 G instructions.
+// Dynamic relaxation (TissueSimulation::Impl::relax), the fallback where quasi-static Newton stalls
+// even at the smallest increment: the first pseudo-time step kRelaxFirstDt puts m/Δt² at ~1 % of the
+// 3 kPa tissue's nodal stiffness on the default mesh (a free fall of g Δt² ≈ 1 mm per step); Δt
+// doubles after each converged step up to kRelaxMaxDt, where the inertia term (1e-4 of the
+// regularisation) no longer changes the step, and halves after a failed one down to kRelaxMinDt.
+// kRelaxMaxSteps bounds the work of one relaxation; a moving tool's remaining increment is relaxed in
+// kRelaxSubsteps equal parts.
+constexpr double kRelaxFirstDt = 1e-2;  // s
+constexpr double kRelaxMaxDt = 100.0;   // s
+constexpr double kRelaxMinDt = 1e-5;    // s
+constexpr int kRelaxMaxSteps = 200;
+constexpr int kRelaxSubsteps = 8;
 constexpr double kHessianReuse = 1e-3;
 constexpr double kHessianReuseMinJ = 0.5;
 constexpr int kHessianRebuild = 100;
@@ -287,6 +299,7 @@ struct TissueSimulation::Impl {
   Eigen::VectorXd velocity;        // m/s (dynamic)
   Eigen::VectorXd inertia_target;  // x̃ (dynamic)
   double inertia_weight = 0.0;     // 1/Δt² of the current sub-step (dynamic)
+  bool relaxing = false;           // relax() is running: the inertia term acts in a quasi-static tick
 
   bool stalled = false;         // the last newton() ran out of iterations from a valid state
   double state_energy = 0.0;    // J, of the state evaluate_state() last accepted
@@ -701,7 +714,8 @@ struct TissueSimulation::Impl {
         for (std::size_t i = 0; i < values.size(); ++i) values[i] += h[i];
       }
     }
-    // Nodal terms: gravity m g z, the support barrier (free nodes), inertia (dynamic).
+    // Nodal terms: gravity m g z, the support barrier (free nodes), inertia (dynamic, relaxing).
+    const bool inertia = solver.dynamic || relaxing;
     if (want_hessian) std::fill(nodal.begin(), nodal.end(), 0.0);
     for (int i = 0; i < n; ++i) {
       const double z = at(3 * i + 2);
@@ -728,7 +742,7 @@ struct TissueSimulation::Impl {
                 kappa * barrier.d2(d);
         }
       }
-      if (solver.dynamic) {
+      if (inertia) {
         const double w = 0.5 * mass(i) * inertia_weight;
         const Eigen::Vector3d dx = at.segment<3>(3 * i) - inertia_target.segment<3>(3 * i);
         energy += w * dx.squaredNorm();
@@ -791,7 +805,8 @@ struct TissueSimulation::Impl {
   /// on the solver's round-off (measured). Removed from every step, that component cannot accumulate;
   /// the step's descent, g · step, is unchanged (g has none of it).
   void remove_rigid_slide(std::vector<double>& step) const {
-    if (solver.dynamic || !support || !springs.empty() || free_dofs.size() != static_cast<std::size_t>(3 * n))
+    if (solver.dynamic || relaxing || !support || !springs.empty() ||
+        free_dofs.size() != static_cast<std::size_t>(3 * n))
       return;
     double total = 0.0, cx = 0.0, cy = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -1136,6 +1151,82 @@ struct TissueSimulation::Impl {
     }
   }
 
+  /// The fallback of step(): from the converged state at `fraction` of the tick's load (x), the rest
+  /// of it by dynamic relaxation (relax), in kRelaxSubsteps parts of a tool increment, or in one for
+  /// gravity alone (a settling tick ramps gravity, not the tools). A part that fails is halved, down
+  /// to 2^−max_halvings of the tick. Leaves x at the tick's equilibrium, or as it was if that fails.
+  bool relax_remaining(double fraction, const std::array<Eigen::Vector3d, 2>& tip_start,
+                       const std::array<Eigen::Vector3d, 2>& target, bool moved, int& iterations,
+                       double& residual) {
+    const Eigen::VectorXd x_start = x;
+    // No part smaller than the smallest increment Newton tried (solver.max_halvings).
+    const double min_part = std::ldexp(1.0, -solver.max_halvings);
+    double part = std::max(min_part, moved ? (1.0 - fraction) / kRelaxSubsteps : 1.0 - fraction);
+    while (fraction < 1.0) {
+      const double next = std::min(1.0, fraction + part);
+      std::array<Eigen::Vector3d, 2> tips;
+      for (std::size_t a = 0; a < 2; ++a) tips[a] = tip_start[a] + next * (target[a] - tip_start[a]);
+      const Eigen::VectorXd before = x;
+      set_dirichlet_targets(tips);
+      gravity_scale = moved ? 1.0 : next;
+      if (evaluate_state(x) && relax(iterations, residual)) {
+        fraction = next;
+        continue;
+      }
+      x = before;
+      part *= 0.5;
+      if (part < min_part) {
+        x = x_start;
+        return false;
+      }
+    }
+    return true;
+  }
+
+  /// Whether anything holds the tissue against gravity in a quasi-static solve: the support, a fixed
+  /// node or a spring.
+  bool held() const {
+    return support || !springs.empty() || std::find(fixed.begin(), fixed.end(), 1) != fixed.end();
+  }
+
+  /// Dynamic relaxation from the current x (valid, the loads and Dirichlet targets set): pseudo-time
+  /// steps of implicit Euler, each from rest, x_{k+1} = argmin E(x) + Σ_i m_i/(2Δt²)|x_i − x_k,i|²
+  /// (the kinetic energy is removed after every step, as kinetic damping does). Each step is a
+  /// proximal-point step: it lowers E and its Newton matrix is definite for a small enough Δt, so the
+  /// iteration walks into a stable equilibrium where Newton on E alone stalls (a tissue falling or
+  /// swinging far, a buckle). Δt as kRelaxFirstDt says. Ends when E's own free-node residual is
+  /// within the tolerance, or within kFloorFactor of it with a step that moved no node by more
+  /// than kStepTolerance (Newton's floor test).
+  bool relax(int& iterations, double& residual) {
+    double dt = kRelaxFirstDt;
+    Eigen::VectorXd start;
+    bool done = false;
+    for (int k = 0; k < kRelaxMaxSteps && dt >= kRelaxMinDt && !done; ++k) {
+      start = x;
+      relaxing = true;
+      inertia_target = x;
+      inertia_weight = 1.0 / (dt * dt);
+      double step_residual = 0.0;
+      const bool valid_start = evaluate_state(x);
+      const bool converged = valid_start && newton(iterations, step_residual);
+      const bool lowered = converged || (valid_start && stalled);  // a stalled Newton still lowered E
+      relaxing = false;
+      if (!lowered || !evaluate_state(x)) {
+        x = start;
+        dt *= 0.5;
+        continue;
+      }
+      residual = free_residual();
+      const double moved = (x - start).lpNorm<Eigen::Infinity>();
+      done = residual <= solver.tolerance ||
+             (residual <= kFloorFactor * solver.tolerance && moved <= kStepTolerance);
+      dt = converged ? std::min(2.0 * dt, kRelaxMaxDt) : 0.5 * dt;
+    }
+    relaxing = false;
+    if (!done) return false;
+    return evaluate_state(x);  // `gradient` is E's own again (compute_reactions)
+  }
+
   /// Whether `at` is a valid state (no inverted element, no free node at the support barrier's
   /// singularity); if so its energy is in state_energy and its gradient in `gradient`.
   bool evaluate_state(const Eigen::VectorXd& at) { return assemble(at, true, false, state_energy); }
@@ -1299,6 +1390,13 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
     s.result = unchanged;
     return unchanged;
   }
+  if (!s.solver.dynamic && !s.held()) {
+    throw InputError(fmt::format(
+        "tick {}: no equilibrium: nothing holds the tissue against gravity (tissue.support is false, no "
+        "attachment point, nothing grasped); set tissue.support: true, attachments.fraction > 0, or grasp it "
+        "first",
+        s.tick));
+  }
   if (s.pattern_dirty) s.build_pattern();
 
   const Eigen::VectorXd x_tick_start = s.x;
@@ -1367,14 +1465,18 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
     ++depth;
     ++out.halvings;
     h *= 0.5;
+    if (depth > s.solver.max_halvings && !s.solver.dynamic &&
+        s.relax_remaining(fraction, tip_start, target, moved, out.newton_iterations, residual)) {
+      fraction = 1.0;
+      break;
+    }
     if (depth > s.solver.max_halvings) {
       s.x = x_tick_start;
       s.set_dirichlet_targets(tip_start);
       s.gravity_scale = 1.0;
       throw SimulationError(
-          fmt::format("tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm; last "
-                      "residual {:.3g} of the "
-                      "weight, tolerance {:.3g})",
+          fmt::format("tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm) and "
+                      "dynamic relaxation (last residual {:.3g} of the weight, tolerance {:.3g})",
                       s.tick, s.solver.max_halvings, increment.norm() / kMm, residual, s.solver.tolerance));
     }
   }

@@ -101,6 +101,27 @@ TEST(CliRun, UnwritableRecordIsBadInputAndRunsNothing) {
   EXPECT_EQ(r.out.find("planning"), std::string::npos) << r.out;
 }
 
+TEST(CliSim, HangingBlockWithoutSupportCarriesItsWeight) {
+  // Issue 23's setup: a 20 × 20 × 5 mm block, no support, no AP, grasped at its top centre and
+  // lifted 30 mm: it hangs from the tool, which carries its weight at every tick.
+  const CliResult r = run_cli(
+      "sim --grasp 0,0 --lift 30 --set 'tissue.size_mm=[20,20,5]' --set tissue.element_mm=2.5 --set "
+      "tissue.support=false --set attachments.fraction=0 --set roi.margin_mm=5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = last_json_line(r.out);
+  const double weight_n = 1000.0 * 9.81 * 20e-3 * 20e-3 * 5e-3;
+  ASSERT_EQ(j.at("tool_force_N").size(), 30u);
+  for (const auto& f : j.at("tool_force_N")) EXPECT_NEAR(f.get<double>(), weight_n, 0.01 * weight_n);
+}
+
+TEST(CliSim, NothingHoldingTheTissueIsBadInput) {
+  // Unsupported, no AP, and the grasp off the tissue catches nothing: no equilibrium exists.
+  const CliResult r = run_cli("sim --grasp 80,80 --lift 5 --set tissue.support=false");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("no equilibrium"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tissue.support"), std::string::npos) << r.err;
+}
+
 TEST(CliCampaign, SummaryJsonAndOneLinePerEpisode) {
   const auto path = std::filesystem::temp_directory_path() / "fras_cli_campaign.jsonl";
   std::filesystem::remove(path);

@@ -1,0 +1,125 @@
+// Every physically valid setup solves (issue 23 point 2): tissue hanging from a grasp or from its
+// APs without the support, by load continuation and dynamic relaxation where quasi-static Newton
+// stalls; a setup without any equilibrium is an input error before any solve.
+
+#include "core/errors.hpp"
+#include "sim/mesh.hpp"
+#include "sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+namespace fras::sim {
+namespace {
+
+double lowest_z_mm(const TissueSimulation& s) {
+  double low = 1e300;
+  for (const auto& p : s.positions_mm()) low = std::min(low, p.z());
+  return low;
+}
+
+TEST(NoEquilibrium, NothingHoldingTheTissueIsAnInputErrorBeforeAnySolve) {
+  Config c;
+  c.tissue.size_mm = {20.0, 20.0, 5.0};
+  c.tissue.support = false;
+  c.solver.threads = 1;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {});
+  try {
+    s.step({Vec3::Zero(), Vec3::Zero()});
+    FAIL() << "an unsupported, unattached, ungrasped tissue has no equilibrium";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no equilibrium"), std::string::npos) << what;
+    EXPECT_NE(what.find("tissue.support"), std::string::npos) << what;
+    EXPECT_NE(what.find("attachments.fraction"), std::string::npos) << what;
+  }
+  EXPECT_EQ(s.positions_mm(), s.rest_positions_mm()) << "nothing was solved";
+  // Grasped, the same tissue hangs from the tool.
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  EXPECT_TRUE(s.step({Vec3(0, 0, 5), Vec3::Zero()}).solved);
+  // Released again, nothing holds it.
+  s.release(Arm::psm1);
+  EXPECT_THROW(s.step({Vec3(0, 0, 5), Vec3::Zero()}), InputError);
+}
+
+TEST(Hanging, BlockHangingFromTheGraspCarriesItsWeightThroughALift) {
+  // The setup of issue 23: `fras sim --grasp 0,0 --lift 30` on a 20 × 20 × 5 mm block of 2.5 mm
+  // elements, no support, no AP. Grasped at rest, it settles hanging from the tool (gravity ramped)
+  // and is lifted 30 mm in 1 mm ticks; the tool carries the whole weight at every tick.
+  Config c;
+  c.tissue.size_mm = {20.0, 20.0, 5.0};
+  c.tissue.element_mm = 2.5;
+  c.tissue.support = false;
+  c.solver.threads = 1;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {});
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  const TickResult settled = s.step({Vec3(0, 0, 5), Vec3::Zero()});
+  ASSERT_TRUE(settled.solved);
+  EXPECT_NEAR(settled.tool_force_n[0], s.weight_n(), 0.01 * s.weight_n());
+  const double sag_mm = lowest_z_mm(s);
+  EXPECT_LT(sag_mm, -0.3) << "the corners hang below the grasp's level";
+  for (int k = 1; k <= 30; ++k) {
+    const TickResult r = s.step({Vec3(0, 0, 5 + k), Vec3::Zero()});
+    ASSERT_TRUE(r.solved) << "lift " << k << " mm";
+    EXPECT_NEAR(r.tool_force_n[0], s.weight_n(), 0.01 * s.weight_n()) << "lift " << k << " mm";
+    EXPECT_NEAR(r.tool_force_vec_n[0].z(), s.weight_n(), 0.01 * s.weight_n());
+  }
+  EXPECT_NEAR(lowest_z_mm(s), sag_mm + 30.0, 0.01) << "a rigid lift of the hanging block";
+}
+
+TEST(Hanging, TissueHangingFromItsApsSettlesAndTheyCarryItsWeight) {
+  // A 60 × 60 × 5 mm tissue without the support, held by four AP discs 15 mm in from its corners:
+  // the edges and the middle sag under gravity (tens of mm: the 3 kPa sheet is soft), and the APs
+  // carry the weight.
+  Config c;
+  c.tissue.size_mm = {60.0, 60.0, 5.0};
+  c.tissue.support = false;
+  c.solver.threads = 1;
+  TissueSimulation s(
+      c, make_box_mesh(c.tissue),
+      {{Vec3(-15, -15, 0), 5.0}, {Vec3(15, -15, 0), 5.0}, {Vec3(-15, 15, 0), 5.0}, {Vec3(15, 15, 0), 5.0}});
+  const TickResult r = s.step({Vec3::Zero(), Vec3::Zero()});
+  ASSERT_TRUE(r.solved);
+  ASSERT_EQ(r.ap_reaction_vec_n.size(), 4u);
+  double carried = 0.0;
+  for (const Vec3& f : r.ap_reaction_vec_n) carried += f.z();
+  EXPECT_NEAR(carried, s.weight_n(), 0.01 * s.weight_n());
+  EXPECT_NEAR(r.ap_reaction_n, 0.25 * s.weight_n(), 0.01 * s.weight_n()) << "symmetric: a quarter each";
+  EXPECT_LT(lowest_z_mm(s), -1.0) << "the unsupported sheet sags";
+  EXPECT_LE(r.residual, c.solver.tolerance * 100.0);
+}
+
+TEST(Hanging, DynamicRelaxationSettlesWhereNewtonStalls) {
+  // The tissue of TissueHangingFromItsApsSettles... with gravity applied at once (no halvings) and a
+  // Newton budget too small to reach the sagged state from the flat one: quasi-static Newton stalls,
+  // dynamic relaxation settles it into the same equilibrium.
+  const auto settle = [](int halvings, int iterations) {
+    Config c;
+    c.tissue.size_mm = {60.0, 60.0, 5.0};
+    c.tissue.support = false;
+    c.solver.threads = 1;
+    c.solver.max_halvings = halvings;
+    c.solver.max_newton_iterations = iterations;
+    TissueSimulation s(
+        c, make_box_mesh(c.tissue),
+        {{Vec3(-15, -15, 0), 5.0}, {Vec3(15, -15, 0), 5.0}, {Vec3(-15, 15, 0), 5.0}, {Vec3(15, 15, 0), 5.0}});
+    const TickResult r = s.step({Vec3::Zero(), Vec3::Zero()});
+    EXPECT_TRUE(r.solved);
+    if (halvings == 0) {
+      EXPECT_EQ(r.halvings, 1) << "Newton failed; dynamic relaxation solved";
+    }
+    Vec3 carried = Vec3::Zero();
+    for (const Vec3& f : r.ap_reaction_vec_n) carried += f;
+    EXPECT_NEAR(carried.z(), s.weight_n(), 0.01 * s.weight_n());
+    return lowest_z_mm(s);
+  };
+  const double relaxed = settle(0, 3);
+  const double newton = settle(6, 30);
+  EXPECT_NEAR(relaxed, newton, 0.01 * std::abs(newton)) << "the same equilibrium";
+}
+
+}  // namespace
+}  // namespace fras::sim
