@@ -5,7 +5,6 @@
 #include "core/errors.hpp"
 #include "experiments/campaign.hpp"
 #include "experiments/distributed.hpp"
-#include "framework/fras_loop.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -52,16 +51,12 @@ class ProgressBar {
 
 int run(const CampaignOptions& o) {
   const Config config = o.common.load();
-  if (o.episodes < 1)
-    throw InputError(fmt::format("--episodes: expected an integer >= 1, got {}", o.episodes));
-  if (o.jobs < 0) throw InputError(fmt::format("--jobs: expected an integer >= 0, got {}", o.jobs));
-  std::vector<framework::ScenarioKind> scenarios;
-  if (o.scenario == "all") {
-    scenarios = {framework::ScenarioKind::standard, framework::ScenarioKind::ignore_aps,
-                 framework::ScenarioKind::nolimit};
-  } else {
-    scenarios = {framework::parse_scenario(o.scenario)};
-  }
+  experiments::CampaignSpec spec;
+  spec.scenarios = experiments::parse_scenarios(o.scenario);
+  spec.episodes = o.episodes;
+  spec.seed0 = o.seed0;
+  spec.jobs = o.jobs;
+  experiments::check_campaign_spec(spec);  // before --out is opened
   const experiments::Distributed mpi;
   const bool root = mpi.rank() == 0;
   std::unique_ptr<std::ofstream> out;
@@ -78,51 +73,21 @@ int run(const CampaignOptions& o) {
                o.jobs == 0 ? std::string("all") : std::to_string(o.jobs),
                mpi.enabled() ? fmt::format(" on each of {} MPI ranks", mpi.size()) : std::string());
   }
-  std::vector<experiments::ScenarioSummary> summaries;
-  for (framework::ScenarioKind scenario : scenarios) {
-    const auto start = std::chrono::steady_clock::now();
-    // This rank's share of the seeds: k ≡ rank (mod size).
-    std::vector<std::uint64_t> seeds;
-    for (int k = mpi.rank(); k < o.episodes; k += mpi.size())
-      seeds.push_back(o.seed0 + static_cast<std::uint64_t>(k));
-    Config episode_config = config;
-    episode_config.solver.threads = 1;  // parallelism is across episodes
-    const auto runner = [&](std::uint64_t seed) {
-      framework::EpisodeOptions options;
-      options.scenario = scenario;
-      options.seed = seed;
-      return framework::run_episode(episode_config, options);
-    };
-    const ProgressBar bar(framework::to_string(scenario), tty && !mpi.enabled());
-    std::vector<framework::EpisodeResult> local =
-        experiments::run_episodes(seeds, o.jobs, runner, std::cref(bar));
-    std::vector<std::string> lines;
-    for (const framework::EpisodeResult& r : local) lines.push_back(framework::to_json(r, true));
-    const std::vector<std::string> gathered = mpi.gather(lines);
-    if (!root) continue;
-    std::vector<framework::EpisodeResult> results;
-    for (const std::string& line : gathered) results.push_back(framework::episode_from_json(line));
-    std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.seed < b.seed; });
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    summaries.push_back(experiments::summarize(scenario, results, wall_s));
-    if (out) {
-      for (const framework::EpisodeResult& r : results) *out << framework::to_json(r, true) << '\n';
-    }
-  }
+  const auto progress = [&](framework::ScenarioKind scenario) -> experiments::Progress {
+    return ProgressBar(framework::to_string(scenario), tty && !mpi.enabled());
+  };
+  const std::vector<experiments::ScenarioRun> runs = experiments::run_campaign(config, spec, &mpi, progress);
   if (!root) return kExitOk;
   if (out) {
+    for (const experiments::ScenarioRun& run : runs) {
+      for (const framework::EpisodeResult& r : run.results) *out << framework::to_json(r, true) << '\n';
+    }
     out->close();
     std::filesystem::rename(out_tmp, o.out_path);
   }
   fmt::print("{}\n", experiments::summary_header());
-  for (const auto& s : summaries) fmt::print("{}\n", experiments::summary_row(s));
-  if (o.common.json) {
-    std::string json = "{\"scenarios\":[";
-    for (std::size_t k = 0; k < summaries.size(); ++k)
-      json += (k ? "," : "") + experiments::to_json(summaries[k]);
-    json += "]}";
-    fmt::print("{}\n", json);
-  }
+  for (const experiments::ScenarioRun& run : runs) fmt::print("{}\n", experiments::summary_row(run.summary));
+  if (o.common.json) fmt::print("{}\n", experiments::campaign_json(runs));
   return kExitOk;
 }
 

@@ -26,6 +26,16 @@ struct Action {
 const char* to_string(ActionKind kind);
 /// "reach(psm1,b(3,5),0)"-style ASP atom of an action.
 std::string action_atom(const Action& action);
+/// @throws InputError for a name other than reach, grasp, release, pull or move.
+ActionKind action_kind_from_string(const std::string& name);
+/// @throws InputError for a name other than psm1 or psm2.
+Arm arm_from_string(const std::string& name);
+/// Reads an action atom as action_atom writes it or as a user types it: "reach(psm2,b(2,3))",
+/// "reach(psm2,b(2,3),4)" (with its step), "release(psm1)"; spaces and a final '.' are ignored.
+/// reach, grasp, pull and move name a block b(i,j) with i, j ≥ 1; release may name one. Whether
+/// the block lies in the grid is the caller's check (the grid is the context's).
+/// @throws InputError naming the atom and what was expected.
+Action parse_action(const std::string& atom);
 
 enum class PlanStatus {
   found,         ///< a plan to the goal

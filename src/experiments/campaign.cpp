@@ -1,10 +1,15 @@
 #include "experiments/campaign.hpp"
 
+#include "core/errors.hpp"
+#include "experiments/distributed.hpp"
+#include "framework/fras_loop.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -104,6 +109,68 @@ std::string to_json(const ScenarioSummary& s) {
                             {"sim_ms_per_tick_mean", s.sim_ms_per_tick_mean},
                             {"wall_s", s.wall_s}};
   return j.dump();
+}
+
+std::vector<framework::ScenarioKind> parse_scenarios(const std::string& name) {
+  if (name == "all") {
+    return {framework::ScenarioKind::standard, framework::ScenarioKind::ignore_aps,
+            framework::ScenarioKind::nolimit};
+  }
+  return {framework::parse_scenario(name)};
+}
+
+void check_campaign_spec(const CampaignSpec& spec) {
+  if (spec.episodes < 1)
+    throw InputError(fmt::format("--episodes: expected an integer >= 1, got {}", spec.episodes));
+  if (spec.jobs < 0) throw InputError(fmt::format("--jobs: expected an integer >= 0, got {}", spec.jobs));
+}
+
+std::vector<ScenarioRun> run_campaign(const Config& config, const CampaignSpec& spec, const Distributed* mpi,
+                                      const std::function<Progress(framework::ScenarioKind)>& progress) {
+  check_campaign_spec(spec);
+  const int rank = mpi ? mpi->rank() : 0;
+  const int size = mpi ? mpi->size() : 1;
+  Config episode_config = config;
+  episode_config.solver.threads = 1;  // parallelism is across episodes
+  std::vector<ScenarioRun> runs;
+  for (framework::ScenarioKind scenario : spec.scenarios) {
+    const auto start = std::chrono::steady_clock::now();
+    // This rank's share of the seeds: k ≡ rank (mod size).
+    std::vector<std::uint64_t> seeds;
+    for (int k = rank; k < spec.episodes; k += size)
+      seeds.push_back(spec.seed0 + static_cast<std::uint64_t>(k));
+    const auto runner = [&](std::uint64_t seed) {
+      framework::EpisodeOptions options;
+      options.scenario = scenario;
+      options.seed = seed;
+      return framework::run_episode(episode_config, options);
+    };
+    std::vector<framework::EpisodeResult> results =
+        run_episodes(seeds, spec.jobs, runner, progress ? progress(scenario) : Progress{});
+    if (mpi) {
+      std::vector<std::string> lines;
+      for (const framework::EpisodeResult& r : results) lines.push_back(framework::to_json(r, true));
+      const std::vector<std::string> gathered = mpi->gather(lines);
+      if (rank != 0) continue;
+      results.clear();
+      for (const std::string& line : gathered) results.push_back(framework::episode_from_json(line));
+      std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.seed < b.seed; });
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ScenarioSummary summary = summarize(scenario, results, wall_s);
+    runs.push_back({summary, std::move(results)});
+  }
+  return runs;
+}
+
+std::string campaign_json(const std::vector<ScenarioRun>& runs) {
+  std::string json = "{\"scenarios\":[";
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (k > 0) json += ',';
+    json += to_json(runs[k].summary);
+  }
+  json += "]}";
+  return json;
 }
 
 std::string summary_header() {

@@ -3,6 +3,7 @@
 /// Each episode depends only on its config and seed, so results are identical whatever the
 /// number of threads or MPI ranks.
 
+#include "core/config.hpp"
 #include "framework/episode.hpp"
 
 #include <cstdint>
@@ -41,6 +42,42 @@ ScenarioSummary summarize(framework::ScenarioKind scenario,
                           const std::vector<framework::EpisodeResult>& results, double wall_s);
 
 std::string to_json(const ScenarioSummary& summary);
+
+class Distributed;
+
+/// What `fras campaign` (and Python's fras.campaign) runs: for each scenario, episodes with the
+/// seeds seed0, seed0 + 1, …, seed0 + episodes − 1 on `jobs` threads (0 = all cores).
+struct CampaignSpec {
+  std::vector<framework::ScenarioKind> scenarios;
+  int episodes = 100;
+  std::uint64_t seed0 = 1;
+  int jobs = 0;
+};
+
+/// "all" → standard, ignore_aps, nolimit; otherwise the one scenario named.
+/// @throws InputError for an unknown name.
+std::vector<framework::ScenarioKind> parse_scenarios(const std::string& name);
+
+/// One scenario of a campaign: its summary and its episodes in seed order.
+struct ScenarioRun {
+  ScenarioSummary summary;
+  std::vector<framework::EpisodeResult> results;
+};
+
+/// @throws InputError when episodes < 1 or jobs < 0 (named as the CLI's --episodes / --jobs).
+void check_campaign_spec(const CampaignSpec& spec);
+
+/// Runs the campaign: every episode with `config` (solver.threads = 1: the parallelism is across
+/// episodes). With `mpi`, this rank runs the seeds k ≡ rank (mod size) and rank 0 gathers all
+/// episodes; other ranks get an empty vector. `progress(scenario)` may give a per-scenario
+/// progress callback. Each summary's wall_s is that scenario's wall time.
+/// @throws InputError as check_campaign_spec, or from an episode (bad config, mesh).
+std::vector<ScenarioRun> run_campaign(const Config& config, const CampaignSpec& spec,
+                                      const Distributed* mpi = nullptr,
+                                      const std::function<Progress(framework::ScenarioKind)>& progress = {});
+
+/// The JSON object `fras campaign --json` prints: {"scenarios": [to_json(summary), ...]}.
+std::string campaign_json(const std::vector<ScenarioRun>& runs);
 /// A fixed-width table row, and its header, for the terminal.
 std::string summary_header();
 std::string summary_row(const ScenarioSummary& summary);
