@@ -20,6 +20,7 @@ include(GNUInstallDirs)
 # Installed executables find libfras relative to themselves.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(FrasDependencies)
+include(FrasPython)
 
 # Every project target gets the same warnings; third-party headers are included as SYSTEM.
 add_library(fras_warnings INTERFACE)
@@ -54,6 +55,9 @@ foreach(module IN LISTS fras_modules)
   target_link_libraries(fras PRIVATE fras_${module})
 endforeach()
 add_subdirectory(apps/fras)
+if(FRAS_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(FRAS_BUILD_TESTS)
   enable_testing()
