@@ -324,27 +324,38 @@ class RetractionEnv {
 }  // namespace
 
 void bind_retraction_env(py::module_& m) {
-  py::class_<RetractionEnv>(m, "_RetractionEnv")
+  py::class_<RetractionEnv>(m, "_RetractionEnv", "The C++ side of fras.RetractionEnv (documented there).")
       .def(py::init<const py::object&, const py::object&, const std::string&, py::object, double, int,
                     double>(),
            py::arg("config") = py::none(), py::arg("overrides") = py::none(),
            py::arg("scenario") = "standard", py::arg("reward") = py::none(), py::arg("force_penalty") = 0.5,
            py::arg("max_steps") = 100, py::arg("max_episode_s") = 600.0)
-      .def("reset", &RetractionEnv::reset, py::arg("seed") = py::none(), py::arg("options") = py::none())
-      .def("step", &RetractionEnv::step, py::arg("action"))
+      .def("reset", &RetractionEnv::reset, py::arg("seed") = py::none(), py::arg("options") = py::none(),
+           "reset(seed=None, options=None) -> (obs, info): a new episode on the random environment of `seed` "
+           "(None: the config's seed first, then the previous seed + 1); options={\"scenario\": name} "
+           "switches the scenario.")
+      .def("step", &RetractionEnv::step, py::arg("action"),
+           "step(action) -> (obs, reward, terminated, truncated, info): runs one high-level action to "
+           "completion (simulated time advances by info[\"step_ticks\"] control ticks of motion.tick_s). "
+           "Raises InputError (a ValueError) for an action motion control cannot start.")
       .def("_plan", &RetractionEnv::plan)
-      .def("result", &RetractionEnv::result, py::arg("end_reason") = "")
-      .def("close", &RetractionEnv::close)
+      .def("result", &RetractionEnv::result, py::arg("end_reason") = "",
+           "result(end_reason=\"\") -> dict: ends the episode and returns its result as run_episode does "
+           "(end_reason: by default the reason the episode ended, or \"ended by the caller\").")
+      .def("close", &RetractionEnv::close, "Frees the episode (the FE model, the reasoner).")
       .def("__repr__", &RetractionEnv::repr)
-      .def_property_readonly("grid", &RetractionEnv::grid)
-      .def_property_readonly("scenario", &RetractionEnv::scenario)
-      .def_property_readonly("seed", &RetractionEnv::seed)
-      .def_property_readonly("steps", &RetractionEnv::steps)
-      .def_property_readonly("t_s", &RetractionEnv::t_s)
-      .def_property_readonly("ticks", &RetractionEnv::ticks)
-      .def_property_readonly("force_limit_N", &RetractionEnv::force_limit_n)
-      .def_property_readonly("visibility_threshold", &RetractionEnv::visibility_threshold)
-      .def_property_readonly("config_yaml", &RetractionEnv::config_yaml);
+      .def_property_readonly("grid", &RetractionEnv::grid,
+                             "N of the N x N block grid; blocks (i, j), 1 <= i, j <= N.")
+      .def_property_readonly("scenario", &RetractionEnv::scenario, "standard, ignore_aps or nolimit.")
+      .def_property_readonly("seed", &RetractionEnv::seed, "Seed of the current episode (None before reset).")
+      .def_property_readonly("steps", &RetractionEnv::steps, "Steps taken in this episode.")
+      .def_property_readonly("t_s", &RetractionEnv::t_s, "Simulated time of this episode, s.")
+      .def_property_readonly("ticks", &RetractionEnv::ticks, "Control ticks of this episode.")
+      .def_property_readonly("force_limit_N", &RetractionEnv::force_limit_n, "ε, N (0: no limit).")
+      .def_property_readonly("visibility_threshold", &RetractionEnv::visibility_threshold,
+                             "δ: the ROI is visible when visibility > δ.")
+      .def_property_readonly("config_yaml", &RetractionEnv::config_yaml,
+                             "The effective config as YAML (as fras config --dump prints it).");
 }
 
 }  // namespace fras::python
