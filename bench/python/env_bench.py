@@ -19,6 +19,8 @@ import random
 import statistics
 import time
 
+import numpy  # noqa: F401  (imported in both modes: the env's observations need it, the C++ loop not)
+
 import fras
 
 
@@ -59,7 +61,11 @@ def compare(args):
         for _ in range(args.rounds):
             for mode in ("cpp", "env"):
                 t0, c0 = time.perf_counter(), time.process_time()
-                result = fras_loop(env, seed) if mode == "env" else fras.run_episode(seed=seed, overrides=args.set)
+                if mode == "env":
+                    result = fras_loop(env, seed)
+                    env.close()  # as run_episode's return: the episode freed, its reasoner's threads joined
+                else:
+                    result = fras.run_episode(seed=seed, overrides=args.set)
                 walls[mode].append(time.perf_counter() - t0)
                 cpus[mode].append(time.process_time() - c0)  # CPU s of all the process's threads
                 ticks = result["ticks"]
@@ -79,7 +85,7 @@ def random_actions(args):
     env.reset(seed=args.seed)
     kinds = ["reach", "grasp", "pull", "move", "release"]
     steps = refused = resets = ticks = 0
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     while steps < args.steps:
         kind = rng.choice(kinds)
         action = {"kind": kind, "arm": rng.choice(["psm1", "psm2"])}
@@ -95,9 +101,10 @@ def random_actions(args):
         if terminated or truncated:
             env.reset()
             resets += 1
-    wall = time.perf_counter() - t0
-    print(f"{steps} random steps ({refused} refused as invalid, {resets} resets) in {wall:.1f} s: "
-          f"{steps / wall:.1f} steps/s, {ticks / steps:.1f} control ticks per step, {ticks / wall:.0f} ticks/s")
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"{steps} random steps ({refused} refused as invalid, {resets} resets) in {wall:.1f} s wall, "
+          f"{cpu:.1f} s CPU: {steps / wall:.1f} steps/s ({steps / cpu:.1f} per CPU s), "
+          f"{ticks / steps:.1f} control ticks per step, {ticks / wall:.0f} ticks/s")
 
 
 def main():
