@@ -12,6 +12,11 @@ namespace fras::python {
 
 namespace {
 
+/// An integer in Python's sense: int or anything with __index__ (numpy's integers), not bool.
+bool is_integer(const py::handle& value) {
+  return PyIndex_Check(value.ptr()) != 0 && !py::isinstance<py::bool_>(value);
+}
+
 /// A Python value as the YAML text `--set key=value` would carry.
 std::string yaml_value(const py::handle& value, const std::string& key) {
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
@@ -25,8 +30,12 @@ std::string yaml_value(const py::handle& value, const std::string& key) {
     }
     return text + "]";
   }
-  if (py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value) || py::isinstance<py::str>(value))
-    return py::str(value).cast<std::string>();
+  if (is_integer(value))
+    return py::str(py::int_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
+  // Python's repr of a float (numpy's floats included) is the shortest text that reads back exactly.
+  if (py::isinstance<py::float_>(value))
+    return py::repr(py::float_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
   throw InputError(fmt::format("overrides: {}: expected a bool, number, string or list, got {}", key,
                                py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>()));
 }
@@ -56,13 +65,14 @@ Config load_config(const py::object& config, const py::object& overrides) {
 }
 
 std::uint64_t to_seed(const py::object& seed, const char* what) {
-  if (!py::isinstance<py::int_>(seed) || py::isinstance<py::bool_>(seed))
+  if (!is_integer(seed))
     throw InputError(
         fmt::format("{}: expected an integer >= 0, got {}", what, py::repr(seed).cast<std::string>()));
-  if (py::int_(0) > seed || seed.attr("bit_length")().cast<int>() > 64)
+  const py::int_ value(seed);
+  if (py::int_(0) > value || value.attr("bit_length")().cast<int>() > 64)
     throw InputError(fmt::format("{}: expected an integer in [0, 2^64), got {}", what,
                                  py::repr(seed).cast<std::string>()));
-  return seed.cast<std::uint64_t>();
+  return value.cast<std::uint64_t>();
 }
 
 Action to_action(const py::handle& action) {
@@ -95,19 +105,24 @@ Action to_action(const py::handle& action) {
   if (d.contains("block") && !d["block"].is_none()) {
     const py::object block = d["block"];
     std::vector<py::object> ij;
-    if (py::isinstance<py::tuple>(block) || py::isinstance<py::list>(block)) {
+    if (PySequence_Check(block.ptr()) != 0 && !py::isinstance<py::str>(block)) {  // tuple, list, numpy array
       for (const py::handle item : block) ij.push_back(py::reinterpret_borrow<py::object>(item));
     }
     const auto natural = [](const py::object& v) {
-      return py::isinstance<py::int_>(v) && !py::isinstance<py::bool_>(v) && v >= py::int_(1) &&
-             v < py::int_(1 << 20);
+      return is_integer(v) && py::int_(v) >= py::int_(1) && py::int_(v) < py::int_(1 << 20);
     };
     if (ij.size() != 2 || !natural(ij[0]) || !natural(ij[1]))
       throw InputError(fmt::format("action: block: expected (i, j) with integers i, j >= 1, got {}",
                                    py::repr(block).cast<std::string>()));
-    a.block = BlockId{ij[0].cast<int>(), ij[1].cast<int>()};
+    a.block = BlockId{py::int_(ij[0]).cast<int>(), py::int_(ij[1]).cast<int>()};
   }
-  if (d.contains("step") && !d["step"].is_none()) a.step = d["step"].cast<int>();
+  if (d.contains("step") && !d["step"].is_none()) {
+    if (!is_integer(d["step"]) || py::int_(d["step"]) < py::int_(0) ||
+        py::int_(d["step"]) > py::int_(1 << 20))
+      throw InputError(fmt::format("action: step: expected an integer >= 0, got {}",
+                                   py::repr(d["step"]).cast<std::string>()));
+    a.step = py::int_(d["step"]).cast<int>();
+  }
   if (a.kind != ActionKind::release && !a.block)
     throw InputError(fmt::format("action {}: {} names a block: expected \"block\": (i, j)",
                                  py::repr(d).cast<std::string>(), to_string(a.kind)));

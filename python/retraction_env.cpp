@@ -79,7 +79,11 @@ class RetractionEnv {
 
   py::tuple reset(const py::object& seed, const py::object& options) {
     framework::ScenarioKind scenario = scenario_;
+    const Busy busy(*this, "reset");
     if (!options.is_none()) {
+      if (!py::isinstance<py::dict>(options))
+        throw InputError(fmt::format("reset options: expected None or a dict, got {}",
+                                     py::repr(options).cast<std::string>()));
       const py::dict o = options.cast<py::dict>();
       for (const auto& [key, value] : o) {
         const std::string name = py::str(key).cast<std::string>();
@@ -116,6 +120,7 @@ class RetractionEnv {
   }
 
   py::tuple step(const py::handle& action_object) {
+    const Busy busy(*this, "step");
     framework::Episode& episode = running("step");
     const Action action = to_action(action_object);
     const Context before = episode.sense();
@@ -171,6 +176,7 @@ class RetractionEnv {
   }
 
   py::dict plan() {
+    const Busy busy(*this, "plan");
     framework::Episode& episode = running("plan");
     Plan plan;
     {
@@ -197,6 +203,7 @@ class RetractionEnv {
   /// The episode's result as run_episode gives it; ends the episode (later calls return it again).
   py::object result(const std::string& end_reason) {
     if (!result_.is_none()) return result_;
+    const Busy busy(*this, "result");
     framework::Episode& episode = running("result");
     const std::string reason = !end_reason.empty()    ? end_reason
                                : !end_reason_.empty() ? end_reason_
@@ -212,6 +219,7 @@ class RetractionEnv {
   }
 
   void close() {
+    const Busy busy(*this, "close");
     const py::gil_scoped_release release;
     episode_.reset();
   }
@@ -238,6 +246,24 @@ class RetractionEnv {
   std::string config_yaml() const { return dump_config(config_); }
 
  private:
+  /// Marks the env in use while a call runs with the GIL released: a second Python thread calling
+  /// into the same env meanwhile gets an error instead of a data race (checked and set under the GIL).
+  class Busy {
+   public:
+    Busy(RetractionEnv& env, const char* what) : env_(env) {
+      if (env_.busy_)
+        throw Error(fmt::format(
+            "RetractionEnv.{}: the environment is busy in another thread (it is not thread-safe)", what));
+      env_.busy_ = true;
+    }
+    ~Busy() { env_.busy_ = false; }
+    Busy(const Busy&) = delete;
+    Busy& operator=(const Busy&) = delete;
+
+   private:
+    RetractionEnv& env_;
+  };
+
   framework::Episode& running(const char* what) {
     if (!episode_) throw Error(fmt::format("RetractionEnv.{}: no episode: call reset() first", what));
     if (!result_.is_none() || (safe_stopped_ && std::string(what) != "result"))
@@ -313,7 +339,8 @@ class RetractionEnv {
   std::unique_ptr<framework::Episode> episode_;
   std::uint64_t seed_ = 0, next_seed_ = 0;
   int steps_ = 0;
-  bool safe_stopped_ = false;  ///< a SimulationError ended the episode: the world is not valid
+  bool safe_stopped_ = false;
+  bool busy_ = false;  ///< a SimulationError ended the episode: the world is not valid
   double visibility_ = 0.0;
   py::object last_obs_ = py::none();
   py::object result_ = py::none();

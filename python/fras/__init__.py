@@ -119,8 +119,10 @@ class RetractionEnv(_RetractionEnv):
     ``plan()`` returns the FRAS reasoner's ``Plan`` for the current context, so
     ``for a in env.plan(): env.step(a)`` runs the paper's loop from Python (re-plan when
     ``info["failure"]`` is set). ``result()`` ends the episode and returns its dict as
-    ``run_episode`` does. The environment is not thread-safe; the GIL is released while fras
-    computes (reset, step, plan), so other Python threads run meanwhile.
+    ``run_episode`` does. The GIL is released while fras computes (reset, step, plan), so other
+    Python threads run meanwhile; the environment itself is not thread-safe: a call from a second
+    thread while one runs raises ``FrasError``. numpy numbers are accepted wherever a number is
+    (overrides, seeds, blocks).
     """
 
     metadata = {"render_modes": []}

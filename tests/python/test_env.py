@@ -1,6 +1,8 @@
 """fras.RetractionEnv: reset/step semantics, determinism per seed, the FRAS loop from Python,
 invalid actions, numpy shapes and units."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -171,3 +173,33 @@ def test_parse_action_gives_the_step_dict():
         "kind": "reach", "arm": "psm2", "block": (2, 3), "step": 0, "reason": ""}
     with pytest.raises(fras.InputError, match="release"):
         fras.parse_action("relase(psm1)")
+
+
+def test_numpy_numbers_are_taken_as_python_numbers():
+    with fras.RetractionEnv(overrides={**SMALL, "force.limit_n": np.float64(0.45), "awareness.grid": np.int64(5)}) as env:
+        assert env.force_limit_N == 0.45 and env.grid == 5
+        env.reset(seed=np.uint32(11))
+        _, _, _, _, info = env.step({"kind": "reach", "arm": "psm1", "block": np.array([1, 3])})
+        assert info["action"] == "reach(psm1,b(1,3))" and env.seed == 11
+        with pytest.raises(ValueError, match="step: expected an integer >= 0"):
+            env.step({"kind": "grasp", "arm": "psm1", "block": (1, 3), "step": "first"})
+
+
+def test_a_second_thread_is_refused_while_a_step_runs():
+    with fras.RetractionEnv(overrides=SMALL) as env:
+        env.reset(seed=11)
+        started = threading.Event()
+        worker = threading.Thread(target=lambda: (started.set(), env.step("reach(psm1,b(1,3))")))
+        worker.start()
+        started.wait()
+        outcomes = set()
+        while worker.is_alive():
+            try:
+                env.step(42)  # refused as invalid when the env is free, without releasing the GIL
+            except fras.InputError:
+                outcomes.add("free")
+            except fras.FrasError as error:
+                assert "busy in another thread" in str(error)
+                outcomes.add("busy")
+        worker.join()
+        assert "busy" in outcomes and env.steps == 1

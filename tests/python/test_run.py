@@ -35,8 +35,8 @@ def test_run_episode_equals_cli_run(cli):
 
 
 def test_campaign_equals_cli_campaign(cli):
-    expected = cli_json(cli, "campaign", "--scenario", "standard", "--episodes", "2", "--seed0", "5", "--jobs", "2")
-    got = fras.campaign(scenario="standard", episodes=2, seed0=5, jobs=2, overrides=SMALL)
+    expected = cli_json(cli, "campaign", "--scenario", "standard", "--episodes", "2", "--seed0", "11", "--jobs", "2")
+    got = fras.campaign(scenario="standard", episodes=2, seed0=11, jobs=2, overrides=SMALL)
     assert [without_timings(s) for s in got["scenarios"]] == [without_timings(s) for s in expected["scenarios"]]
 
 
