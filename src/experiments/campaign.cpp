@@ -2,70 +2,51 @@
 
 #include "core/errors.hpp"
 #include "experiments/distributed.hpp"
+#include "experiments/statistics.hpp"
 #include "framework/fras_loop.hpp"
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <cmath>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 namespace fras::experiments {
 
 std::vector<framework::EpisodeResult> run_episodes(const std::vector<std::uint64_t>& seeds, int jobs,
                                                    const EpisodeRunner& runner, const Progress& progress) {
   const int total = static_cast<int>(seeds.size());
-  if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (jobs <= 0) jobs = tbb::info::default_concurrency();
   jobs = std::min(jobs, std::max(total, 1));
   std::vector<framework::EpisodeResult> results(seeds.size());
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
   int finished = 0;
-  std::mutex mutex;
-  std::exception_ptr error;
-  // Work stealing by index: the result slot of a seed never depends on which thread ran it.
-  auto worker = [&] {
-    for (int k = next++; k < total && !failed; k = next++) {
-      try {
-        results[static_cast<std::size_t>(k)] = runner(seeds[static_cast<std::size_t>(k)]);
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-        return;
-      }
-      const std::lock_guard lock(mutex);
-      ++finished;
-      if (progress) progress(finished, total);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  std::mutex progress_mutex;
+  // One episode per task, taken by the arena's `jobs` threads as they free up; the result slot of a
+  // seed never depends on which thread ran it. When an episode throws, TBB starts no further
+  // episode and rethrows its exception here once the running ones have finished. Each episode is
+  // isolated, so that a thread waiting inside one never takes up another episode meanwhile.
+  tbb::task_arena arena(jobs);
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, total, 1),
+        [&](const tbb::blocked_range<int>& range) {
+          for (int k = range.begin(); k < range.end(); ++k) {
+            tbb::this_task_arena::isolate(
+                [&] { results[static_cast<std::size_t>(k)] = runner(seeds[static_cast<std::size_t>(k)]); });
+            const std::lock_guard lock(progress_mutex);
+            ++finished;
+            if (progress) progress(finished, total);
+          }
+        },
+        tbb::simple_partitioner());
+  });
   return results;
 }
-
-namespace {
-
-void mean_std(const std::vector<double>& values, double& mean, double& stddev) {
-  mean = stddev = 0.0;
-  if (values.empty()) return;
-  for (double v : values) mean += v;
-  mean /= static_cast<double>(values.size());
-  if (values.size() < 2) return;
-  double sum = 0.0;
-  for (double v : values) sum += (v - mean) * (v - mean);
-  stddev = std::sqrt(sum / static_cast<double>(values.size() - 1));
-}
-
-}  // namespace
 
 ScenarioSummary summarize(framework::ScenarioKind scenario,
                           const std::vector<framework::EpisodeResult>& results, double wall_s) {
@@ -86,11 +67,11 @@ ScenarioSummary summarize(framework::ScenarioKind scenario,
     sim_ms.push_back(r.sim_ms_per_tick);
   }
   if (!results.empty()) s.success_rate = static_cast<double>(successes) / static_cast<double>(results.size());
-  mean_std(visibility, s.visibility_mean, s.visibility_std);
-  mean_std(force, s.max_force_mean_n, s.max_force_std_n);
-  double unused = 0.0;
-  mean_std(plan_ms, s.plan_ms_mean, unused);
-  mean_std(sim_ms, s.sim_ms_per_tick_mean, unused);
+  const MeanStd v = mean_std(visibility), f = mean_std(force);
+  s.visibility_mean = v.mean, s.visibility_std = v.stddev;
+  s.max_force_mean_n = f.mean, s.max_force_std_n = f.stddev;
+  s.plan_ms_mean = mean_std(plan_ms).mean;
+  s.sim_ms_per_tick_mean = mean_std(sim_ms).mean;
   return s;
 }
 

@@ -1,6 +1,7 @@
 #include "experiments/plan_bench.hpp"
 
 #include "core/errors.hpp"
+#include "experiments/statistics.hpp"
 
 #include <fmt/format.h>
 
@@ -79,16 +80,8 @@ std::optional<BlockId> nearest_fixed_to_roi(const Context& context) {
 }
 
 TimeStats time_stats(const std::vector<double>& samples_ms) {
-  TimeStats s;
-  s.count = static_cast<int>(samples_ms.size());
-  if (samples_ms.empty()) return s;
-  s.mean_ms = std::accumulate(samples_ms.begin(), samples_ms.end(), 0.0) / s.count;
-  if (s.count > 1) {
-    double ss = 0.0;
-    for (double v : samples_ms) ss += (v - s.mean_ms) * (v - s.mean_ms);
-    s.std_ms = std::sqrt(ss / (s.count - 1));
-  }
-  return s;
+  const MeanStd m = mean_std(samples_ms);
+  return TimeStats{static_cast<int>(samples_ms.size()), m.mean, m.stddev};
 }
 
 std::vector<PlanBenchRow> run_plan_bench(const PlanBenchOptions& options,

@@ -1,4 +1,5 @@
 #include "experiments/campaign.hpp"
+#include "experiments/statistics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -68,6 +69,18 @@ TEST(Campaign, SummaryStatistics) {
   EXPECT_NEAR(s.max_force_std_n, 1.8708286933869707, 1e-12);  // sample std of 1..6
   EXPECT_DOUBLE_EQ(s.max_force_peak_n, 6.0);
   EXPECT_DOUBLE_EQ(s.wall_s, 1.5);
+}
+
+TEST(Statistics, MeanAndSampleStdWithTheirEdgeCases) {
+  const MeanStd none = mean_std({});
+  EXPECT_EQ(none.mean, 0.0);
+  EXPECT_EQ(none.stddev, 0.0);
+  const std::vector<double> one{4.0};
+  EXPECT_EQ(mean_std(one).mean, 4.0);
+  EXPECT_EQ(mean_std(one).stddev, 0.0);
+  const std::vector<double> four{1.0, 2.0, 3.0, 4.0};
+  EXPECT_DOUBLE_EQ(mean_std(four).mean, 2.5);
+  EXPECT_NEAR(mean_std(four).stddev, 1.2909944487358056, 1e-15);  // sqrt(5/3)
 }
 
 }  // namespace
