@@ -51,6 +51,12 @@ std::string describe_range(double lo, double hi, bool lo_open, bool hi_open) {
   return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
 }
 
+/// A number as the shortest text that reads back as the same double (fmt's "{}"): 0.3, not the
+/// 17 significant digits (0.29999999999999999) that yaml-cpp's emitter writes for a double.
+std::string shortest(double value) {
+  return fmt::format("{}", value);
+}
+
 template <typename Member>
 Field number_field(std::string key, Member member, double lo, double hi, bool lo_open = false,
                    bool hi_open = false) {
@@ -65,7 +71,7 @@ Field number_field(std::string key, Member member, double lo, double hi, bool lo
     }
     member(c) = v;
   };
-  f.write = [=](const Config& c, YAML::Emitter& e) { e << member(c); };
+  f.write = [=](const Config& c, YAML::Emitter& e) { e << shortest(member(c)); };
   return f;
 }
 
@@ -162,8 +168,8 @@ std::vector<Field> make_fields() {
       }
     };
     size.write = [](const Config& c, YAML::Emitter& e) {
-      e << YAML::Flow << YAML::BeginSeq << c.tissue.size_mm[0] << c.tissue.size_mm[1] << c.tissue.size_mm[2]
-        << YAML::EndSeq;
+      e << YAML::Flow << YAML::BeginSeq << shortest(c.tissue.size_mm[0]) << shortest(c.tissue.size_mm[1])
+        << shortest(c.tissue.size_mm[2]) << YAML::EndSeq;
     };
     f.push_back(size);
   }

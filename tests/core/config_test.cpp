@@ -44,6 +44,21 @@ TEST(Config, DumpRoundTrips) {
   EXPECT_EQ(dump_config(load_config(path)), dump_config(c));
 }
 
+TEST(Config, DumpWritesTheShortestRoundTripNumbers) {
+  Config c;
+  c.attachments.fraction = 0.3;
+  c.tissue.size_mm = {100.1, 120.0, 5.25};
+  const std::string dump = dump_config(c);
+  EXPECT_NE(dump.find("fraction: 0.3\n"), std::string::npos) << dump;
+  EXPECT_NE(dump.find("size_mm: [100.1, 120, 5.25]"), std::string::npos) << dump;
+  EXPECT_EQ(dump.find("0.2999"), std::string::npos) << dump;
+  const auto path = write_yaml("shortest", dump);
+  const Config read = load_config(path);
+  EXPECT_EQ(read.attachments.fraction, 0.3);
+  EXPECT_EQ(read.tissue.size_mm[0], 100.1);
+  EXPECT_EQ(read.tissue.size_mm[2], 5.25);
+}
+
 TEST(Config, UnknownKeyNamesFileAndDottedKey) {
   const auto path = write_yaml("unknown", "tissue:\n  youngs_modulus: 3\n");
   const std::string error = error_of(path);
