@@ -239,7 +239,7 @@ std::optional<std::string> SituationAwareness::action_failure(const TissueObserv
     return fmt::format("force limit: {:.3f} N ≥ ε = {:g} N at {:.1f} mm of lift", force, force_.limit_n,
                        lift_mm);
   }
-  if (action.kind != ActionKind::move || force_.limit_n == 0.0) return std::nullopt;
+  if (action.kind != ActionKind::move || force_.limit_n == 0.0 || !force_.guard_move) return std::nullopt;
   if (move_start_force_n_ < 0.0) move_start_force_n_ = force;
   const double start = std::max(force_.limit_n, move_start_force_n_);
   if (force < start + 0.1 * force_.limit_n) return std::nullopt;
@@ -302,7 +302,8 @@ Vec3 SituationAwareness::compute_target(const Action& action, const Context& con
   }
   const Vec3& point = context.block(*action.block).point_mm;
   if (action.kind == ActionKind::reach) return point;
-  return Vec3(point.x(), point.y(), tip.z());
+  const Vec3& xy = config_.move_target == MoveTarget::roi ? roi_mm_ : point;
+  return Vec3(xy.x(), xy.y(), tip.z());
 }
 
 std::string SituationAwareness::to_asp(const Context& context, int clearance_cap_mm) {

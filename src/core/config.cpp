@@ -205,7 +205,10 @@ std::vector<Field> make_fields() {
                                       {{"top", ClosePoints::top}, {"all", ClosePoints::all}}));
   f.push_back(number_field("awareness.jaw_closed_deg", FRAS_MEMBER(awareness.jaw_closed_deg), 0, 180, true));
   f.push_back(number_field("awareness.at_radius_mm", FRAS_MEMBER(awareness.at_radius_mm), 0, kInf, true));
+  f.push_back(enum_field<MoveTarget>("awareness.move_target", FRAS_MEMBER(awareness.move_target),
+                                     {{"block_point", MoveTarget::block_point}, {"roi", MoveTarget::roi}}));
   f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
+  f.push_back(bool_field("force.guard_move", FRAS_MEMBER(force.guard_move)));
   f.push_back(enum_field<ForceMeasure>("force.measure", FRAS_MEMBER(force.measure),
                                        {{"tool", ForceMeasure::tool},
                                         {"max_node", ForceMeasure::max_node},
@@ -383,6 +386,10 @@ const char* to_string(GraspModel model) {
 const char* to_string(ClosePoints points) {
   return points == ClosePoints::top ? "top" : "all";
 }
+const char* to_string(MoveTarget target) {
+  return target == MoveTarget::roi ? "roi" : "block_point";
+}
+
 const char* to_string(Objective objective) {
   return objective == Objective::clearance ? "clearance" : "paper";
 }

@@ -21,6 +21,9 @@ enum class GraspModel { rigid, spring };
 /// as the paper writes it, or every FE node (the bottom nodes lying on the ROI included).
 enum class ClosePoints { top, all };
 enum class Objective { clearance, paper };
+/// Where move(A, B) carries the grasped tissue in x–y (Alg. 1 compute_target gives (x_B, y_B, z_i)):
+/// the current position of B's material point, or p_ROI itself (B is the block above the ROI).
+enum class MoveTarget { block_point, roi };
 
 struct TissueConfig {
   std::array<double, 3> size_mm{100.0, 120.0, 5.0};  ///< x × y × z extent of the box mesh
@@ -63,6 +66,7 @@ struct AwarenessConfig {
   ClosePoints close_points = ClosePoints::top;  ///< P_close ⊂ P_t (top surface) or all nodes
   double jaw_closed_deg = 20.0;                 ///< jaw angle below which the gripper is closed
   double at_radius_mm = 5.0;                    ///< at(A,B): tool tip within this of the block point
+  MoveTarget move_target = MoveTarget::block_point;  ///< x–y target of the lateral move
 };
 
 struct ForceConfig {
@@ -70,6 +74,9 @@ struct ForceConfig {
   /// tool force, the paper's max nodal force, or the AP reaction (the largest |Σ reaction| of one
   /// AP disc)
   ForceMeasure measure = ForceMeasure::tool;
+  /// Also stop a lateral move that loads the tissue 10% of ε beyond its start (fras's guard; the
+  /// paper checks the force during pull only, Alg. 1 line 7).
+  bool guard_move = true;
 };
 
 struct GraspConfig {
@@ -147,5 +154,6 @@ const char* to_string(ClosePoints points);
 const char* to_string(Objective objective);
 const char* to_string(AttachmentModel model);
 const char* to_string(GraspModel model);
+const char* to_string(MoveTarget target);
 
 }  // namespace fras

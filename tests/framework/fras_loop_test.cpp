@@ -105,6 +105,47 @@ TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
   EXPECT_EQ(replan.actions.front().block, roi_block(at_limit));
 }
 
+// Seed 5003 under the paper's objective: psm1 grasps block (1,7), the pull stops at ε and the
+// lateral move at its force guard, by then the tissue has been carried away from the block's
+// centre. Awareness read block points at the fixed centres then, so the context lost the grasped
+// block ("not at any block") and every re-plan released and grasped (1,7) again until the re-plan
+// limit. Block points are material points now: the held block stays in hand, and once released it
+// is never chosen again.
+TEST(EpisodeSlow, GraspedBlockIsTrackedThroughTheLateralMoveAndNotGraspedAgain) {
+  Config config;
+  config.solver.threads = 1;
+  config.reasoner.objective = Objective::paper;
+  config.reasoner.max_replans = 2;
+  PlanLog log;
+  EpisodeOptions options;
+  options.seed = 5003;
+  options.observer = &log;
+  run_episode(config, options);
+  ASSERT_GE(log.plans.size(), 3u);
+  ASSERT_EQ(log.plans[1].actions.front().kind, ActionKind::move);  // B after the pull's force stop
+  const BlockId grasped = *log.plans[0].actions.front().block;
+  const ArmFacts& after_move =
+      log.contexts[2].arms[static_cast<std::size_t>(arm_index(log.plans[1].actions.front().arm))];
+  EXPECT_EQ(after_move.in_hand, grasped);
+  EXPECT_TRUE(after_move.moved);
+  std::vector<BlockId> released;
+  for (std::size_t k = 1; k < log.plans.size(); ++k) {
+    for (const Action& a : log.plans[k].actions) {
+      if (a.kind == ActionKind::release) {
+        const ArmFacts& releasing = log.contexts[k].arms[static_cast<std::size_t>(arm_index(a.arm))];
+        ASSERT_TRUE(releasing.in_hand.has_value())
+            << "plan " << k << " releases an arm holding no known block";
+        released.push_back(*releasing.in_hand);
+      }
+      if (a.kind == ActionKind::grasp) {
+        EXPECT_EQ(std::find(released.begin(), released.end(), *a.block), released.end())
+            << "plan " << k << " grasps the released block " << block_label(*a.block) << " again";
+      }
+    }
+  }
+  EXPECT_FALSE(released.empty());
+}
+
 TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
   PlanLog log;
   const EpisodeResult r =
