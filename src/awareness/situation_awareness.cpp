@@ -215,8 +215,9 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
 }
 
 double SituationAwareness::measured_force_n(const TissueObservation& observation, Arm arm) const {
-  const double force = force_.measure == ForceMeasure::tool ? observation.tool_force_n[arm_index(arm)]
-                                                            : observation.max_node_force_n;
+  const double force = force_.measure == ForceMeasure::tool       ? observation.tool_force_n[arm_index(arm)]
+                       : force_.measure == ForceMeasure::max_node ? observation.max_node_force_n
+                                                                  : observation.ap_reaction_n;
   if (!std::isfinite(force)) {
     throw SimulationError(
         fmt::format("observation: {} force of {} is not finite", to_string(force_.measure), arm_name(arm)));
@@ -368,10 +369,12 @@ std::vector<std::string> SituationAwareness::describe(const Context& context,
       status += fmt::format("{}{} {:.3f} N{}", status.empty() ? "" : ", ", arm_name(arm), f,
                             f >= force_.limit_n ? " (AT THE LIMIT)" : "");
     }
-    lines.push_back(
-        fmt::format("Force ({}): {}; limit {:.3f} N.",
-                    force_.measure == ForceMeasure::tool ? "tool force per arm" : "max nodal force", status,
-                    force_.limit_n));
+    lines.push_back(fmt::format("Force ({}): {}; limit {:.3f} N.",
+                                force_.measure == ForceMeasure::tool ? "tool force per arm"
+                                : force_.measure == ForceMeasure::max_node
+                                    ? "max nodal force"
+                                    : "reaction of the most loaded AP disc",
+                                status, force_.limit_n));
   }
   return lines;
 }

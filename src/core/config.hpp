@@ -60,12 +60,12 @@ struct RoiConfig {
 };
 
 struct AwarenessConfig {
-  int grid = 7;                                 ///< N of the N×N grasp-candidate grid
-  double visibility_threshold = 0.7;            ///< δ of Alg. 2
-  double close_radius_mm = 10.0;                ///< P_close radius (Alg. 1) and "far enough" (Alg. 2)
-  ClosePoints close_points = ClosePoints::top;  ///< P_close ⊂ P_t (top surface) or all nodes
-  double jaw_closed_deg = 20.0;                 ///< jaw angle below which the gripper is closed
-  double at_radius_mm = 5.0;                    ///< at(A,B): tool tip within this of the block point
+  int grid = 7;                                      ///< N of the N×N grasp-candidate grid
+  double visibility_threshold = 0.7;                 ///< δ of Alg. 2
+  double close_radius_mm = 10.0;                     ///< P_close radius (Alg. 1) and "far enough" (Alg. 2)
+  ClosePoints close_points = ClosePoints::top;       ///< P_close ⊂ P_t (top surface) or all nodes
+  double jaw_closed_deg = 20.0;                      ///< jaw angle below which the gripper is closed
+  double at_radius_mm = 5.0;                         ///< at(A,B): tool tip within this of the block point
   MoveTarget move_target = MoveTarget::block_point;  ///< x–y target of the lateral move
 };
 

@@ -323,6 +323,19 @@ TEST(SituationAwareness, RemembersForceStopsMovesFailedGraspsAndTheFirstGraspOfS
   EXPECT_FALSE(c.arms[0].max_height || c.arms[0].moved);
 }
 
+TEST(SituationAwareness, CheckFailureOnTheMostLoadedApDisc) {
+  TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
+  ForceConfig force;
+  force.measure = ForceMeasure::ap_reaction;
+  const SituationAwareness sa(grid5(), force, o, kArmY);
+  o.tool_force_n = {2.0, 2.0};
+  o.ap_reaction_n = 0.3;
+  EXPECT_DOUBLE_EQ(sa.measured_force_n(o, Arm::psm1), 0.3);
+  EXPECT_FALSE(sa.check_failure(o, Arm::psm1));
+  o.ap_reaction_n = 0.5;
+  EXPECT_TRUE(sa.check_failure(o, Arm::psm1));
+}
+
 TEST(SituationAwareness, CheckFailureOnToolForceByDefault) {
   TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);  // ε = 0.5 N on the tool force
