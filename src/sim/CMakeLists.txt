@@ -1,6 +1,13 @@
 # Module sim: FE tissue simulation (DESIGN.md §Simulation, issue 3).
 fras_module(sim DEPENDS core)
-target_sources(fras_sim PRIVATE mesh.cpp mesh_io.cpp vtu_reader.cpp material.cpp sparse_cholesky.cpp simulation.cpp vtk_series.cpp)
+# One folder per unit: material/ (hyperelastic laws), contact/ (the support barrier), linalg/ (the
+# node-block Newton matrix, PCG, sparse Cholesky on CHOLMOD), assembly/ (the incremental potential),
+# solver/ (Newton, the tick's load stepping); simulation.cpp is the tissue they simulate.
+target_sources(fras_sim PRIVATE mesh.cpp mesh_io.cpp vtu_reader.cpp vtk_series.cpp
+                                material/material.cpp material/neo_hookean_corotated.cpp
+                                linalg/sparse_cholesky.cpp linalg/approximate_solve.cpp linalg/node_block_matrix.cpp
+                                assembly/element_assembly.cpp assembly/incremental_potential.cpp
+                                solver/newton.cpp solver/load_stepping.cpp simulation.cpp)
 # CHOLMOD's supernodal factorisation calls BLAS; link OpenBLAS explicitly (ahead of CHOLMOD) so
 # that Debian's reference BLAS is never picked, whatever the alternatives system points to.
 find_library(FRAS_OPENBLAS_LIBRARY NAMES openblas REQUIRED)

@@ -2,35 +2,24 @@
 /// The FE tissue simulation of §III-B.4 (DESIGN.md §Simulation): per control tick, the tools
 /// move by one increment and the tissue's equilibrium is found by minimising the incremental
 /// potential
-///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + d̂) [+ Σ_i m_i/(2Δt²)|x_i − x̃_i|²]
+///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + ε) + Σ_s k_s/2 |x_s − x̄_s|²
+///          [+ Σ_i m_i/(2Δt²)|x_i − x̃_i|²]
 /// over the free nodes, with attachment-point (AP) and grasped nodes as Dirichlet conditions, or
-/// (attachments.model / grasp.model = spring) held by zero-length springs, energy terms
-/// Σ_s k_s/2 |x_s − x̄_s|² of the same potential with x̄_s the node's rest position (AP) or its
-/// grasped offset from the tool tip.
-/// Projected Newton with CHOLMOD (between refactorisations, conjugate gradients on the current
-/// Hessian preconditioned by the lagged factor), backtracking line search that never inverts an
-/// element and never lets a node reach the barrier's singularity. Positions at the API are in mm
-/// in the tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
+/// (attachments.model / grasp.model = spring) held by zero-length springs toward their rest
+/// position (AP) or their grasped offset from the tool tip. Positions at the API are in mm in the
+/// tissue frame (centred in x–y, bottom at z = 0, z up); forces in N.
 ///
-/// Support plane (our choice, documented here): the rigid plane z = 0 is an IPC log barrier
-/// (Li et al. 2020, "Incremental Potential Contact", Eq. 6) b(d) = −(d − d̂)² ln(d/d̂) for
-/// d < d̂, zero beyond, acting on d = z + ε. d̂ is IPC's default, 1e-3 of the rest mesh's
-/// bounding-box diagonal (0.156 mm on the default 100 × 120 × 5 mm tissue); ε = 5 µm puts the
-/// barrier's singularity just below the plane, so no node ever goes below z = −5 µm (the line
-/// search caps every step so that d stays positive). κ is set so that the barrier carries 10×
-/// the mean bottom-node weight at d = d̂/2. Resting tissue therefore floats in the contact
-/// layer, within d̂ of the plane (bottom nodes at 0.10–0.14 mm on the default tissue), as IPC's
-/// contacts do. A 5 µm layer (d̂ = ε, the first choice) made the barrier's stiffness change by
-/// orders of magnitude as a node lifted off by a few µm, so the lagged factor stopped being a
-/// good preconditioner and Newton converged slowly along the lift-off front (on the bench's
-/// lift 5.0 Newton iterations and 1.4 factorisations per tick, against 3.8 and 0.4 with IPC's d̂;
-/// BENCHMARKS.md, issue 3).
+/// The units, each in its folder of src/sim: material/ (Ψ of the hyperelastic laws), contact/
+/// (the support plane z = 0 as an IPC barrier b, SupportBarrier), assembly/ (E, its gradient and
+/// Newton matrix: IncrementalPotential), linalg/ (the node-block matrix, PCG, sparse Cholesky),
+/// solver/ (projected Newton, NewtonSolver; the tick's load continuation and dynamic relaxation,
+/// load_stepping.cpp). This class holds the tissue: its nodes, what holds them, the reactions.
 
 #include "core/config.hpp"
 #include "core/observation.hpp"
 #include "core/types.hpp"
+#include "sim/linalg/sparse_cholesky.hpp"
 #include "sim/mesh.hpp"
-#include "sim/sparse_cholesky.hpp"
 
 #include <array>
 #include <memory>

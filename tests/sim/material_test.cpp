@@ -1,7 +1,7 @@
 // Materials: energy, gradient and Hessian against central finite differences on random
 // deformations including compression (issue 3, verification 1), and the projection is PSD.
 
-#include "sim/material.hpp"
+#include "sim/material/material.hpp"
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>

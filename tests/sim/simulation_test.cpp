@@ -3,7 +3,7 @@
 
 #include "sim/simulation.hpp"
 #include "core/errors.hpp"
-#include "sim/material.hpp"
+#include "sim/material/material.hpp"
 #include "sim/mesh.hpp"
 #include "sim/mesh_io.hpp"
 #include "sim/vtk_series.hpp"

@@ -3,7 +3,7 @@
 // used as the Newton solver's preconditioner against the double one (also with a lowered diagonal,
 // set_diagonal_change), and the simplicial fallback.
 
-#include "sim/sparse_cholesky.hpp"
+#include "sim/linalg/sparse_cholesky.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,7 @@
-#include "sim/material.hpp"
+#include "sim/material/material.hpp"
 
 #include "core/errors.hpp"
+#include "sim/material/tensor_helpers.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/Dense>
@@ -9,103 +10,6 @@
 #include <cstring>
 
 namespace fras::sim {
-namespace {
-
-Mat3 cross_matrix(const Eigen::Vector3d& v) {
-  Mat3 m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
-Eigen::Vector3d axial(const Mat3& skew) {
-  return {skew(2, 1), skew(0, 2), skew(1, 0)};
-}
-
-/// Polar decomposition F = R S with det R = +1 (through the SVD, reflection moved into S).
-void polar(const Mat3& F, Mat3& R, Mat3& S) {
-  Eigen::JacobiSVD<Mat3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 U = svd.matrixU();
-  const Mat3 V = svd.matrixV();
-  Eigen::Vector3d sigma = svd.singularValues();
-  if ((U * V.transpose()).determinant() < 0.0) {
-    U.col(2) *= -1.0;
-    sigma(2) *= -1.0;
-  }
-  R = U * V.transpose();
-  S = V * sigma.asDiagonal() * V.transpose();
-}
-
-Eigen::Matrix<double, 9, 1> vec(const Mat3& m) {
-  return Eigen::Map<const Eigen::Matrix<double, 9, 1>>(m.data());
-}
-
-/// B (9×12) maps the 12 nodal coordinates to vec(F): ∂F_ij/∂x_ak = δ_ik g_a,j.
-Eigen::Matrix<double, 9, 12> strain_operator(const TetGeometry& geometry) {
-  Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
-  for (int a = 0; a < 4; ++a) {
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = geometry.grad(j, a);
-    }
-  }
-  return B;
-}
-
-/// cof F = ∂J/∂F, J = det F.
-Mat3 cofactor(const Mat3& F) {
-  Mat3 cof;
-  cof.col(0) = F.col(1).cross(F.col(2));
-  cof.col(1) = F.col(2).cross(F.col(0));
-  cof.col(2) = F.col(0).cross(F.col(1));
-  return cof;
-}
-
-/// ∂²J/∂F² on vec(F): block (j, l) maps δ(column l of F) to δ(column j of cof F).
-Mat9 determinant_hessian(const Mat3& F) {
-  Mat9 HJ = Mat9::Zero();
-  const Eigen::Vector3d c0 = F.col(0), c1 = F.col(1), c2 = F.col(2);
-  HJ.block<3, 3>(0, 3) = -cross_matrix(c2);
-  HJ.block<3, 3>(0, 6) = cross_matrix(c1);
-  HJ.block<3, 3>(3, 6) = -cross_matrix(c0);
-  HJ.block<3, 3>(3, 0) = cross_matrix(c2);
-  HJ.block<3, 3>(6, 0) = -cross_matrix(c1);
-  HJ.block<3, 3>(6, 3) = cross_matrix(c0);
-  return HJ;
-}
-
-// Collapse barrier of StVK and corotated elasticity (header): c(J) = −(J − Ĵ)² ln(J/Ĵ) for 0 < J < Ĵ, 0
-// beyond; C² at Ĵ (value, slope and curvature vanish there), +∞ as J → 0.
-double collapse(double J) {
-  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
-  const double r = J - StVenantKirchhoff::kCollapseJ;
-  return -r * r * std::log(J / StVenantKirchhoff::kCollapseJ);
-}
-double collapse_d1(double J) {
-  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
-  const double r = J - StVenantKirchhoff::kCollapseJ;
-  return -2.0 * r * std::log(J / StVenantKirchhoff::kCollapseJ) - r * r / J;
-}
-double collapse_d2(double J) {
-  if (J >= StVenantKirchhoff::kCollapseJ) return 0.0;
-  const double q = (J - StVenantKirchhoff::kCollapseJ) / J;
-  return -2.0 * std::log(J / StVenantKirchhoff::kCollapseJ) - 4.0 * q + q * q;
-}
-
-/// κ_c = λ + μ, the collapse barrier's stiffness.
-double collapse_stiffness(const Lame& lame) {
-  return lame.lambda_pa + lame.mu_pa;
-}
-
-/// κ_c ∂²c(J)/∂F² on vec(F) (zero for J ≥ Ĵ), optionally PSD-projected.
-Mat9 collapse_hessian(const Mat3& F, const Lame& lame, bool project) {
-  const double J = F.determinant();
-  if (J >= StVenantKirchhoff::kCollapseJ) return Mat9::Zero();
-  const Eigen::Matrix<double, 9, 1> g = vec(cofactor(F));
-  const Mat9 H = collapse_stiffness(lame) *
-                 (collapse_d2(J) * g * g.transpose() + collapse_d1(J) * determinant_hessian(F));
-  return project ? project_psd(H) : H;
-}
-
-}  // namespace
 
 Lame lame_from_young(double young_pa, double poisson_ratio) {
   if (!(young_pa > 0.0))
@@ -376,6 +280,50 @@ void StVenantKirchhoff::element(const TetGeometry& geometry, const TetPositions&
   element_at(geometry, deformation_gradient(geometry, x), energy, gradient, hessian, project);
 }
 
+namespace {
+
+/// StVK's exact element Hessian into K (12 × 12, column-major: K(r, c) = K[r + 12 c]) from F (f,
+/// column-major), the shape-function gradients g (g[j + 3 a] = (g_a)_j), S (s) and the volume v.
+void stvk_hessian(const double* f, const double* g, const double* s, double v, double mu, double lambda,
+                  double* K) {
+  // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
+  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k), h_a = F g_a; written entry by
+  // entry into both triangles.
+  double h[12], sg[12], fft[9];
+  for (int a = 0; a < 4; ++a) {
+    const double* ga = g + 3 * a;
+    for (int i = 0; i < 3; ++i) {
+      h[3 * a + i] = f[i] * ga[0] + f[i + 3] * ga[1] + f[i + 6] * ga[2];
+      sg[3 * a + i] = s[i] * ga[0] + s[i + 3] * ga[1] + s[i + 6] * ga[2];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 3; ++i) fft[i + 3 * k] = f[i] * f[k] + f[i + 3] * f[k + 3] + f[i + 6] * f[k + 6];
+  }
+  const double vl = v * lambda, vm = v * mu;
+  for (int a = 0; a < 4; ++a) {
+    const double* ga = g + 3 * a;
+    const double* ha = h + 3 * a;
+    for (int b = a; b < 4; ++b) {
+      const double* gb = g + 3 * b;
+      const double* hb = h + 3 * b;
+      const double geometric = v * (ga[0] * sg[3 * b] + ga[1] * sg[3 * b + 1] + ga[2] * sg[3 * b + 2]);
+      const double stretch = vm * (ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2]);
+      for (int k = 0; k < 3; ++k) {
+        const double lambda_hbk = vl * hb[k], mu_hak = vm * ha[k];
+        for (int i = 0; i < 3; ++i) {
+          double entry = lambda_hbk * ha[i] + mu_hak * hb[i] + stretch * fft[i + 3 * k];
+          if (i == k) entry += geometric;
+          K[(3 * a + i) + 12 * (3 * b + k)] = entry;
+          K[(3 * b + k) + 12 * (3 * a + i)] = entry;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& deformation, double* energy,
                                    Vec12* gradient, Mat12* hessian, bool project) const {
   // Scalar code on the entries (F column-major, f[i + 3 j] = F_ij; g[j + 3 a] = (g_a)_j): the
@@ -435,112 +383,12 @@ void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& defo
       return;
     }
   }
-  // K_ab = V [ (g_aᵀ S g_b) I + λ h_a h_bᵀ + μ ((g_a·g_b) F Fᵀ + h_b h_aᵀ) ]  (derivation in the
-  // header: second variation of Ψ along δx_a = e_i, δx_b = e_k), h_a = F g_a; written entry by
-  // entry into both triangles.
-  double h[12], sg[12], fft[9];
-  for (int a = 0; a < 4; ++a) {
-    const double* ga = g + 3 * a;
-    for (int i = 0; i < 3; ++i) {
-      h[3 * a + i] = f[i] * ga[0] + f[i + 3] * ga[1] + f[i + 6] * ga[2];
-      sg[3 * a + i] = s[i] * ga[0] + s[i + 3] * ga[1] + s[i + 6] * ga[2];
-    }
-  }
-  for (int k = 0; k < 3; ++k) {
-    for (int i = 0; i < 3; ++i) fft[i + 3 * k] = f[i] * f[k] + f[i + 3] * f[k + 3] + f[i + 6] * f[k + 6];
-  }
-  double* K = hessian->data();  // K(r, c) = K[r + 12 c]
-  const double vl = v * lambda, vm = v * mu;
-  for (int a = 0; a < 4; ++a) {
-    const double* ga = g + 3 * a;
-    const double* ha = h + 3 * a;
-    for (int b = a; b < 4; ++b) {
-      const double* gb = g + 3 * b;
-      const double* hb = h + 3 * b;
-      const double geometric = v * (ga[0] * sg[3 * b] + ga[1] * sg[3 * b + 1] + ga[2] * sg[3 * b + 2]);
-      const double stretch = vm * (ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2]);
-      for (int k = 0; k < 3; ++k) {
-        const double lambda_hbk = vl * hb[k], mu_hak = vm * ha[k];
-        for (int i = 0; i < 3; ++i) {
-          double entry = lambda_hbk * ha[i] + mu_hak * hb[i] + stretch * fft[i + 3 * k];
-          if (i == k) entry += geometric;
-          K[(3 * a + i) + 12 * (3 * b + k)] = entry;
-          K[(3 * b + k) + 12 * (3 * a + i)] = entry;
-        }
-      }
-    }
-  }
+  stvk_hessian(f, g, s, v, mu, lambda, hessian->data());
   if (collapsing) {
     // Rare (only nearly collapsed elements): the barrier's 9×9 Hessian through B.
     const Eigen::Matrix<double, 9, 12> B = strain_operator(geometry);
     *hessian += v * B.transpose() * collapse_hessian(deformation, lame_, project) * B;
   }
-}
-
-// ---- Stable Neo-Hookean --------------------------------------------------------------------
-
-double StableNeoHookean::energy_density(const Mat3& F) const {
-  const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
-  const double J = F.determinant();
-  // The constant λ'/2 (1 − α)² makes Ψ(I) = 0; it does not change P.
-  return 0.5 * lame_.mu_pa * (F.squaredNorm() - 3.0) +
-         0.5 * lambda * ((J - alpha) * (J - alpha) - (1.0 - alpha) * (1.0 - alpha));
-}
-
-Mat3 StableNeoHookean::stress(const Mat3& F) const {
-  const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
-  return lame_.mu_pa * F + lambda * (F.determinant() - alpha) * cofactor(F);
-}
-
-Mat9 StableNeoHookean::stress_derivative(const Mat3& F, bool project) const {
-  const double lambda = lame_.lambda_pa + lame_.mu_pa, alpha = 1.0 + lame_.mu_pa / lambda;
-  const Mat3 cof = cofactor(F);
-  const Eigen::Matrix<double, 9, 1> g = vec(cof);
-  const Mat9 HJ = determinant_hessian(F);
-  const Mat9 C =
-      lame_.mu_pa * Mat9::Identity() + lambda * g * g.transpose() + lambda * (F.determinant() - alpha) * HJ;
-  return project ? project_psd(C) : C;
-}
-
-// ---- Corotated linear ----------------------------------------------------------------------
-
-double CorotatedLinear::energy_density(const Mat3& F) const {
-  Mat3 R, S;
-  polar(F, R, S);
-  const double tr = S.trace() - 3.0;
-  return lame_.mu_pa * (F - R).squaredNorm() + 0.5 * lame_.lambda_pa * tr * tr +
-         collapse_stiffness(lame_) * collapse(F.determinant());
-}
-
-Mat3 CorotatedLinear::stress(const Mat3& F) const {
-  Mat3 R, S;
-  polar(F, R, S);
-  return 2.0 * lame_.mu_pa * (F - R) + lame_.lambda_pa * (S.trace() - 3.0) * R +
-         collapse_stiffness(lame_) * collapse_d1(F.determinant()) * cofactor(F);
-}
-
-Mat9 CorotatedLinear::stress_derivative(const Mat3& F, bool project) const {
-  Mat3 R, S;
-  polar(F, R, S);
-  const double trS = S.trace();
-  const Mat3 A = trS * Mat3::Identity() - S;  // W S + S W = [A w]× for W = [w]×
-  const Eigen::PartialPivLU<Mat3> solver(A);
-  Mat9 C;
-  for (int c = 0; c < 9; ++c) {
-    Mat3 dF = Mat3::Zero();
-    dF(c % 3, c / 3) = 1.0;
-    const Mat3 RtdF = R.transpose() * dF;
-    const Eigen::Vector3d w = solver.solve(axial(RtdF - RtdF.transpose()));
-    const Mat3 dR = R * cross_matrix(w);
-    // δP = 2μ(δF − δR) + λ (R:δF) R + λ (tr S − 3) δR   (tr(δRᵀF) = tr(WᵀS) = 0).
-    const Mat3 dP = 2.0 * lame_.mu_pa * (dF - dR) + lame_.lambda_pa * RtdF.trace() * R +
-                    lame_.lambda_pa * (trS - 3.0) * dR;
-    C.col(c) = vec(dP);
-  }
-  // The exact derivative is symmetric up to round-off; symmetrise before the projection.
-  C = 0.5 * (C + C.transpose()).eval();
-  C += collapse_hessian(F, lame_, false);
-  return project ? project_psd(C) : C;
 }
 
 std::unique_ptr<Material> make_material(MaterialModel model, Lame lame) {

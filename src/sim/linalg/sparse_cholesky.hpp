@@ -35,17 +35,15 @@ class SparseCholesky {
   /// Numeric factorisation with the values (same layout as row_index). For a supernodal factor
   /// it is our own left-looking supernodal factorisation (CHOLMOD's algorithm and order of
   /// updates, OpenBLAS dsyrk / dgemm / dpotrf / dtrsm per supernode) into CHOLMOD's symbolic
-  /// factor, which solve() then uses as CHOLMOD's own: Debian's CHOLMOD opens ~1 100 OpenMP
-  /// regions per factorisation of the default mesh, each a libgomp team start and a futex wake
-  /// even when inactive, 1.5–2 ms of its 7.7–8.1 ms (with the regions stubbed out by an LD_PRELOAD
-  /// probe); ours takes 5.7–5.9 ms (BENCHMARKS.md). A simplicial factor goes to cholmod_factorize.
+  /// factor, which solve() then uses as CHOLMOD's own: Debian's CHOLMOD opens an OpenMP region per
+  /// supernode update, each a libgomp team start and a futex wake even when inactive, which ours
+  /// does not pay (BENCHMARKS.md has the timings). A simplicial factor goes to cholmod_factorize.
   ///
-  /// Precision::single factorises in float (OpenBLAS ssyrk / sgemm / spotrf / strsm): 3.3 against
-  /// 5.2 ms on the default mesh, 22 against 38 ms on the fine one (BENCHMARKS.md), for a factor
-  /// used as a preconditioner; solve() then has a float factor's accuracy (a relative error of
-  /// ~6e-8 × cond(A)). Where float breaks down (a pivot ≤ 0 in rounding: an indefinite matrix, or a
-  /// definite one with a condition number near 1e7 and beyond) the matrix is factorised again in
-  /// double, which decides definiteness as for Precision::full.
+  /// Precision::single factorises in float (OpenBLAS ssyrk / sgemm / spotrf / strsm; about 1.7×
+  /// faster than double, BENCHMARKS.md), for a factor used as a preconditioner; solve() then has a float
+  /// factor's accuracy (a relative error of ~6e-8 × cond(A)). Where float breaks down (a pivot ≤ 0 in
+  /// rounding: an indefinite matrix, or a definite one with a condition number near 1e7 and beyond) the
+  /// matrix is factorised again in double, which decides definiteness as for Precision::full.
   /// @returns false if the matrix is not positive definite.
   bool factorize(const std::vector<double>& values, Precision precision = Precision::full);
   /// The same by cholmod_factorize (the reference factorize() is measured against).
@@ -55,12 +53,11 @@ class SparseCholesky {
   void solve(const std::vector<double>& b, std::vector<double>& x);
   /// Solves A x ≈ b with a bfloat16 copy of the last (supernodal) factorisation, for a
   /// preconditioner: a quarter of the memory traffic of solve(), where the copy's relative error of
-  /// ~4e-3 × cond(A) only changes how fast the iteration converges (on the bench's lifts PCG took as
-  /// many iterations as with a float copy, 646 against 647 over 30 default-mesh ticks: the lagged
-  /// factor's own error dominates; BENCHMARKS.md). The copy (L rounded, each group of four columns'
-  /// diagonal 4 × 4 triangle inverted) is made at the first call after each factorize(); the
-  /// triangular solves are our own kernels per supernode (four columns at a time: their inverted
-  /// triangle, then a dense product with the rows below, eight rows at a time with the last eight
+  /// ~4e-3 × cond(A) only changes how fast the iteration converges (on the bench's lifts PCG takes
+  /// as many iterations as with a float copy: the lagged factor's own error dominates). The copy (L rounded,
+  /// each group of four columns' diagonal 4 × 4 triangle inverted) is made at the first call after each
+  /// factorize(); the triangular solves are our own kernels per supernode (four columns at a time: their
+  /// inverted triangle, then a dense product with the rows below, eight rows at a time with the last eight
   /// masked, in float; x86-64-v3 clones), which read only the entries on and below the diagonal.
   /// Before them each supernode was turned into B = [L₁₁⁻¹; L₂₁ L₁₁⁻¹] by an strsm after each
   /// factorisation and applied by sgemv (strsv / strmv on the diagonal blocks were slower still at
