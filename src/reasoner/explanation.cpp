@@ -5,17 +5,11 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <limits>
 #include <set>
 #include <tuple>
 
 namespace fras::reasoner {
 namespace {
-
-int rounded_distance_mm(const BlockView& a, const BlockView& b) {
-  const double dx = a.x_mm - b.x_mm, dy = a.y_mm - b.y_mm, dz = a.z_mm - b.z_mm;
-  return static_cast<int>(std::lround(std::sqrt(dx * dx + dy * dy + dz * dz)));
-}
 
 std::string list_blocks(const std::vector<BlockId>& ids) {
   constexpr std::size_t kShown = 12;
@@ -72,6 +66,11 @@ std::string reach_reason(const ContextView& view, const BlockView& chosen, Objec
 
 }  // namespace
 
+int rounded_distance_mm(const BlockView& a, const BlockView& b) {
+  const double dx = a.x_mm - b.x_mm, dy = a.y_mm - b.y_mm, dz = a.z_mm - b.z_mm;
+  return static_cast<int>(std::lround(std::sqrt(dx * dx + dy * dy + dz * dz)));
+}
+
 const BlockView* ContextView::find(BlockId id) const {
   if (id.i < 1 || id.j < 1 || id.i > grid || id.j > grid) return nullptr;
   const std::size_t k = static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1));
@@ -110,10 +109,6 @@ ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_d
   view.visible_roi = context.visible_roi;
   view.ignore_aps = context.ignore_aps;
   const std::optional<BlockId> roi = fras::roi_block(context);
-  std::vector<Vec3> fixed_points;
-  for (const BlockFacts& b : context.blocks) {
-    if (b.fixed) fixed_points.push_back(b.point_mm);
-  }
   view.blocks.reserve(context.blocks.size());
   for (const BlockFacts& b : context.blocks) {
     BlockView v;
@@ -125,13 +120,10 @@ ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_d
     v.above_roi = b.above_roi;
     v.failed = b.failed;
     v.reachable_by = b.reachable_by;
-    // As clearance_mm() of core/context: the rounded distance to the nearest fixed block point.
-    if (!fixed_points.empty()) {
-      double nearest = std::numeric_limits<double>::infinity();
-      for (const Vec3& p : fixed_points) nearest = std::min(nearest, (b.point_mm - p).squaredNorm());
-      v.nearest_ap_mm = static_cast<int>(std::lround(std::sqrt(nearest)));
-    }
-    v.clearance_mm = v.nearest_ap_mm < 0 ? clearance_cap_mm : std::min(clearance_cap_mm, v.nearest_ap_mm);
+    // The clearance/2 that context_to_asp renders, and the same distance uncapped for the words.
+    const int nearest_mm = clearance_mm(context, b.id, INT_MAX);
+    v.nearest_ap_mm = nearest_mm == INT_MAX ? -1 : nearest_mm;
+    v.clearance_mm = std::min(clearance_cap_mm, nearest_mm);
     v.roi_distance_mm = roi ? block_distance_mm(context, b.id, *roi) : -1;
     view.blocks.push_back(v);
   }
@@ -178,7 +170,7 @@ std::vector<std::string> describe_context(const ContextView& view) {
     if (a.max_height) line += ", stopped by the force limit (max height)";
     lines.push_back(line);
   }
-  if (view.ignore_aps) lines.push_back("Scenario C: this grasp selection ignores the attachment points");
+  if (view.ignore_aps) lines.emplace_back("Scenario C: this grasp selection ignores the attachment points");
   return lines;
 }
 
@@ -186,7 +178,7 @@ void explain(const ContextView& view, Objective objective, Plan& plan) {
   plan.explanation = describe_context(view);
   switch (plan.status) {
     case PlanStatus::goal_reached:
-      plan.explanation.push_back("Plan: none needed, the ROI is already visible");
+      plan.explanation.emplace_back("Plan: none needed, the ROI is already visible");
       return;
     case PlanStatus::no_plan: plan.explanation.push_back(fmt::format("Plan: none — {}", plan.reason)); return;
     case PlanStatus::found: break;

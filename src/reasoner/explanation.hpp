@@ -54,6 +54,9 @@ struct ContextView {
 /// computes it (O(N² · fixed blocks) with a set per block: skipped unless `with_ap_distance_sums`).
 ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_distance_sums = true);
 
+/// Distance between the whole-mm block points of two blocks, rounded to whole mm.
+int rounded_distance_mm(const BlockView& a, const BlockView& b);
+
 /// Sum of the distinct rounded distances from `block` to the fixed blocks over the whole-mm block
 /// points: the value of the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t), fixed(B2,t)}.
 int ap_distance_sum_mm(const ContextView& view, const BlockView& block);

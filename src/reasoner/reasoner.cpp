@@ -196,10 +196,7 @@ ContextView view_of_facts(const std::string& facts) {
     if (!any_fixed) continue;
     b.nearest_ap_mm = INT32_MAX;
     for (const BlockView& o : view.blocks) {
-      if (!o.fixed) continue;
-      const double dx = b.x_mm - o.x_mm, dy = b.y_mm - o.y_mm, dz = b.z_mm - o.z_mm;
-      b.nearest_ap_mm =
-          std::min(b.nearest_ap_mm, static_cast<int>(std::lround(std::sqrt(dx * dx + dy * dy + dz * dz))));
+      if (o.fixed) b.nearest_ap_mm = std::min(b.nearest_ap_mm, rounded_distance_mm(b, o));
     }
   }
   return view;
