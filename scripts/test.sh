@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The test command (README quick start, and .ci/run): sets up, builds, and runs the whole
-# suite: format check, the Release build's tests (unit, end-to-end, install/consumer), and the
-# unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# suite: format check, clang-tidy on the library (scripts/tidy.sh), the Release build's tests
+# (unit, end-to-end, install/consumer), and the unit tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -14,6 +15,11 @@ bash scripts/check-format.sh
 echo "== release build"
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
+# clang-tidy costs about 4.5 CPU minutes (BENCHMARKS.md, "Build layering"); FRAS_TIDY=0 skips it.
+if [[ "${FRAS_TIDY:-1}" != 0 ]]; then
+  echo "== clang-tidy"
+  bash scripts/tidy.sh build/release
+fi
 echo "== release tests"
 ctest --preset release -j "$jobs"
 

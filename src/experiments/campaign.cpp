@@ -130,10 +130,12 @@ std::vector<ScenarioRun> run_campaign(const Config& config, const CampaignSpec& 
         run_episodes(seeds, spec.jobs, runner, progress ? progress(scenario) : Progress{});
     if (mpi) {
       std::vector<std::string> lines;
+      lines.reserve(results.size());
       for (const framework::EpisodeResult& r : results) lines.push_back(framework::to_json(r, true));
       const std::vector<std::string> gathered = mpi->gather(lines);
       if (rank != 0) continue;
       results.clear();
+      results.reserve(gathered.size());
       for (const std::string& line : gathered) results.push_back(framework::episode_from_json(line));
       std::sort(results.begin(), results.end(), [](const auto& a, const auto& b) { return a.seed < b.seed; });
     }

@@ -180,13 +180,15 @@ void explain(const ContextView& view, Objective objective, Plan& plan) {
     case PlanStatus::goal_reached:
       plan.explanation.emplace_back("Plan: none needed, the ROI is already visible");
       return;
-    case PlanStatus::no_plan: plan.explanation.push_back(fmt::format("Plan: none — {}", plan.reason)); return;
+    case PlanStatus::no_plan:
+      plan.explanation.emplace_back(fmt::format("Plan: none — {}", plan.reason));
+      return;
     case PlanStatus::found: break;
   }
-  plan.explanation.push_back(fmt::format("Plan: {} action{}, objective {} ({}){}", plan.actions.size(),
-                                         plan.actions.size() == 1 ? "" : "s", to_string(objective),
-                                         fmt::join(plan.objective, ", "),
-                                         plan.optimal ? ", proven optimal" : ", best found by the deadline"));
+  plan.explanation.emplace_back(
+      fmt::format("Plan: {} action{}, objective {} ({}){}", plan.actions.size(),
+                  plan.actions.size() == 1 ? "" : "s", to_string(objective), fmt::join(plan.objective, ", "),
+                  plan.optimal ? ", proven optimal" : ", best found by the deadline"));
   for (Action& action : plan.actions) {
     const ArmView& arm = view.arms[arm_index(action.arm)];
     const BlockView* block = action.block ? view.find(*action.block) : nullptr;

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# clang-tidy (Debian's clang-tidy-14) over the library's sources, src/**/*.cpp, with the checks
+# of .clang-tidy (their headers are checked with them: HeaderFilterRegex), on the compile commands
+# of a configured build (default build/release). Any finding fails: .clang-tidy sets
+# WarningsAsErrors. Usage: scripts/tidy.sh [build-dir]; FRAS_JOBS sets the parallel runs,
+# FRAS_TIDY_CHECKS replaces the checks (e.g. 'clang-analyzer-*', which .clang-tidy leaves out).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+build="${1:-build/release}"
+jobs="${FRAS_JOBS:-$(nproc)}"
+if [[ ! -f "$build/compile_commands.json" ]]; then
+  echo "tidy: $build/compile_commands.json not found: configure first (cmake --preset release)" >&2
+  exit 2
+fi
+start=$(date +%s)
+# clang 14 cannot compile sparse_cholesky.cpp (target_clones on templates; see .clang-tidy).
+mapfile -t files < <(git ls-files -co --exclude-standard -- 'src/*.cpp' | grep -v '^src/sim/sparse_cholesky.cpp$')
+checks=()
+if [[ -n "${FRAS_TIDY_CHECKS:-}" ]]; then checks=("--checks=-*,${FRAS_TIDY_CHECKS}"); fi
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
+status=0
+printf '%s\n' "${files[@]}" |
+  xargs -P "$jobs" -n 1 clang-tidy-14 -p "$build" --quiet "${checks[@]}" >"$log" 2>&1 || status=$?
+if ((status != 0)); then
+  grep -E 'warning:|error:' "$log" | sort -u >&2 || cat "$log" >&2
+  echo "tidy: findings above (${#files[@]} files)" >&2
+  exit 1
+fi
+echo "tidy: ${#files[@]} files clean in $(( $(date +%s) - start )) s"
