@@ -14,8 +14,8 @@ if [[ ! -f "$build/compile_commands.json" ]]; then
   exit 2
 fi
 start=$(date +%s)
-# clang 14 cannot compile sparse_cholesky.cpp (target_clones on templates; see .clang-tidy).
-mapfile -t files < <(git ls-files -co --exclude-standard -- 'src/*.cpp' | grep -v '^src/sim/sparse_cholesky.cpp$')
+# clang 14 cannot compile the sparse Cholesky factorisation (target_clones on templates; see .clang-tidy).
+mapfile -t files < <(git ls-files -co --exclude-standard -- 'src/*.cpp' | grep -v -E '^src/sim/(linalg/)?(sparse_cholesky|approximate_solve).cpp$')
 checks=()
 if [[ -n "${FRAS_TIDY_CHECKS:-}" ]]; then checks=("--checks=-*,${FRAS_TIDY_CHECKS}"); fi
 log="$(mktemp)"
