@@ -40,7 +40,7 @@ struct TissueConfig {
 
 struct AttachmentConfig {
   double fraction = 0.3;         ///< f: share of the N×N blocks that hold an AP disc
-  double patch_radius_mm = 5.0;  ///< AP disc radius; clamped to half a block on fine grids
+  double patch_radius_mm = 5.0;  ///< AP disc radius; at most half a block (input error beyond)
   /// bottom: the bottom-surface nodes inside a disc are fixed; through: every node inside the disc
   /// (x–y), through the thickness, is fixed; spring: the bottom-surface nodes inside a disc are held
   /// at their rest positions by zero-length springs (spring_stiffness_n_m).

@@ -17,7 +17,13 @@ std::vector<AttachmentPatch> draw_attachments(const Config& config, const Enviro
   const int n = config.awareness.grid;
   const double block_x = config.tissue.size_mm[0] / n;
   const double block_y = config.tissue.size_mm[1] / n;
-  const double radius = std::min(config.attachments.patch_radius_mm, 0.5 * std::min(block_x, block_y));
+  const double radius = config.attachments.patch_radius_mm;
+  if (2.0 * radius > std::min(block_x, block_y)) {
+    throw InputError(
+        fmt::format("attachments.patch_radius_mm: expected a disc no larger than a block (radius at "
+                    "most {:.3g} mm on the {}×{} grid of {:.3g} × {:.3g} mm blocks), got {:g}",
+                    0.5 * std::min(block_x, block_y), n, n, block_x, block_y, radius));
+  }
   std::vector<int> blocks(static_cast<std::size_t>(n * n));
   std::iota(blocks.begin(), blocks.end(), 0);
   const auto count = static_cast<std::size_t>(std::lround(config.attachments.fraction * n * n));

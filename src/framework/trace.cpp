@@ -62,9 +62,12 @@ void TextTrace::on_start(const Config& c, ScenarioKind s, const Environment& e, 
       c.tissue.size_mm[0], c.tissue.size_mm[1], c.tissue.size_mm[2], fras::to_string(c.tissue.material),
       c.tissue.young_modulus_kpa, c.tissue.poisson_ratio, nodes, tets, c.awareness.grid, c.awareness.grid);
   fmt::print(out_, "force limit ε = {}, visibility threshold δ = {:g}%\n",
-             c.force.limit_n > 0 ? fmt::format("{:g} N on the {} force", c.force.limit_n,
-                                               c.force.measure == ForceMeasure::tool ? "tool" : "max nodal")
-                                 : std::string("none"),
+             c.force.limit_n > 0
+                 ? fmt::format("{:g} N on the {} force", c.force.limit_n,
+                               c.force.measure == ForceMeasure::tool       ? "tool"
+                               : c.force.measure == ForceMeasure::max_node ? "max nodal"
+                                                                           : "most loaded AP disc's")
+                 : std::string("none"),
              100 * c.awareness.visibility_threshold);
   fmt::print(out_, "{}\n", describe(e));
   std::fflush(out_);

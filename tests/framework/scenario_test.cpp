@@ -75,9 +75,16 @@ TEST(Environment, ImpossibleClearanceIsAnInputError) {
   EXPECT_THROW(make_environment(config, 1), InputError);
 }
 
-TEST(Environment, DiscRadiusClampedToHalfABlockOnFineGrids) {
+TEST(Environment, DiscLargerThanABlockIsAnInputErrorNamingTheKey) {
   Config config;
-  config.awareness.grid = 30;  // blocks of 3.33 × 4 mm
+  config.awareness.grid = 30;  // blocks of 3.33 × 4 mm: a 5 mm disc does not fit
+  try {
+    make_environment(config, 3);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("attachments.patch_radius_mm"), std::string::npos) << e.what();
+  }
+  config.attachments.patch_radius_mm = 100.0 / 30 / 2;
   const Environment env = make_environment(config, 3);
   ASSERT_FALSE(env.attachments.empty());
   EXPECT_NEAR(env.attachments.front().radius_mm, 100.0 / 30 / 2, 1e-12);
