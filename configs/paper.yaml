@@ -56,3 +56,24 @@ solver:
   dynamic: false
   dt_s: 0.05
   threads: 0                 # 0 = all cores
+safety:                      # the independent safety monitor (README, Safety)
+  react: true                # false: shadow mode, hazards only counted (safety_violations)
+  force_ticks: 1             # ticks the true tool force may stay above ε before it is a hazard
+  stale_s: 0.2               # a force or kinematics reading older than this is stale
+  tear_strain: 0.18          # largest edge strain; liver capsule failure 47 ± 29 % (Brunon et al. 2010), mean − SD
+  tip_speed_max_mm_s: 50     # Cartesian tool-tip speed limit (our choice, 5× motion.speed_mm_s)
+  rcm_tolerance_mm: 1        # the shaft passes at most this far from the port
+  workspace_margin_mm: 30    # tool tip within the tissue's x–y extent grown by this...
+  workspace_floor_mm: 1      # ...at most this below the support plane...
+  workspace_ceiling_mm: 150  # ...and at most this above it
+faults:                      # fault injection, all off (README, Safety; fras campaign --faults)
+  force_noise_n: 0           # σ of the force reading's noise, N
+  force_bias_n: 0            # offset of the force reading, N
+  force_dropout: 0           # probability per tick of no new force sample
+  force_latency_ticks: 0     # age of the force reading, ticks
+  kinematics_noise_mm: 0     # σ of each tool-tip coordinate's noise, mm
+  kinematics_latency_ticks: 0  # age of the tool-tip reading, ticks
+  grasp_slip_n: 0            # pinch limit: the tissue slips out above this true tool force, N; 0 = never
+  deadline_miss: 0           # probability per reasoner call of a missed deadline
+  fe_nonconvergence: 0       # probability per tick of an FE solve failure
+  arm_fault: 0               # probability per tick of a PSM going to CRTK FAULT

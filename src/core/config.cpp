@@ -241,6 +241,28 @@ std::vector<Field> make_fields() {
   f.push_back(bool_field("solver.dynamic", FRAS_MEMBER(solver.dynamic)));
   f.push_back(number_field("solver.dt_s", FRAS_MEMBER(solver.dt_s), 0, 10, true));
   f.push_back(integer_field("solver.threads", FRAS_MEMBER(solver.threads), 0, 1024));
+  f.push_back(bool_field("safety.react", FRAS_MEMBER(safety.react)));
+  f.push_back(integer_field("safety.force_ticks", FRAS_MEMBER(safety.force_ticks), 0, 100));
+  f.push_back(number_field("safety.stale_s", FRAS_MEMBER(safety.stale_s), 0, 60, true));
+  f.push_back(number_field("safety.tear_strain", FRAS_MEMBER(safety.tear_strain), 0, 100));
+  f.push_back(
+      number_field("safety.tip_speed_max_mm_s", FRAS_MEMBER(safety.tip_speed_max_mm_s), 0, kInf, true));
+  f.push_back(number_field("safety.rcm_tolerance_mm", FRAS_MEMBER(safety.rcm_tolerance_mm), 0, kInf, true));
+  f.push_back(number_field("safety.workspace_margin_mm", FRAS_MEMBER(safety.workspace_margin_mm), 0, kInf));
+  f.push_back(number_field("safety.workspace_floor_mm", FRAS_MEMBER(safety.workspace_floor_mm), 0, kInf));
+  f.push_back(
+      number_field("safety.workspace_ceiling_mm", FRAS_MEMBER(safety.workspace_ceiling_mm), 0, kInf, true));
+  f.push_back(number_field("faults.force_noise_n", FRAS_MEMBER(faults.force_noise_n), 0, 1000));
+  f.push_back(number_field("faults.force_bias_n", FRAS_MEMBER(faults.force_bias_n), -1000, 1000));
+  f.push_back(number_field("faults.force_dropout", FRAS_MEMBER(faults.force_dropout), 0, 1));
+  f.push_back(integer_field("faults.force_latency_ticks", FRAS_MEMBER(faults.force_latency_ticks), 0, 1000));
+  f.push_back(number_field("faults.kinematics_noise_mm", FRAS_MEMBER(faults.kinematics_noise_mm), 0, 1000));
+  f.push_back(integer_field("faults.kinematics_latency_ticks", FRAS_MEMBER(faults.kinematics_latency_ticks),
+                            0, 1000));
+  f.push_back(number_field("faults.grasp_slip_n", FRAS_MEMBER(faults.grasp_slip_n), 0, kInf));
+  f.push_back(number_field("faults.deadline_miss", FRAS_MEMBER(faults.deadline_miss), 0, 1));
+  f.push_back(number_field("faults.fe_nonconvergence", FRAS_MEMBER(faults.fe_nonconvergence), 0, 1));
+  f.push_back(number_field("faults.arm_fault", FRAS_MEMBER(faults.arm_fault), 0, 1));
   return f;
 }
 

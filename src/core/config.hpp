@@ -126,6 +126,51 @@ struct SolverConfig {
   int threads = 0;       ///< assembly threads; 0 = all cores
 };
 
+/// The independent safety monitor (src/safety; README "Safety"): thresholds of its hazard table.
+struct SafetyConfig {
+  /// true: a hazard starts a safe stop; false: shadow mode, hazards are only counted (as
+  /// safety_violations), to measure what the faults would do without the monitor.
+  bool react = true;
+  /// Ticks the true tool force may stay above ε (force.limit_n) before it is a hazard.
+  int force_ticks = 1;
+  /// A force or kinematics reading older than this is stale (4 control ticks at the default).
+  double stale_s = 0.2;
+  /// Tissue tear threshold: largest engineering strain of any mesh edge. Default: the mean
+  /// ultimate local strain of human liver capsule in uniaxial tensile tests to failure minus one
+  /// standard deviation, 47 − 29 = 18 % (Brunon, Bruyère-Garnier, Coret, J. Biomech. 43(11):2221,
+  /// 2010); 0 disables the check.
+  double tear_strain = 0.18;
+  /// Cartesian tool-tip speed limit, mm/s (our choice: 5× the default motion.speed_mm_s; the
+  /// PSM's joint speed limits are those of robot/psm_kinematics.hpp).
+  double tip_speed_max_mm_s = 50.0;
+  /// The tool shaft may pass at most this far from the port (the RCM), mm.
+  double rcm_tolerance_mm = 1.0;
+  /// Workspace: the tool tip within the tissue's rest x–y extent grown by this margin, mm...
+  double workspace_margin_mm = 30.0;
+  /// ...no more than this below the support plane z = 0 (into the underlying anatomy), mm...
+  double workspace_floor_mm = 1.0;
+  /// ...and no higher than this above it, mm.
+  double workspace_ceiling_mm = 150.0;
+};
+
+/// Fault injection (src/safety/fault_injector.hpp). Every fault is off at its default; each draw
+/// comes from a generator seeded by the episode's seed, so a faulted episode is still a function
+/// of its seed.
+struct FaultConfig {
+  double force_noise_n = 0.0;        ///< σ of Gaussian noise on each force reading, N
+  double force_bias_n = 0.0;         ///< constant offset added to each force reading, N
+  double force_dropout = 0.0;        ///< probability that a tick brings no new force sample
+  int force_latency_ticks = 0;       ///< the force reading is this many ticks old
+  double kinematics_noise_mm = 0.0;  ///< σ of Gaussian noise on each tool-tip coordinate, mm
+  int kinematics_latency_ticks = 0;  ///< the tool-tip reading is this many ticks old
+  /// Grasp slip: the tissue slips out of the jaws when the true tool force passes this pinch
+  /// limit, N (the paper does not model slippage); 0 = never.
+  double grasp_slip_n = 0.0;
+  double deadline_miss = 0.0;      ///< probability that a reasoner call misses its deadline
+  double fe_nonconvergence = 0.0;  ///< probability per tick that the FE solve fails
+  double arm_fault = 0.0;          ///< probability per tick that a PSM goes to CRTK FAULT
+};
+
 struct Config {
   std::uint64_t seed = 1;
   TissueConfig tissue;
@@ -137,6 +182,8 @@ struct Config {
   MotionConfig motion;
   ReasonerConfig reasoner;
   SolverConfig solver;
+  SafetyConfig safety;
+  FaultConfig faults;
 };
 
 /// Loads a YAML config, applies `key=value` overrides (dotted keys), validates everything.
