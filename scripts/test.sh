@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The test command (README quick start, and .ci/run): sets up, builds, and runs the whole
 # suite: format check, clang-tidy on the library (scripts/tidy.sh), the Release build's tests
-# (unit, end-to-end, install/consumer), and the unit tests again under AddressSanitizer +
-# UndefinedBehaviorSanitizer.
+# (unit, end-to-end, install/consumer), the unit tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer, and a bounded run of every libFuzzer target (scripts/fuzz.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -29,5 +29,8 @@ cmake --build --preset asan -j "$jobs"
 echo "== asan+ubsan unit tests"
 # Heavy physics suites (names ending in Slow) run in the Release pass only.
 ctest --preset asan -j "$jobs" -E 'Slow\.'
+
+echo "== fuzz: each libFuzzer target ${FRAS_FUZZ_SECONDS:-30} s on its seed corpus (scripts/fuzz.sh)"
+FRAS_JOBS="$jobs" bash scripts/fuzz.sh
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

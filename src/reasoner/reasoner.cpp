@@ -109,8 +109,60 @@ std::optional<Arm> arm_of(Clingo::Symbol s) {
   return std::nullopt;
 }
 
+/// A ground, plain term: a symbol, a negated number or a function of such terms. Intervals,
+/// pools, variables and arithmetic are refused: `grid(1..1000000000).` expands at grounding.
+bool plain_term(const Clingo::AST::Term& term) {
+  if (term.data.is<Clingo::Symbol>()) return true;
+  if (term.data.is<Clingo::AST::Function>()) {
+    const auto& f = term.data.get<Clingo::AST::Function>();
+    return !f.external && std::all_of(f.arguments.begin(), f.arguments.end(), plain_term);
+  }
+  if (term.data.is<Clingo::AST::UnaryOperation>()) {
+    const auto& u = term.data.get<Clingo::AST::UnaryOperation>();
+    return u.unary_operator == Clingo::AST::UnaryOperator::Minus && u.argument.data.is<Clingo::Symbol>();
+  }
+  return false;
+}
+
+/// An exported context holds ground facts only (write_context_file). Anything else would run with
+/// the knowledge base: a recursive rule such as `p(X+1) :- p(X).` grounds forever (found by
+/// fuzz/fuzz_context.cpp). @throws InputError naming the line of the first other statement.
+void require_ground_facts(const std::string& facts) {
+  std::string problem;
+  std::vector<std::string> messages;
+  try {
+    Clingo::parse_program(
+        facts.c_str(),
+        [&problem](const Clingo::AST::Statement& s) {
+          if (!problem.empty() || s.data.is<Clingo::AST::Program>()) return;
+          bool fact = false;
+          if (s.data.is<Clingo::AST::Rule>()) {
+            const auto& rule = s.data.get<Clingo::AST::Rule>();
+            if (rule.body.empty() && rule.head.data.is<Clingo::AST::Literal>()) {
+              const auto& literal = rule.head.data.get<Clingo::AST::Literal>();
+              fact = literal.sign == Clingo::AST::Sign::None && literal.data.is<Clingo::AST::Term>() &&
+                     plain_term(literal.data.get<Clingo::AST::Term>());
+            }
+          }
+          if (!fact) {
+            problem = fmt::format(
+                "line {}: expected a ground fact such as grid(7). (no rules, variables, "
+                "intervals, pools or directives)",
+                s.location.begin_line());
+          }
+        },
+        [&messages](Clingo::WarningCode, char const* message) { messages.emplace_back(message); });
+  } catch (const std::exception& e) {
+    std::string message = messages.empty() ? e.what() : messages.front();
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw InputError(fmt::format("context facts do not parse: {}", message));
+  }
+  if (!problem.empty()) throw InputError("context facts: " + problem);
+}
+
 /// The exported facts read back into a view (for the explanation and the externals).
 ContextView view_of_facts(const std::string& facts) {
+  require_ground_facts(facts);
   std::vector<std::string> messages;
   Clingo::Control ctl({"--warn=none"},
                       [&messages](Clingo::WarningCode, char const* m) { messages.emplace_back(m); });
@@ -127,11 +179,15 @@ ContextView view_of_facts(const std::string& facts) {
     if (s.type() != Clingo::SymbolType::Function) continue;
     const std::string_view name = s.name();
     const auto args = s.arguments();
-    if (name == "grid" && args.size() == 1) view.grid = args[0].number();
+    if (name == "grid" && args.size() == 1)
+      view.grid = args[0].type() == Clingo::SymbolType::Number ? args[0].number() : -1;
     if (name == "visible_roi" && args.empty()) view.visible_roi = true;
     if (name == "ignore_aps" && args.empty()) view.ignore_aps = true;
   }
-  if (view.grid < 1) throw InputError("context facts: expected grid(N) with N >= 1");
+  // At most awareness.grid's largest value: N² blocks are allocated below.
+  if (view.grid < 1 || view.grid > 64) {
+    throw InputError(fmt::format("context facts: expected grid(N) with N in 1..64, got {}", view.grid));
+  }
   view.blocks.resize(static_cast<std::size_t>(view.grid * view.grid));
   std::vector<bool> present(view.blocks.size(), false);
   auto block_at = [&view, &present](Clingo::Symbol term) -> BlockView* {
@@ -1014,6 +1070,11 @@ Plan Reasoner::plan(const Context& context) {
   }
   const Observation obs = observation_of(view, sums);
   return impl_->run(view, nullptr, &obs);
+}
+
+int check_context_facts(const std::string& facts) {
+  const std::lock_guard<std::mutex> lock(clingo_mutex());
+  return view_of_facts(facts).grid;
 }
 
 Plan Reasoner::plan_asp(const std::string& facts) {

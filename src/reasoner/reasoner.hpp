@@ -47,6 +47,11 @@ std::string context_facts(const Context& context, const ReasonerConfig& config);
 void write_context_file(const std::filesystem::path& path, const Context& context,
                         const ReasonerConfig& config);
 
+/// Reads the facts of an exported context file as `fras plan --context` does, without planning:
+/// ground facts only, grid(N) with N in 1..64 and every block of the grid. @returns N.
+/// @throws InputError naming what is wrong (the line of a statement that is not a ground fact).
+int check_context_facts(const std::string& facts);
+
 class Reasoner {
  public:
   /// Loads the knowledge base once. @throws InputError when asp_dir lacks the .lp files or the

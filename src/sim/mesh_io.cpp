@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -117,6 +118,17 @@ class Cursor {
   }
   const std::string& name() const { return name_; }
   std::size_t pos() const { return pos_; }
+  /// Fails unless `count` items of at least `min_bytes` bytes each fit in the rest of the file, so
+  /// that a corrupt count never sizes an allocation (found by fuzz/fuzz_mesh.cpp: a node count of
+  /// 2⁶³ threw std::length_error).
+  std::size_t count_within(long long count, std::size_t min_bytes, const char* what) const {
+    const std::size_t left = pos_ < data_.size() ? data_.size() - pos_ : 0;
+    if (count < 0 || static_cast<unsigned long long>(count) > left / min_bytes) {
+      fail(fmt::format("{} {}: expected a count in [0, {}], what the rest of the file can hold", what, count,
+                       left / min_bytes));
+    }
+    return static_cast<std::size_t>(count);
+  }
 
  private:
   std::string data_;
@@ -225,7 +237,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
         in.integer("the minimum node tag");
         in.integer("the maximum node tag");
       }
-      mesh.rest_mm.reserve(total);
+      mesh.rest_mm.reserve(
+          in.count_within(static_cast<long long>(total), binary ? 24 : 6, "the number of nodes"));
       for (std::uint64_t b = 0; b < blocks; ++b) {
         int parametric = 0, dim = 0;
         std::uint64_t count = 0;
@@ -241,7 +254,8 @@ TetMesh read_msh(const std::filesystem::path& path) {
           count = static_cast<std::uint64_t>(in.integer("the number of nodes in the block"));
         }
         const int extra = parametric ? std::max(0, std::min(dim, 3)) : 0;
-        std::vector<long long> tags(count);
+        std::vector<long long> tags(in.count_within(static_cast<long long>(count), binary ? 8 : 2,
+                                                    "the number of nodes in the block"));
         for (auto& tag : tags) {
           tag = binary ? static_cast<long long>(in.binary<std::uint64_t>()) : in.integer("a node tag");
         }
@@ -345,8 +359,8 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
   mesh.source = path.string();
   std::vector<long long> offsets, connectivity;
   std::vector<int> types;
-  const auto read_ints = [&](std::size_t count, const std::string& type, std::vector<long long>& out) {
-    out.resize(count);
+  const auto read_ints = [&](long long count, const std::string& type, std::vector<long long>& out) {
+    out.resize(in.count_within(count, binary ? 4 : 2, "the number of integers"));
     if (binary) in.skip_one_newline();  // the data starts on the line after its keyword
     for (auto& v : out) {
       if (!binary) {
@@ -366,7 +380,7 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
       const std::string type = in.token("the point data type");
       if (type != "float" && type != "double") in.fail(fmt::format("point type '{}' not supported", type));
       if (binary) in.skip_one_newline();
-      mesh.rest_mm.resize(static_cast<std::size_t>(n));
+      mesh.rest_mm.resize(in.count_within(n, binary ? 12 : 6, "the number of points"));
       for (auto& p : mesh.rest_mm) {
         for (int k = 0; k < 3; ++k) {
           if (!binary) {
@@ -385,14 +399,14 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
         // VTK 5.1: "CELLS nOffsets nConnectivity", then OFFSETS and CONNECTIVITY arrays.
         in.expect("OFFSETS");
         const std::string type = in.token("the offset type");
-        read_ints(static_cast<std::size_t>(a), type, offsets);
+        read_ints(a, type, offsets);
         in.expect("CONNECTIVITY");
         const std::string ctype = in.token("the connectivity type");
-        read_ints(static_cast<std::size_t>(b), ctype, connectivity);
+        read_ints(b, ctype, connectivity);
       } else {
         // VTK up to 4.2: per cell, the node count then the node indices (b integers in all).
         std::vector<long long> flat;
-        read_ints(static_cast<std::size_t>(b), "int", flat);
+        read_ints(b, "int", flat);
         offsets.push_back(0);
         std::size_t k = 0;
         for (long long cell = 0; cell < a; ++cell) {
@@ -408,7 +422,7 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
     } else if (keyword == "CELL_TYPES") {
       const long long n = in.integer("the number of cell types");
       std::vector<long long> raw;
-      read_ints(static_cast<std::size_t>(n), "int", raw);
+      read_ints(n, "int", raw);
       types.assign(raw.begin(), raw.end());
     } else if (keyword == "POINT_DATA" || keyword == "CELL_DATA") {
       break;  // attribute data is not needed

@@ -5,6 +5,7 @@
 #include "core/errors.hpp"
 #include "sim/mesh_io.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
@@ -254,6 +255,44 @@ TEST(MeshRead, MshUnknownNodeTagNamesTheLine) {
   const fs::path bad = scratch("bad_tag.msh");
   write_text(bad, text);
   expect_mesh_error(bad, "line ");
+}
+
+// Counts and indices from the file never size an allocation or a cast unchecked (issue 22: the
+// first case is the input fuzz/fuzz_mesh.cpp found, which threw std::length_error).
+TEST(MeshRead, MshNodeCountBeyondTheFileIsAnError) {
+  const fs::path full = scratch("count.msh");
+  write_msh(make_box_mesh(small_box()), full, false);
+  std::string text = read_text(full);
+  const std::size_t nodes = text.find("$Nodes\n");
+  const std::size_t line_end = text.find('\n', nodes + 7);
+  std::istringstream header(text.substr(nodes + 7, line_end - nodes - 7));
+  long long blocks = 0, total = 0;
+  header >> blocks >> total;
+  text.replace(nodes + 7, line_end - nodes - 7, fmt::format("{} 9223372036854775807 1 {}", blocks, total));
+  write_text(full, text);
+  expect_mesh_error(full, "the number of nodes 9223372036854775807: expected a count in [0, ");
+}
+
+TEST(MeshRead, VtkNegativeOrHugeCountsAreErrors) {
+  const fs::path path = scratch("counts.vtk");
+  write_text(path, std::string(kTwoTetsHeader) + "POINTS -4 double\n0 0 0\n");
+  expect_mesh_error(path, "the number of points -4");
+  write_text(path, std::string(kTwoTetsHeader) +
+                       "POINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\nCELLS 1 99999999999\n4 0 1 2 3\n");
+  expect_mesh_error(path, "the number of integers 99999999999");
+}
+
+TEST(MeshRead, VtuIndexBeyondAnIntegerIsAnError) {
+  const fs::path path = scratch("huge_index.vtu");
+  write_text(path,
+             "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid><Piece NumberOfPoints=\"4\" "
+             "NumberOfCells=\"1\"><Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points><Cells>"
+             "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 1e300</DataArray>"
+             "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">4</DataArray>"
+             "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">10</DataArray>"
+             "</Cells></Piece></UnstructuredGrid></VTKFile>\n");
+  expect_mesh_error(path, "huge_index.vtu");
 }
 
 TEST(MeshRead, UnknownExtensionIsAnError) {

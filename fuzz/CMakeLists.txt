@@ -1,0 +1,36 @@
+# libFuzzer targets (issue 22), built by the fuzz preset: clang++ with -fsanitize=fuzzer-no-link,address
+# on the parsers and -fsanitize=fuzzer on the targets. Only the parsers' sources are compiled (the
+# config loader, the mesh readers, the context reader, the episode JSON reader), not the solver,
+# so that the build stays small enough for scripts/test.sh; scripts/fuzz.sh runs the targets.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "FRAS_BUILD_FUZZ needs clang++ (libFuzzer): use the fuzz preset")
+endif()
+
+set(src ${PROJECT_SOURCE_DIR}/src)
+add_library(fras_fuzz_parsers STATIC
+            ${src}/core/config.cpp ${src}/core/types.cpp ${src}/core/context.cpp ${src}/core/plan.cpp
+            ${src}/sim/mesh.cpp ${src}/sim/mesh_io.cpp ${src}/sim/vtu_reader.cpp
+            ${src}/reasoner/reasoner.cpp ${src}/reasoner/explanation.cpp
+            ${src}/framework/episode.cpp)
+target_include_directories(fras_fuzz_parsers PUBLIC ${src})
+target_link_libraries(fras_fuzz_parsers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
+                                               fras_clingo pugixml::pugixml ZLIB::ZLIB Threads::Threads
+                                        PRIVATE fras_warnings)
+target_compile_definitions(fras_fuzz_parsers PRIVATE FRAS_ASP_BUILD_DIR="${PROJECT_SOURCE_DIR}/asp"
+                                                     FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")
+
+add_custom_target(fuzz_targets)
+function(fras_add_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE fras_fuzz_parsers fras_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz_targets ${name})
+endfunction()
+
+fras_add_fuzzer(fuzz_config fuzz_config.cpp)
+fras_add_fuzzer(fuzz_context fuzz_context.cpp)
+fras_add_fuzzer(fuzz_episode_json fuzz_episode_json.cpp)
+foreach(format msh vtk vtu)
+  fras_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cpp)
+  target_compile_definitions(fuzz_mesh_${format} PRIVATE FRAS_FUZZ_MESH_EXT=".${format}")
+endforeach()
