@@ -5,6 +5,7 @@ tissue:
   element_mm: 5              # in-plane element size of the structured box mesh
   layers: 2                  # element layers through the thickness
   mesh: ""                   # patient-specific tetrahedral mesh (.msh, .vtk, .vtu); "" = box
+  max_nodes: 50000           # larger meshes are refused (element_mm 1 gives 36 663 nodes)
   material: stvk             # stvk | neo_hookean | corotated (§IV: St Venant–Kirchhoff)
   young_modulus_kpa: 3.0     # §IV
   poisson_ratio: 0.45        # §IV
@@ -60,7 +61,7 @@ safety:                      # the independent safety monitor (README, Safety)
   react: true                # false: shadow mode, hazards only counted (safety_violations)
   force_ticks: 1             # ticks the true tool force may stay above ε before it is a hazard
   stale_s: 0.2               # a force or kinematics reading older than this is stale
-  tear_strain: 0.18          # largest edge strain; liver capsule failure 47 ± 29 % (Brunon et al. 2010), mean − SD
+  tear_strain: 0            # largest edge strain off the jaws; 0 = off (liver capsule fails at 0.47 ± 0.29, Brunon et al. 2010; the paper's mesh reaches 0.48–0.89 nominally)
   tip_speed_max_mm_s: 50     # Cartesian tool-tip speed limit (our choice, 5× motion.speed_mm_s)
   rcm_tolerance_mm: 1        # the shaft passes at most this far from the port
   workspace_margin_mm: 30    # tool tip within the tissue's x–y extent grown by this...

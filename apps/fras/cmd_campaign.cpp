@@ -26,6 +26,7 @@ struct CampaignOptions {
   std::uint64_t seed0 = 1;
   int jobs = 0;
   std::string out_path;
+  std::string faults;  ///< --faults NAME|FILE|all; "" = none
 };
 
 /// A progress bar with ETA on stderr, only when stderr is a terminal.
@@ -56,6 +57,7 @@ int run(const CampaignOptions& o) {
   spec.episodes = o.episodes;
   spec.seed0 = o.seed0;
   spec.jobs = o.jobs;
+  spec.faults = o.faults;
   experiments::check_campaign_spec(spec);  // before --out is opened
   const experiments::Distributed mpi;
   const bool root = mpi.rank() == 0;
@@ -87,6 +89,14 @@ int run(const CampaignOptions& o) {
   }
   fmt::print("{}\n", experiments::summary_header());
   for (const experiments::ScenarioRun& run : runs) fmt::print("{}\n", experiments::summary_row(run.summary));
+  if (!o.faults.empty()) {
+    for (const experiments::ScenarioRun& run : runs) {
+      fmt::print("\nfaults in {}:\n{}\n", framework::to_string(run.summary.scenario),
+                 experiments::fault_summary_header());
+      for (const auto& row : experiments::summarize_faults(run.results))
+        fmt::print("{}\n", experiments::fault_summary_row(row));
+    }
+  }
   if (o.common.json) fmt::print("{}\n", experiments::campaign_json(runs));
   return kExitOk;
 }
@@ -101,9 +111,15 @@ void add_campaign_command(CLI::App& app, Handler& handler) {
       ->capture_default_str();
   command->add_option("--episodes", o->episodes, "Episodes per scenario")->capture_default_str();
   command->add_option("--seed0", o->seed0, "Seed of the first episode; episode k uses seed0 + k")
+      ->check(seed_check())
       ->capture_default_str();
   command->add_option("--jobs", o->jobs, "Threads (0 = all cores)")->capture_default_str();
   command->add_option("--out", o->out_path, "Write one JSON line per episode to this file");
+  command->add_option("--faults", o->faults,
+                      "Inject faults: a class (force_noise, force_bias, force_dropout, force_latency, "
+                      "kinematics_noise, kinematics_latency, grasp_slip, deadline_miss, fe_nonconvergence, "
+                      "arm_fault), all (each seed gets the class seed mod 10), or a YAML file with a faults: "
+                      "section");
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

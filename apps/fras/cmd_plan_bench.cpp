@@ -64,6 +64,7 @@ int run_plan_bench_command(const CommonOptions& common, const PlanBenchCli& o) {
   for (int f : options.aps_percent) {
     if (f < 0 || f >= 100) throw InputError(fmt::format("--aps: expected percentages in 0..99, got {}", f));
   }
+  if (o.runs < 1) throw InputError(fmt::format("--runs: expected an integer >= 1, got {}", o.runs));
   options.runs = o.runs;
   options.seed = o.seed;
   options.encoding = reasoner::encoding_from_string(o.encoding);
@@ -131,7 +132,9 @@ void add_plan_bench_command(CLI::App& app, Handler& handler) {
   command->add_option("--runs", options->runs, "Random contexts per (N, f)")->capture_default_str();
   command->add_option("--encoding", options->encoding, "fras or paper")->capture_default_str();
   command->add_option("--replan", options->replan, "fresh or reuse")->capture_default_str();
-  command->add_option("--seed", options->seed, "Seed of the random ROI and APs")->capture_default_str();
+  command->add_option("--seed", options->seed, "Seed of the random ROI and APs")
+      ->check(seed_check())
+      ->capture_default_str();
   command->callback([&handler, common, options] {
     handler = [common, options] { return run_plan_bench_command(*common, *options); };
   });

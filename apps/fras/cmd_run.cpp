@@ -54,6 +54,7 @@ void add_run_command(CLI::App& app, Handler& handler) {
   add_common_options(*command, o->common);
   command->add_option("--scenario", o->scenario, "standard | ignore_aps | nolimit")->capture_default_str();
   command->add_option("--seed", o->seed, "Seed of the random environment (default: the config's seed)")
+      ->check(seed_check())
       ->each([o](const std::string&) { o->seed_given = true; });
   command->add_option("--record", o->record_path, "Write every tick as JSON lines to this file");
   command->add_option("--vtk", o->vtk_dir, "Write the tissue as a VTU/PVD time series into this folder");

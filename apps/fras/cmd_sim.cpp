@@ -50,8 +50,11 @@ double median(std::vector<double> values) {
 int run_sim(const SimOptions& options) {
   Config config = options.common.load();
   const auto [gx, gy] = parse_xy(options.grasp, "--grasp");
-  if (!(options.lift_mm > 0.0) || !std::isfinite(options.lift_mm)) {
-    throw InputError(fmt::format("--lift {}: expected a positive height in mm", options.lift_mm));
+  // 1 mm per tick: the upper bound keeps a mistyped height from running for hours (issue 22).
+  constexpr double kMaxLiftMm = 500.0;
+  if (!(options.lift_mm > 0.0) || !(options.lift_mm <= kMaxLiftMm)) {
+    throw InputError(
+        fmt::format("--lift {}: expected a height in (0, {:g}] mm", options.lift_mm, kMaxLiftMm));
   }
   const std::string mesh_path = options.mesh.empty() ? config.tissue.mesh : options.mesh;
   sim::TetMesh mesh = mesh_path.empty() ? sim::make_box_mesh(config.tissue) : sim::read_mesh(mesh_path);
@@ -71,6 +74,19 @@ int run_sim(const SimOptions& options) {
       tip_z = p.z();
     }
   }
+  // A grasp point off the tissue would lift nothing and report zero forces as if that were a result.
+  if (best > config.grasp.capture_radius_mm) {
+    const Vec3* nearest = nullptr;
+    for (int v : mesh.top_nodes) {
+      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+      if (std::hypot(p.x() - gx, p.y() - gy) == best) nearest = &p;
+    }
+    throw InputError(fmt::format(
+        "--grasp {}: no tissue within grasp.capture_radius_mm = {:g} mm; the nearest top-surface node is at "
+        "({:.1f}, {:.1f}) mm, {:.1f} mm away",
+        options.grasp, config.grasp.capture_radius_mm, nearest ? nearest->x() : 0.0,
+        nearest ? nearest->y() : 0.0, best));
+  }
   sim::TissueSimulation simulation(config, std::move(mesh), discs);
   std::optional<sim::VtkSeriesWriter> vtk;
   if (!options.vtk.empty()) vtk.emplace(options.vtk);
@@ -82,12 +98,15 @@ int run_sim(const SimOptions& options) {
   const bool held = config.tissue.support || !simulation.attachment_nodes().empty();
   if (held) simulation.step(tips);
   const int captured = simulation.grasp(arm, start);
+  if (captured == 0) {
+    throw InputError(fmt::format("--grasp {}: the grasp at ({:.1f}, {:.1f}, {:.1f}) mm captured no node",
+                                 options.grasp, gx, gy, tip_z));
+  }
   if (!held) simulation.step(tips);
   if (vtk) vtk->write(simulation, 0.0);
   fmt::print(
       "fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n",
       nodes, tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);
-  if (captured == 0) fmt::print("fras sim: the grasp captured no node; the tool lifts nothing\n");
   const int steps = static_cast<int>(std::ceil(options.lift_mm - 1e-9));
   std::vector<double> heights, forces, tick_ms, max_node, max_ap;
   std::vector<int> iterations;

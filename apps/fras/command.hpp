@@ -42,6 +42,10 @@ void add_plan_bench_command(CLI::App& app, Handler& handler);
 void add_run_command(CLI::App& app, Handler& handler);
 void add_campaign_command(CLI::App& app, Handler& handler);
 
+/// A CLI11 check for a seed: a decimal integer in [0, 2^64 − 1]. CLI11 itself would read "-1"
+/// into a std::uint64_t as 2^64 − 1 (issue 22).
+CLI::Validator seed_check();
+
 /// The default config file: configs/paper.yaml in the source tree or the installed copy.
 std::string default_config_path();
 

@@ -25,6 +25,17 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--json", options.json, "Print one JSON object as the last line of stdout");
 }
 
+CLI::Validator seed_check() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits =
+            !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && (text.size() < 20 || text <= "18446744073709551615")) return {};
+        return fmt::format("expected an integer in [0, 18446744073709551615], got '{}'", text);
+      },
+      "SEED");
+}
+
 std::string default_config_path() {
   for (const char* candidate : {"configs/paper.yaml", FRAS_CONFIG_INSTALL_PATH}) {
     if (std::filesystem::exists(candidate)) return candidate;
@@ -52,8 +63,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One error line, like every other bad input (DESIGN.md).
+    fmt::print(stderr, "fras: error: {}\n", e.what());
+    return kExitBadInput;
   }
   try {
     return handler ? handler() : kExitInternal;

@@ -176,6 +176,7 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("tissue.element_mm", FRAS_MEMBER(tissue.element_mm), 0.1, kInf));
   f.push_back(integer_field("tissue.layers", FRAS_MEMBER(tissue.layers), 1, 64));
   f.push_back(string_field("tissue.mesh", FRAS_MEMBER(tissue.mesh)));
+  f.push_back(integer_field("tissue.max_nodes", FRAS_MEMBER(tissue.max_nodes), 8, 100000000));
   f.push_back(enum_field<MaterialModel>("tissue.material", FRAS_MEMBER(tissue.material),
                                         {{"stvk", MaterialModel::stvk},
                                          {"neo_hookean", MaterialModel::neo_hookean},
@@ -222,14 +223,16 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("motion.speed_mm_s", FRAS_MEMBER(motion.speed_mm_s), 0, kInf, true));
   f.push_back(number_field("motion.accel_mm_s2", FRAS_MEMBER(motion.accel_mm_s2), 0, kInf, true));
   f.push_back(number_field("motion.safe_height_mm", FRAS_MEMBER(motion.safe_height_mm), 0, kInf));
-  f.push_back(number_field("motion.tick_s", FRAS_MEMBER(motion.tick_s), 0, 10, true));
+  // At least 10 ms: an episode ends at 600 s of simulated time, so at most 60 000 ticks.
+  f.push_back(number_field("motion.tick_s", FRAS_MEMBER(motion.tick_s), 0.01, 10));
   f.push_back(number_field("motion.jaw_time_s", FRAS_MEMBER(motion.jaw_time_s), 0, 60, true));
   f.push_back(bool_field("motion.stop_at_exposure", FRAS_MEMBER(motion.stop_at_exposure)));
   f.push_back(enum_field<Objective>("reasoner.objective", FRAS_MEMBER(reasoner.objective),
                                     {{"clearance", Objective::clearance}, {"paper", Objective::paper}}));
   f.push_back(
       number_field("reasoner.clearance_cap_mm", FRAS_MEMBER(reasoner.clearance_cap_mm), 0, kInf, true));
-  f.push_back(number_field("reasoner.deadline_ms", FRAS_MEMBER(reasoner.deadline_ms), 0, kInf, true));
+  // At most an hour: the deadline becomes a std::chrono time point, which larger values overflow.
+  f.push_back(number_field("reasoner.deadline_ms", FRAS_MEMBER(reasoner.deadline_ms), 0, 3.6e6, true));
   f.push_back(integer_field("reasoner.max_replans", FRAS_MEMBER(reasoner.max_replans), 0, 100));
   f.push_back(bool_field("reasoner.ignore_aps_first_grasp", FRAS_MEMBER(reasoner.ignore_aps_first_grasp)));
   f.push_back(integer_field("reasoner.max_horizon", FRAS_MEMBER(reasoner.max_horizon), 1, 100));
@@ -310,6 +313,20 @@ void validate(const Config& c, const std::string& where) {
   }
   if (c.tissue.mesh.empty() && c.tissue.element_mm > std::min(c.tissue.size_mm[0], c.tissue.size_mm[1])) {
     fail(where, "tissue.element_mm", "expected at most the smaller tissue side");
+  }
+  if (c.tissue.mesh.empty()) {
+    // The box mesh's node count (sim/mesh.cpp: make_box_mesh), in double so that it cannot wrap.
+    const auto cells = [&c](double side) { return std::max(1.0, std::round(side / c.tissue.element_mm)); };
+    const double nodes =
+        (cells(c.tissue.size_mm[0]) + 1) * (cells(c.tissue.size_mm[1]) + 1) * (c.tissue.layers + 1.0);
+    if (nodes > c.tissue.max_nodes) {
+      fail(where, "tissue.element_mm",
+           fmt::format("the box mesh would have {:.0f} nodes, more than tissue.max_nodes = {}; expected "
+                       "element_mm >= {:.2g} for this tissue (or raise tissue.max_nodes)",
+                       nodes, c.tissue.max_nodes,
+                       std::sqrt(c.tissue.size_mm[0] * c.tissue.size_mm[1] * (c.tissue.layers + 1.0) /
+                                 c.tissue.max_nodes)));
+    }
   }
 }
 

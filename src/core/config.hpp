@@ -30,6 +30,9 @@ struct TissueConfig {
   double element_mm = 5.0;                           ///< in-plane element size of the box mesh
   int layers = 2;                                    ///< element layers through the thickness
   std::string mesh;                                  ///< patient-specific mesh file; "" = box
+  /// Meshes with more nodes are refused (exit 2) instead of running for minutes or hours: the
+  /// default tissue at element_mm 1 has 36 663 nodes (issue 22; BENCHMARKS.md, inputs that hang).
+  int max_nodes = 50000;
   MaterialModel material = MaterialModel::stvk;
   double young_modulus_kpa = 3.0;
   double poisson_ratio = 0.45;
@@ -135,11 +138,13 @@ struct SafetyConfig {
   int force_ticks = 1;
   /// A force or kinematics reading older than this is stale (4 control ticks at the default).
   double stale_s = 0.2;
-  /// Tissue tear threshold: largest engineering strain of any mesh edge. Default: the mean
-  /// ultimate local strain of human liver capsule in uniaxial tensile tests to failure minus one
-  /// standard deviation, 47 − 29 = 18 % (Brunon, Bruyère-Garnier, Coret, J. Biomech. 43(11):2221,
-  /// 2010); 0 disables the check.
-  double tear_strain = 0.18;
+  /// Tissue tear threshold: largest engineering strain of any mesh edge off the jaws; 0 disables
+  /// the check. The ultimate local strain of human liver capsule in uniaxial tensile tests to
+  /// failure is 47 ± 29 % (Brunon, Bruyère-Garnier, Coret, J. Biomech. 43(11):2221, 2010), but the
+  /// paper's coarse mesh with pinned attachment points reaches 48–89 % in every nominal episode
+  /// (EXPERIMENTS.md, safety), so the check is off by default until the tissue model is
+  /// calibrated for strain; set 0.47 to apply the literature value.
+  double tear_strain = 0.0;
   /// Cartesian tool-tip speed limit, mm/s (our choice: 5× the default motion.speed_mm_s; the
   /// PSM's joint speed limits are those of robot/psm_kinematics.hpp).
   double tip_speed_max_mm_s = 50.0;

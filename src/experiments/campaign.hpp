@@ -24,7 +24,23 @@ struct ScenarioSummary {
   double max_force_mean_n = 0.0, max_force_std_n = 0.0, max_force_peak_n = 0.0;
   double plan_ms_mean = 0.0;
   double sim_ms_per_tick_mean = 0.0;
-  double wall_s = 0.0;  ///< wall time of the whole scenario
+  double wall_s = 0.0;                 ///< wall time of the whole scenario
+  int safe_stops = 0;                  ///< episodes the safety monitor stopped
+  int safety_violations = 0;           ///< Σ over episodes of hazard ticks before a safe stop
+  double max_true_force_peak_n = 0.0;  ///< largest true tool force of any episode
+};
+
+/// A fault campaign's figures per fault class (EpisodeResult::faults).
+struct FaultClassSummary {
+  std::string faults;
+  int episodes = 0;
+  double success_rate = 0.0;
+  int safe_stops = 0;
+  int safety_violations = 0;
+  double max_true_force_peak_n = 0.0;
+  int replans = 0;  ///< episodes that re-planned at least once (recovered or tried to)
+  /// Safe stops by hazard, "hazard×count" joined by spaces.
+  std::string hazards;
 };
 
 using EpisodeRunner = std::function<framework::EpisodeResult(std::uint64_t seed)>;
@@ -52,6 +68,9 @@ struct CampaignSpec {
   int episodes = 100;
   std::uint64_t seed0 = 1;
   int jobs = 0;
+  /// Fault injection (issue 22): "" = none, a class of safety/fault_classes.hpp, "all" (each
+  /// seed gets the class seed mod 10), or a YAML file whose faults: section is used.
+  std::string faults;
 };
 
 /// "all" → standard, ignore_aps, nolimit; otherwise the one scenario named.
@@ -64,7 +83,8 @@ struct ScenarioRun {
   std::vector<framework::EpisodeResult> results;
 };
 
-/// @throws InputError when episodes < 1 or jobs < 0 (named as the CLI's --episodes / --jobs).
+/// @throws InputError when episodes < 1, jobs < 0, the seeds would pass 2⁶⁴ − 1, or faults names
+/// no class or file (named as the CLI's --episodes / --jobs / --seed0 / --faults).
 void check_campaign_spec(const CampaignSpec& spec);
 
 /// Runs the campaign: every episode with `config` (solver.threads = 1: the parallelism is across
@@ -76,7 +96,14 @@ std::vector<ScenarioRun> run_campaign(const Config& config, const CampaignSpec& 
                                       const Distributed* mpi = nullptr,
                                       const std::function<Progress(framework::ScenarioKind)>& progress = {});
 
-/// The JSON object `fras campaign --json` prints: {"scenarios": [to_json(summary), ...]}.
+/// One row per fault class present in `results`, in order of first appearance.
+std::vector<FaultClassSummary> summarize_faults(const std::vector<framework::EpisodeResult>& results);
+std::string to_json(const FaultClassSummary& summary);
+std::string fault_summary_header();
+std::string fault_summary_row(const FaultClassSummary& summary);
+
+/// The JSON object `fras campaign --json` prints: {"scenarios": [to_json(summary), ...]}, and
+/// "fault_classes": [{scenario, to_json(row)...}] when the episodes carry faults.
 std::string campaign_json(const std::vector<ScenarioRun>& runs);
 /// A fixed-width table row, and its header, for the terminal.
 std::string summary_header();

@@ -1,4 +1,4 @@
-# Module framework: the episode loop (Fig. 2), scenario generation, the world.
-fras_module(framework DEPENDS core sim robot awareness reasoner motion)
-target_sources(fras_framework PRIVATE scenario.cpp episode.cpp trace.cpp world.cpp fras_loop.cpp)
+# Module framework: the episode loop (Fig. 2), scenario generation, the world, the safety bridge.
+fras_module(framework DEPENDS core sim robot awareness reasoner motion safety)
+target_sources(fras_framework PRIVATE scenario.cpp episode.cpp trace.cpp world.cpp fras_loop.cpp safety_bridge.cpp)
 target_link_libraries(fras_framework PRIVATE nlohmann_json::nlohmann_json)

@@ -29,7 +29,12 @@ Config scenario_config(Config config, ScenarioKind kind) {
   switch (kind) {
     case ScenarioKind::standard: break;
     case ScenarioKind::ignore_aps: config.reasoner.ignore_aps_first_grasp = true; break;
-    case ScenarioKind::nolimit: config.force.limit_n = 0.0; break;
+    case ScenarioKind::nolimit:
+      // ε = ∞ shows the forces that would have been applied; for the same reason the safety
+      // monitor only counts there (shadow mode) instead of stopping the pull.
+      config.force.limit_n = 0.0;
+      config.safety.react = false;
+      break;
   }
   return config;
 }
@@ -63,7 +68,15 @@ std::string to_json(const EpisodeResult& result, bool with_curve) {
                       {"sim_ms_per_tick", result.sim_ms_per_tick},
                       {"wall_s", result.wall_s},
                       {"episode_s", result.episode_s},
-                      {"end_reason", result.end_reason}};
+                      {"end_reason", result.end_reason},
+                      {"faults", result.faults},
+                      {"safety_violations", result.safety_violations},
+                      {"safe_stop", result.safe_stop},
+                      {"safety_hazard", result.safety_hazard},
+                      {"max_true_force_N", result.max_true_force_n},
+                      {"max_strain", result.max_strain},
+                      {"safety_ms_per_tick", result.safety_ms_per_tick},
+                      {"hazard_ticks", result.hazard_ticks}};
   if (with_curve) j["force_curve"] = result.force_curve;
   return j.dump();
 }
@@ -93,6 +106,14 @@ EpisodeResult episode_from_json(const std::string& text) {
     r.wall_s = j.at("wall_s").get<double>();
     r.episode_s = j.at("episode_s").get<double>();
     r.end_reason = j.at("end_reason").get<std::string>();
+    r.faults = j.value("faults", std::string());
+    r.safety_violations = j.value("safety_violations", 0);
+    r.safe_stop = j.value("safe_stop", false);
+    r.safety_hazard = j.value("safety_hazard", std::string());
+    r.max_true_force_n = j.value("max_true_force_N", 0.0);
+    r.max_strain = j.value("max_strain", 0.0);
+    r.safety_ms_per_tick = j.value("safety_ms_per_tick", 0.0);
+    if (j.contains("hazard_ticks")) r.hazard_ticks = j.at("hazard_ticks").get<std::map<std::string, int>>();
     if (j.contains("force_curve"))
       r.force_curve = j.at("force_curve").get<std::vector<std::array<double, 2>>>();
   } catch (const nlohmann::json::exception& e) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ const char* to_string(ScenarioKind kind);
 /// @throws InputError for an unknown name.
 ScenarioKind parse_scenario(const std::string& name);
 /// The config an episode of this scenario runs with (ignore_aps sets the first-grasp flag,
-/// nolimit sets force.limit_n = 0).
+/// nolimit sets force.limit_n = 0 and puts the safety monitor in shadow mode).
 Config scenario_config(Config config, ScenarioKind kind);
 
 /// Why the reasoner was called again.
@@ -50,6 +51,17 @@ struct EpisodeResult {
   double wall_s = 0.0;
   double episode_s = 0.0;  ///< simulated time
   std::string end_reason;  ///< "ROI exposed", "no admissible grasp: ...", "re-plan limit (5) reached", ...
+  /// The safety monitor (src/safety): ticks on which a hazard held before any safe stop (from
+  /// the ground truth; nonzero only with safety.react = false), whether it stopped the episode,
+  /// the hazard that stopped it ("" = none), the largest true tool force in N.
+  std::string faults;  ///< the fault class injected ("" = none; `fras campaign --faults`)
+  int safety_violations = 0;
+  bool safe_stop = false;
+  std::string safety_hazard;
+  double max_true_force_n = 0.0;
+  double max_strain = 0.0;          ///< largest mesh-edge strain the monitor saw (grasped nodes excluded)
+  double safety_ms_per_tick = 0.0;  ///< mean wall time of the safety monitor per tick, ms
+  std::map<std::string, int> hazard_ticks;  ///< ticks on which each hazard held (by name)
   /// (tool height above its grasp height in mm, tool force in N) at every pull tick.
   std::vector<std::array<double, 2>> force_curve;
 

@@ -56,6 +56,8 @@ Episode::Episode(const Config& config, const EpisodeOptions& options)
       awareness_(config_.awareness, config_.force, world_.observe(), world_.arm_base_y_mm(),
                  world_.reach_check()),
       reasoner_(config_.reasoner),
+      faults_(config_.faults, options.seed),
+      monitor_(std::make_unique<safety::SafetyMonitor>(monitor_setup(config_, world_, environment_))),
       start_(std::chrono::steady_clock::now()) {
   result_.seed = options.seed;
   result_.scenario = options.scenario;
@@ -77,6 +79,10 @@ EpisodeResult Episode::run() {
     for (int replans = 0;; ++replans) {
       const Plan plan = this->plan(trigger);
       if (plan.status == PlanStatus::goal_reached) return finish("ROI exposed");
+      if (plan.status == PlanStatus::no_plan && deadline_missed_ && replans < config_.reasoner.max_replans) {
+        trigger = "the reasoner missed its deadline";  // the arms hold meanwhile: ask again
+        continue;
+      }
       if (plan.status == PlanStatus::no_plan) return finish("no plan: " + plan.reason);
       if (replans > 0) result_.replans.push_back({classify(plan), t_s_, trigger});
       if (replans > config_.reasoner.max_replans) {
@@ -94,6 +100,7 @@ EpisodeResult Episode::run() {
       for (const Action& action : plan.actions) {
         if ((failure = execute(action))) break;
       }
+      if (!safe_stop_.empty()) return finish("safe stop: " + safe_stop_);
       if (aborted_) return finish(kAborted);
       trigger = failure.value_or("plan completed");
       if (t_s_ > options_.max_episode_s) return finish("safe stop: episode time limit reached");
@@ -105,15 +112,38 @@ EpisodeResult Episode::run() {
 }
 
 Context Episode::sense() const {
-  return awareness_.compute_fluents(world_.observe(), world_.robot_state());
+  return awareness_.compute_fluents(observed(), observed_robot());
+}
+
+TissueObservation Episode::observed() const {
+  TissueObservation observation = world_.observe();
+  if (faults_.active() && faults_.sampled()) {
+    observation.tool_force_n = faults_.force().tool_force_n;
+    observation.max_node_force_n = faults_.force().max_node_force_n;
+  }
+  return observation;
+}
+
+RobotState Episode::observed_robot() const {
+  RobotState robot = world_.robot_state();
+  if (faults_.active() && faults_.sampled()) robot.tip_mm = faults_.kinematics().tip_mm;
+  return robot;
 }
 
 Plan Episode::plan(const std::string& trigger) {
   last_context_ = sense();
-  Plan plan = reasoner_.plan(last_context_);
+  deadline_missed_ = faults_.deadline_missed();
+  Plan plan;
+  if (deadline_missed_) {
+    plan.reason = fmt::format("the reasoner missed its deadline of {:g} ms (injected fault)",
+                              config_.reasoner.deadline_ms);
+    plan.total_ms = config_.reasoner.deadline_ms;
+  } else {
+    plan = reasoner_.plan(last_context_);
+  }
   result_.plan_ms.push_back(plan.total_ms);
   std::string words;
-  for (const std::string& line : awareness_.describe(last_context_, world_.observe())) words += line + '\n';
+  for (const std::string& line : awareness_.describe(last_context_, observed())) words += line + '\n';
   observer_->on_plan(t_s_, trigger, last_context_, words, plan);
   ++plans_;
   return plan;
@@ -121,7 +151,7 @@ Plan Episode::plan(const std::string& trigger) {
 
 std::optional<std::string> Episode::execute(const Action& action) {
   const Context before = sense();
-  const RobotState robot = world_.robot_state();
+  const RobotState robot = observed_robot();
   const auto arm = static_cast<std::size_t>(arm_index(action.arm));
   const Vec3 target = awareness_.compute_target(action, before, robot);
   auto primitive = motion::make_primitive(action, robot.tip_mm[arm], target, robot.jaw_deg[arm],
@@ -142,18 +172,52 @@ std::optional<std::string> Episode::execute(const Action& action) {
       failure = kAborted;
       break;
     }
-    const motion::Setpoint setpoint = primitive->tick(config_.motion.tick_s);
-    if (auto refused = world_.tick(action.arm, setpoint.tip_mm, setpoint.jaw_deg)) {
+    if (t_s_ > options_.max_episode_s) {
       primitive->interrupt();
-      failure = fmt::format("{} refused by {}: {}", action_atom(action), arm_name(action.arm), *refused);
+      failure = "episode time limit reached";
       break;
     }
-    const TissueObservation observation = world_.observe();
+    const motion::Setpoint setpoint = primitive->tick(config_.motion.tick_s);
+    // Injected faults of this tick, before the world steps (src/safety/fault_injector.hpp).
+    if (const std::optional<Arm> faulty = faults_.arm_faults())
+      world_.psm(*faulty).fault(fmt::format("injected arm fault at t = {:.2f} s", t_s_));
+    if (faults_.fe_fails()) world_.fail_next_solve();
+    std::optional<std::string> refused;
+    std::string solver_error;
+    try {
+      refused = world_.tick(action.arm, setpoint.tip_mm, setpoint.jaw_deg);
+    } catch (const SimulationError& e) {
+      solver_error = e.what();
+    }
+    if (refused) {
+      // Nothing moved; the monitor still looks (an arm in FAULT refuses every command).
+      primitive->interrupt();
+      if (const auto stop = after_tick(t_s_, "")) {
+        failure = "safe stop: " + *stop;
+      } else {
+        failure = fmt::format("{} refused by {}: {}", action_atom(action), arm_name(action.arm), *refused);
+      }
+      break;
+    }
+    const std::optional<std::string> stop = after_tick(t_s_ + config_.motion.tick_s, solver_error);
+    if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // shadow mode: as before
+    const TissueObservation observation = observed();
     const double force = awareness_.measured_force_n(observation, action.arm);
     result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
-    const double lift = world_.psm(action.arm).tip_mm().z() - start_z;
+    const double lift = observed_robot().tip_mm[arm].z() - start_z;
     if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
     const double visibility = report_tick(action, primitive->progress(), observation, lift);
+    if (stop) {
+      primitive->interrupt();
+      failure = "safe stop: " + *stop;
+      break;
+    }
+    if (slipped_) {
+      primitive->interrupt();
+      failure = fmt::format("the tissue slipped out of {}'s jaws", arm_name(*slipped_));
+      slipped_.reset();
+      break;
+    }
     // The paper pulls on to h (unless the force limit stops it), which exposes the ROI widely;
     // with motion.stop_at_exposure the pull or move ends as soon as it has its expected effect.
     if (config_.motion.stop_at_exposure &&
@@ -178,6 +242,50 @@ std::optional<std::string> Episode::execute(const Action& action) {
   if (!failure) failure = missing_effect(action, sense());
   observer_->on_action_end(t_s_, action, failure.value_or(outcome));
   return failure;
+}
+
+std::optional<std::string> Episode::after_tick(double t_end_s, const std::string& solver_error) {
+  const bool solved = solver_error.empty();
+  const sim::TickResult& tick = world_.last_tick();
+  if (solved) {
+    // Grasp slip (injected): the tissue slips out of the jaws once the true tool force passes
+    // the pinch limit; the loop learns it from the grasp it no longer holds.
+    for (Arm arm : kArms) {
+      if (world_.tissue().grasping(arm) &&
+          faults_.slips(tick.tool_force_n[static_cast<std::size_t>(arm_index(arm))])) {
+        world_.release(arm);
+        awareness_.note_release(arm, std::nullopt);
+        slipped_ = arm;
+      }
+    }
+  }
+  const auto safety_start = std::chrono::steady_clock::now();
+  const RobotState robot = world_.robot_state();
+  if (faults_.active()) faults_.sample(t_end_s, tick.tool_force_n, tick.max_node_force_n, robot.tip_mm);
+  safety::TickInputs in = tick_truth(world_, t_end_s, !solved, solver_error, truth_);
+  if (faults_.active()) {
+    in.observed_force_n = faults_.force().tool_force_n;
+    in.observed_tip_mm = faults_.kinematics().tip_mm;
+    in.force_sample_t_s = faults_.force().sample_t_s;
+    in.kinematics_sample_t_s = faults_.kinematics().sample_t_s;
+  } else {
+    in.observed_force_n = tick.tool_force_n;
+    in.observed_tip_mm = robot.tip_mm;
+    in.force_sample_t_s = in.kinematics_sample_t_s = t_end_s;
+  }
+  const bool was_stopping = monitor_->stop_requested();
+  monitor_->check(in);
+  safety_ms_ +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - safety_start).count();
+  ++safety_ticks_;
+  if (was_stopping || !monitor_->stop_requested()) return std::nullopt;
+  safe_stop(monitor_->summary().safe_stop_reason);
+  return safe_stop_;
+}
+
+void Episode::safe_stop(const std::string& reason) {
+  safe_stop_ = reason;
+  for (Arm arm : kArms) world_.psm(arm).fault("safe stop: " + reason);
 }
 
 /// The causal laws of asp/ the plan relied on, checked on the real outcome.
@@ -245,6 +353,17 @@ EpisodeResult Episode::finish(const std::string& end_reason) {
   result_.visibility = final_context.visibility;
   result_.visible = final_context.visibility >= config_.awareness.visibility_threshold;
   result_.end_reason = end_reason;
+  const safety::MonitorSummary& safety = monitor_->summary();
+  result_.safety_violations = safety.violations;
+  result_.safe_stop = !safe_stop_.empty();
+  result_.max_true_force_n = safety.max_true_force_n;
+  result_.max_strain = safety.max_strain;
+  result_.safety_ms_per_tick = safety_ticks_ > 0 ? safety_ms_ / safety_ticks_ : 0.0;
+  for (int k = 0; k < safety::kHazardCount; ++k) {
+    if (const int n = safety.per_hazard[static_cast<std::size_t>(k)]; n > 0)
+      result_.hazard_ticks[safety::hazard_table()[static_cast<std::size_t>(k)].name] = n;
+  }
+  if (result_.safe_stop) result_.safety_hazard = safe_stop_.substr(0, safe_stop_.find_first_of(" :"));
   result_.ticks = ticks_;
   result_.episode_s = t_s_;
   result_.sim_ms_per_tick = solved_ticks_ > 0 ? sim_ms_ / solved_ticks_ : 0.0;

@@ -5,10 +5,13 @@
 #include "awareness/situation_awareness.hpp"
 #include "core/config.hpp"
 #include "framework/episode.hpp"
+#include "framework/safety_bridge.hpp"
 #include "framework/scenario.hpp"
 #include "framework/trace.hpp"
 #include "framework/world.hpp"
 #include "reasoner/reasoner.hpp"
+#include "safety/fault_injector.hpp"
+#include "safety/monitor.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -78,6 +81,9 @@ class Episode {
   EpisodeResult finish(const std::string& end_reason);
 
   bool aborted() const { return aborted_; }
+  /// Why the safety monitor stopped the episode ("" while it has not).
+  const std::string& safe_stop_reason() const { return safe_stop_; }
+  const safety::SafetyMonitor& monitor() const { return *monitor_; }
   int ticks() const { return ticks_; }
   double t_s() const { return t_s_; }
   const Config& config() const { return config_; }
@@ -87,6 +93,15 @@ class Episode {
 
  private:
   std::optional<std::string> missing_effect(const Action& action, const Context& after);
+  /// The world's observation and robot state as the loop sees them: the fault injector's readings.
+  TissueObservation observed() const;
+  RobotState observed_robot() const;
+  /// After each world tick (or its failure): grasp slip, the readings of the tick, the safety
+  /// monitor on the ground truth. @returns the safe-stop reason when the monitor stops the episode.
+  std::optional<std::string> after_tick(double t_end_s, const std::string& solver_error);
+  /// The safe stop: motion halts (the caller breaks out of the tick loop), both arms hold their
+  /// pose in the CRTK operating state FAULT with the reason.
+  void safe_stop(const std::string& reason);
   double report_tick(const Action& action, double progress, const TissueObservation& observation,
                      double lift_mm);
 
@@ -101,6 +116,14 @@ class Episode {
   EpisodeObserver* observer_ = &silent_;
   EpisodeControl no_control_;
   EpisodeControl* control_ = &no_control_;
+  safety::FaultInjector faults_;
+  std::unique_ptr<safety::SafetyMonitor> monitor_;
+  TruthBuffers truth_;
+  std::string safe_stop_;
+  bool deadline_missed_ = false;  ///< the last plan() call missed its deadline (injected)
+  std::optional<Arm> slipped_;    ///< the arm whose grasp slipped on this tick (injected)
+  double safety_ms_ = 0.0;        ///< wall time of the monitor and its ground-truth read-out
+  int safety_ticks_ = 0;
   EpisodeResult result_;
   Context last_context_;  ///< the context of the last plan() call
   std::chrono::steady_clock::time_point start_;

@@ -1,7 +1,10 @@
 #include "framework/world.hpp"
 
+#include "core/errors.hpp"
 #include "sim/mesh.hpp"
 #include "sim/mesh_io.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 
@@ -44,6 +47,11 @@ void World::idle_tick() {
 
 void World::advance() {
   for (auto& p : psms_) p->update(tick_s_);
+  if (fail_next_solve_) {
+    fail_next_solve_ = false;
+    throw SimulationError(
+        fmt::format("tick {}: no equilibrium found (injected FE non-convergence)", tissue_.tick() + 1));
+  }
   tissue_.step({psms_[0]->tip_mm(), psms_[1]->tip_mm()});
 }
 

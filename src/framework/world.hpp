@@ -29,6 +29,9 @@ class World {
   /// holds), both PSMs advance, the tissue follows the measured tips.
   /// @returns the refusal reason if the PSM refused the setpoint (out of workspace or limits).
   std::optional<std::string> tick(Arm arm, const Vec3& tip_mm, double jaw_deg);
+  /// Makes the next tick's FE solve fail (an injected non-convergence, src/safety): the PSMs
+  /// move, the tissue does not, and the tick throws SimulationError.
+  void fail_next_solve() { fail_next_solve_ = true; }
   /// A tick in which no arm is commanded (both hold).
   void idle_tick();
 
@@ -54,6 +57,7 @@ class World {
   Vec3 roi_mm_;
   std::array<std::unique_ptr<robot::SimulatedPsm>, 2> psms_;
   sim::TissueSimulation tissue_;
+  bool fail_next_solve_ = false;
 };
 
 }  // namespace fras::framework

@@ -50,7 +50,14 @@ CommandResult SimulatedPsm::enable() {
   if (state_ == OperatingState::paused)
     return CommandResult::refused(name_ + " is PAUSED: resume it instead");
   state_ = OperatingState::enabled;
+  fault_reason_.clear();
   return CommandResult::ok();
+}
+
+void SimulatedPsm::fault(std::string reason) {
+  state_ = OperatingState::fault;
+  fault_reason_ = std::move(reason);
+  hold();
 }
 
 CommandResult SimulatedPsm::disable() {

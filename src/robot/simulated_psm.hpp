@@ -50,6 +50,12 @@ class SimulatedPsm final : public CrtkArm {
   /// the arm is ENABLED. @throws InputError for dt_s ≤ 0 or non-finite.
   void update(double dt_s);
 
+  /// Enters the CRTK operating state FAULT with a reason (a safe stop, or an injected arm fault):
+  /// the arm holds where it is and refuses every motion command until enable() is called.
+  void fault(std::string reason);
+  /// Why the arm is in FAULT ("" otherwise).
+  const std::string& fault_reason() const { return fault_reason_; }
+
   /// servo_cp at `tip_mm` (tissue frame) with the fixed tool orientation.
   CommandResult servo_tip(const Vec3& tip_mm);
   /// Tool-tip position (tissue frame, mm) of the measured joints.
@@ -101,6 +107,7 @@ class SimulatedPsm final : public CrtkArm {
   Eigen::Isometry3d rcm_in_tissue_;
   Eigen::Matrix3d tool_orientation_;
   OperatingState state_ = OperatingState::enabled;
+  std::string fault_reason_;
   JointVector q_measured_;
   JointVector q_setpoint_;
   JointVector qd_measured_ = JointVector::Zero();

@@ -186,12 +186,13 @@ std::vector<std::array<int, 2>> mesh_edges(std::span<const std::array<int, 4>> t
 }
 
 EdgeStrain max_edge_strain(std::span<const std::array<int, 2>> edges, std::span<const Vec3> rest_mm,
-                           std::span<const Vec3> current_mm) {
+                           std::span<const Vec3> current_mm, std::span<const char> excluded) {
   // Compared as squared lengths (one square root at the end): λ² = |x|² / |X|².
   double worst_ratio2 = 1.0;
   int worst = -1;
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const auto a = static_cast<std::size_t>(edges[e][0]), b = static_cast<std::size_t>(edges[e][1]);
+    if (!excluded.empty() && (excluded[a] || excluded[b])) continue;
     const double rest2 = (rest_mm[a] - rest_mm[b]).squaredNorm();
     const double now2 = (current_mm[a] - current_mm[b]).squaredNorm();
     // NaN positions compare false here; the non-finite check reports them.

@@ -101,13 +101,16 @@ std::optional<Finding> check_arm_fault(int arm, const ArmTruth& truth);
 
 /// The mesh edges (unique node pairs of the tets), for the strain check.
 std::vector<std::array<int, 2>> mesh_edges(std::span<const std::array<int, 4>> tets);
-/// Largest engineering strain |x_a − x_b| / |X_a − X_b| − 1 over the edges, and its edge.
+/// Largest engineering strain |x_a − x_b| / |X_a − X_b| − 1 over the edges, and its edge. Edges
+/// with a node flagged in `excluded` (indexed by node; empty = none) are skipped: the monitor
+/// skips the grasped nodes, which the rigid grasp model moves as one block, concentrating strain
+/// on the jaws' contact patch rather than where the tissue would tear.
 struct EdgeStrain {
   double strain = 0.0;
   int edge = -1;
 };
 EdgeStrain max_edge_strain(std::span<const std::array<int, 2>> edges, std::span<const Vec3> rest_mm,
-                           std::span<const Vec3> current_mm);
+                           std::span<const Vec3> current_mm, std::span<const char> excluded = {});
 std::optional<Finding> check_strain(const EdgeStrain& strain, double tear_strain);
 
 }  // namespace fras::safety

@@ -57,7 +57,14 @@ std::vector<Finding> SafetyMonitor::check(const TickInputs& in) {
   add(check_solver(in.solver_failed, in.solver_reason));
   if (!in.solver_failed && !in.positions_mm.empty()) {
     add(check_finite(in.positions_mm, "tissue node position"));
-    const EdgeStrain strain = max_edge_strain(edges_, setup_.rest_mm, in.positions_mm);
+    grasped_mask_.assign(in.positions_mm.size(), 0);
+    for (const auto& nodes : in.grasped_nodes) {
+      for (int v : nodes) {
+        if (v >= 0 && static_cast<std::size_t>(v) < grasped_mask_.size())
+          grasped_mask_[static_cast<std::size_t>(v)] = 1;
+      }
+    }
+    const EdgeStrain strain = max_edge_strain(edges_, setup_.rest_mm, in.positions_mm, grasped_mask_);
     summary_.max_strain = std::max(summary_.max_strain, strain.strain);
     add(check_strain(strain, s.tear_strain));
   }

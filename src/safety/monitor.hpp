@@ -23,6 +23,7 @@ struct TickInputs {
   // Ground truth.
   std::array<double, 2> tool_force_n{0.0, 0.0};          ///< |Σ reactions over each arm's grasped nodes|, N
   std::array<std::span<const Vec3>, 2> grasped_rest_mm;  ///< rest positions of each arm's grasped nodes
+  std::array<std::span<const int>, 2> grasped_nodes;     ///< their node indices
   std::array<ArmTruth, 2> arms;
   std::span<const Vec3> positions_mm;  ///< current node positions
   bool solver_failed = false;
@@ -73,6 +74,7 @@ class SafetyMonitor {
  private:
   MonitorSetup setup_;
   std::vector<std::array<int, 2>> edges_;
+  std::vector<char> grasped_mask_;  ///< per node: held by a grasp this tick (strain check skips it)
   MonitorSummary summary_;
   bool have_previous_ = false;
   std::array<ArmTruth, 2> previous_arms_;

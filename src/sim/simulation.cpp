@@ -208,10 +208,21 @@ void TissueSimulation::Impl::compute_reactions() {
     result.ap_reaction_n = std::max(result.ap_reaction_n, result.ap_reaction_vec_n[d].norm());
 }
 
+namespace {
+/// Refuses meshes beyond tissue.max_nodes, which would run for minutes per tick (issue 22).
+TetMesh within_size(TetMesh mesh, const TissueConfig& tissue) {
+  if (mesh.node_count() > tissue.max_nodes) {
+    throw InputError(fmt::format("{}: {} nodes, more than tissue.max_nodes = {}", mesh.source,
+                                 mesh.node_count(), tissue.max_nodes));
+  }
+  return mesh;
+}
+}  // namespace
+
 TissueSimulation::TissueSimulation(const TissueConfig& tissue, const SolverConfig& solver,
                                    const GraspConfig& grasp, const AttachmentConfig& attachment, TetMesh mesh,
                                    std::vector<AttachmentDisc> attachments)
-    : impl_(std::make_unique<Impl>(tissue, solver, grasp, attachment, std::move(mesh),
+    : impl_(std::make_unique<Impl>(tissue, solver, grasp, attachment, within_size(std::move(mesh), tissue),
                                    std::move(attachments))) {}
 
 TissueSimulation::TissueSimulation(const Config& config, TetMesh mesh,

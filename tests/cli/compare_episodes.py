@@ -4,7 +4,7 @@ ignoring the timing fields (wall_s, plan_ms, sim_ms_per_tick), which differ run 
 import json
 import sys
 
-TIMING = {"wall_s", "plan_ms", "sim_ms_per_tick"}
+TIMING = {"wall_s", "plan_ms", "sim_ms_per_tick", "safety_ms_per_tick"}
 
 
 def load(path):

@@ -115,11 +115,12 @@ TEST(CliSim, HangingBlockWithoutSupportCarriesItsWeight) {
 }
 
 TEST(CliSim, NothingHoldingTheTissueIsBadInput) {
-  // Unsupported, no AP, and the grasp off the tissue catches nothing: no equilibrium exists.
+  // Unsupported, no AP, and the grasp off the tissue catches nothing: no equilibrium exists. The
+  // grasp off the tissue is refused first, naming the nearest tissue (issue 22).
   const CliResult r = run_cli("sim --grasp 80,80 --lift 5 --set tissue.support=false");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("no equilibrium"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("tissue.support"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--grasp 80,80: no tissue within"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nearest top-surface node"), std::string::npos) << r.err;
 }
 
 TEST(CliCampaign, SummaryJsonAndOneLinePerEpisode) {

@@ -63,7 +63,7 @@ std::vector<ActionKind> kinds(const Plan& plan) {
 /// The episode's JSON without its timing fields.
 std::string outcome(const EpisodeResult& r) {
   nlohmann::json j = nlohmann::json::parse(to_json(r, true));
-  for (const char* timing : {"wall_s", "plan_ms", "sim_ms_per_tick"}) j.erase(timing);
+  for (const char* timing : {"wall_s", "plan_ms", "sim_ms_per_tick", "safety_ms_per_tick"}) j.erase(timing);
   return j.dump();
 }
 

@@ -9,7 +9,7 @@ import pytest
 import fras
 from conftest import SMALL
 
-TIMINGS = {"wall_s", "plan_ms", "sim_ms_per_tick"}
+TIMINGS = {"wall_s", "plan_ms", "sim_ms_per_tick", "safety_ms_per_tick"}
 
 
 @pytest.fixture

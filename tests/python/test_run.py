@@ -11,7 +11,7 @@ import fras
 from conftest import SMALL, SMALL_SET
 
 # Timings differ from run to run; everything else is a function of (config, scenario, seed).
-TIMINGS = {"wall_s", "plan_ms", "sim_ms_per_tick", "plan_ms_mean", "sim_ms_per_tick_mean"}
+TIMINGS = {"wall_s", "plan_ms", "sim_ms_per_tick", "safety_ms_per_tick", "plan_ms_mean", "sim_ms_per_tick_mean"}
 
 
 def without_timings(d):

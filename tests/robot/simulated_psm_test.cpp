@@ -204,6 +204,26 @@ TEST(SimulatedPsm, OperatingStateGatesMotion) {
   EXPECT_TRUE(psm.servo_tip(start));
 }
 
+TEST(SimulatedPsm, FaultHoldsAndRefusesMotionUntilEnabled) {
+  auto arms = make_psm_pair(kTissue);
+  SimulatedPsm& psm = *arms[0];
+  const Vec3 start = psm.tip_mm();
+  ASSERT_TRUE(psm.servo_tip(start + Vec3(0.0, 0.0, 20.0)));
+  psm.update(0.05);
+  const Vec3 here = psm.tip_mm();
+  psm.fault("safe stop: force_over_limit");
+  EXPECT_EQ(psm.operating_state(), OperatingState::fault);
+  EXPECT_EQ(psm.fault_reason(), "safe stop: force_over_limit");
+  for (int i = 0; i < 10; ++i) psm.update(0.05);
+  EXPECT_LT((psm.tip_mm() - here).norm(), 1e-12);  // holds its pose
+  const CommandResult refused = psm.servo_tip(start);
+  EXPECT_FALSE(refused);
+  EXPECT_NE(refused.reason.find("FAULT"), std::string::npos);
+  ASSERT_TRUE(psm.enable());
+  EXPECT_EQ(psm.fault_reason(), "");
+  EXPECT_TRUE(psm.servo_tip(start));
+}
+
 TEST(SimulatedPsm, HoldStopsWhereTheArmIs) {
   auto arms = make_psm_pair(kTissue);
   SimulatedPsm& psm = *arms[0];

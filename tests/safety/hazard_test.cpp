@@ -142,6 +142,9 @@ TEST(Hazard, TissueStrainBeyondTear) {
   ASSERT_TRUE(f);
   EXPECT_EQ(f->hazard, Hazard::tissue_strain);
   EXPECT_FALSE(check_strain(s, 0.0));  // 0 disables the check
+  // Node 1 held by a grasp: its edges are skipped.
+  const std::vector<char> grasped{0, 1, 0, 0};
+  EXPECT_NEAR(max_edge_strain(edges, rest, now, grasped).strain, 0.0, 1e-12);
 }
 
 TEST(Hazard, ArmInFault) {

@@ -1,0 +1,105 @@
+// The safety monitor and fault injection inside the loop: each injected fault class that must
+// end in a safe stop does, with the arms in CRTK FAULT and the record complete; shadow mode
+// counts the violations the monitor would have prevented. Faults that strike at the first tick
+// keep these episodes short (a settle, one plan, one tick).
+
+#include "framework/fras_loop.hpp"
+
+#include <gtest/gtest.h>
+
+namespace fras::framework {
+namespace {
+
+/// Counts what the observers get: the record must be complete after a safe stop.
+class Counts final : public EpisodeObserver {
+ public:
+  void on_tick(const TickRecord&) override { ++ticks; }
+  void on_action_end(double, const Action&, const std::string& outcome) override { last_outcome = outcome; }
+  void on_end(const EpisodeResult&) override { ++ends; }
+  int ticks = 0, ends = 0;
+  std::string last_outcome;
+};
+
+EpisodeOptions seeded(std::uint64_t seed, EpisodeObserver* observer = nullptr) {
+  EpisodeOptions options;
+  options.seed = seed;
+  options.observer = observer;
+  return options;
+}
+
+Config base_config() {
+  Config config;
+  config.solver.threads = 1;
+  return config;
+}
+
+TEST(SafetyLoop, InjectedArmFaultEndsInASafeStop) {
+  Config config = base_config();
+  config.faults.arm_fault = 1.0;  // at the first tick
+  Counts counts;
+  Episode episode(config, seeded(3, &counts));
+  const EpisodeResult r = episode.run();
+  EXPECT_TRUE(r.safe_stop) << r.end_reason;
+  EXPECT_EQ(r.end_reason.rfind("safe stop: arm_fault", 0), 0u) << r.end_reason;
+  EXPECT_EQ(r.safety_hazard, "arm_fault");
+  EXPECT_EQ(r.safety_violations, 0);
+  EXPECT_EQ(counts.ends, 1);
+  EXPECT_EQ(counts.last_outcome.rfind("safe stop: ", 0), 0u) << counts.last_outcome;
+  for (Arm arm : kArms) {
+    EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
+    EXPECT_NE(episode.world().psm(arm).fault_reason().find("arm_fault"), std::string::npos);
+  }
+}
+
+TEST(SafetyLoop, InjectedSolverFailureEndsInASafeStopWithTheArmsHeld) {
+  Config config = base_config();
+  config.faults.fe_nonconvergence = 1.0;
+  Counts counts;
+  Episode episode(config, seeded(3, &counts));
+  const EpisodeResult r = episode.run();
+  EXPECT_EQ(r.safety_hazard, "solver_failure") << r.end_reason;
+  EXPECT_NE(r.end_reason.find("injected FE non-convergence"), std::string::npos) << r.end_reason;
+  EXPECT_EQ(counts.ticks, 1);  // the tick that failed is recorded
+  for (Arm arm : kArms) {
+    EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
+    EXPECT_FALSE(episode.world().psm(arm).is_busy());  // holding its pose
+  }
+}
+
+TEST(SafetyLoop, InjectedDeadlineMissesAreRetriedThenGiveUp) {
+  Config config = base_config();
+  config.faults.deadline_miss = 1.0;  // every call misses: the loop asks max_replans + 1 times
+  const EpisodeResult r = run_episode(config, seeded(3));
+  EXPECT_FALSE(r.safe_stop);
+  EXPECT_EQ(r.ticks, 0);
+  EXPECT_EQ(static_cast<int>(r.plan_ms.size()), config.reasoner.max_replans + 1);
+  EXPECT_NE(r.end_reason.find("missed its deadline"), std::string::npos) << r.end_reason;
+}
+
+TEST(SafetyLoop, SameSeedSameFaultedEpisode) {
+  Config config = base_config();
+  config.faults.force_noise_n = 0.05;
+  config.faults.kinematics_noise_mm = 0.5;
+  config.faults.arm_fault = 0.02;  // ends the episode within ~50 ticks
+  const EpisodeResult a = run_episode(config, seeded(5));
+  const EpisodeResult b = run_episode(config, seeded(5));
+  EXPECT_EQ(a.ticks, b.ticks);
+  EXPECT_EQ(a.end_reason, b.end_reason);
+  EXPECT_EQ(a.max_true_force_n, b.max_true_force_n);
+}
+
+TEST(SafetyLoop, MonitorSeesNoHazardInANominalEpisodeStart) {
+  // A fault-free episode's first action (the reach) raises no hazard: the monitor does not stop
+  // the loop on its own.
+  Config config = base_config();
+  Episode episode(config, seeded(1));
+  const Plan plan = episode.plan("initial plan");
+  ASSERT_FALSE(plan.actions.empty());
+  EXPECT_FALSE(episode.execute(plan.actions.front()));
+  EXPECT_GT(episode.monitor().summary().ticks, 0);
+  EXPECT_EQ(episode.monitor().summary().hazard_ticks, 0);
+  EXPECT_TRUE(episode.safe_stop_reason().empty());
+}
+
+}  // namespace
+}  // namespace fras::framework
