@@ -30,7 +30,10 @@ echo "== asan+ubsan unit tests"
 # Heavy physics suites (names ending in Slow) run in the Release pass only.
 ctest --preset asan -j "$jobs" -E 'Slow\.'
 
-echo "== fuzz: each libFuzzer target ${FRAS_FUZZ_SECONDS:-30} s on its seed corpus (scripts/fuzz.sh)"
-FRAS_JOBS="$jobs" bash scripts/fuzz.sh
+# FRAS_FUZZ=0 skips the bounded fuzzing run.
+if [[ "${FRAS_FUZZ:-1}" != 0 ]]; then
+  echo "== fuzz: each libFuzzer target ${FRAS_FUZZ_SECONDS:-30} s on its seed corpus (scripts/fuzz.sh)"
+  FRAS_JOBS="$jobs" bash scripts/fuzz.sh
+fi
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

@@ -11,8 +11,8 @@ namespace fras::safety {
 const std::array<HazardInfo, kHazardCount>& hazard_table() {
   static const std::array<HazardInfo, kHazardCount> kTable{{
       {Hazard::force_over_limit, "force_over_limit",
-       "true tool force (Σ reactions over the grasped nodes) > force.limit_n for more than "
-       "safety.force_ticks consecutive ticks"},
+       "true tool force (Σ reactions over the grasped nodes) > 1.2 × force.limit_n (the loop's own "
+       "lateral-move allowance with margin) for more than safety.force_ticks consecutive ticks"},
       {Hazard::grasp_in_attachment, "grasp_in_attachment",
        "a grasped node's rest x–y lies inside an attachment-point disc (the first grasp of Scenario C "
        "exempt)"},

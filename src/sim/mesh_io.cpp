@@ -435,7 +435,8 @@ TetMesh read_vtk_legacy(const std::filesystem::path& path) {
   for (std::size_t c = 0; c < types.size(); ++c) {
     if (types[c] != 10) continue;
     const long long begin = offsets[c], end = offsets[c + 1];
-    if (end - begin != 4 || end > static_cast<long long>(connectivity.size())) {
+    // Compared before subtracting: offsets come from the file (end − begin overflowed; fuzz_mesh_vtk).
+    if (begin < 0 || end < begin || end > static_cast<long long>(connectivity.size()) || end - begin != 4) {
       throw InputError(fmt::format("{}: cell {}: a tetra (type 10) needs 4 nodes", mesh.source, c));
     }
     std::array<int, 4> tet{};
