@@ -16,10 +16,7 @@ cmake --build --preset fuzz -j "${FRAS_JOBS:-2}"
 
 targets=("$@")
 if ((${#targets[@]} == 0)); then
-  # mesh_vtu is left out of the default run until the crash it found inside yaml-cpp's
-  # YAML::DecodeBase64 (called by src/sim/vtu_reader.cpp on a malformed base64 array) is fixed;
-  # `bash scripts/fuzz.sh mesh_vtu` reproduces it.
-  targets=(config mesh_msh mesh_vtk context episode_json)
+  targets=(config mesh_msh mesh_vtk mesh_vtu context episode_json)
 fi
 mkdir -p build/fuzz/work build/fuzz/log
 limit=(-max_total_time="$seconds")

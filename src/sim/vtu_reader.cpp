@@ -3,7 +3,6 @@
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/binary.h>
 #include <zlib.h>
 #include <pugixml.hpp>
 
@@ -27,6 +26,74 @@ using Bytes = std::vector<unsigned char>;
 /// deflate's largest compression ratio is 1032:1 (zlib's technical details, "Maximum
 /// compression factor"); a block declaring more than that is corrupt, and is not allocated.
 constexpr std::uint64_t kZlibMaxRatio = 1032;
+
+/// The 6-bit value of a base64 digit (RFC 4648, section 4: A-Z, a-z, 0-9, '+', '/'), or -1 for
+/// any other byte.
+int base64_digit(unsigned char c) {
+  if (c >= 'A' && c <= 'Z') return c - 'A';
+  if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+  if (c >= '0' && c <= '9') return c - '0' + 52;
+  if (c == '+') return 62;
+  if (c == '/') return 63;
+  return -1;
+}
+
+/// A byte of the file for an error message: itself if it is printable ASCII, else its hex code.
+std::string show_byte(unsigned char c) {
+  return c >= 0x20 && c < 0x7f ? fmt::format("'{}'", static_cast<char>(c)) : fmt::format("byte 0x{:02x}", c);
+}
+
+/// Decodes base64 (RFC 4648, section 4) into `out`, checking every byte first, since yaml-cpp's
+/// YAML::DecodeBase64 indexes its table with a signed char and reads far out of bounds on a byte
+/// above 0x7f (found by fuzz_mesh_vtu). The text is groups of four digits, the last two of a group
+/// possibly '=' padding, with XML whitespace anywhere; a padded group may be followed by another,
+/// since VTK (vtkXMLWriter) encodes a binary array's header and its data, and each appended
+/// array, as separate base64 strings written one after the other. Returns what is wrong (the
+/// offending byte and its position in `text`) and leaves `out` partial when the text is malformed.
+std::optional<std::string> decode_base64_quanta(std::string_view text, Bytes& out) {
+  out.reserve(text.size() / 4 * 3);
+  std::uint32_t group = 0;  // the digits of the current group, 6 bits each
+  int digits = 0;           // digits and padding read of the current group (0-3)
+  int padding = 0;          // '=' in the current group
+  std::size_t significant = 0;
+  for (std::size_t at = 0; at < text.size(); ++at) {
+    const auto c = static_cast<unsigned char>(text[at]);
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+    ++significant;
+    if (c == '=') {
+      if (digits < 2) {
+        return fmt::format(
+            "'=' at character {} is padding in place {} of a group of four (expected only "
+            "in place 3 or 4)",
+            at, digits + 1);
+      }
+      ++padding;
+      group <<= 6;
+    } else {
+      const int digit = base64_digit(c);
+      if (digit < 0) {
+        return fmt::format("{} at character {} is not a base64 digit (A-Z, a-z, 0-9, +, /) or '=' padding",
+                           show_byte(c), at);
+      }
+      if (padding > 0)
+        return fmt::format("{} at character {} follows '=' padding in its group", show_byte(c), at);
+      group = (group << 6) | static_cast<std::uint32_t>(digit);
+    }
+    if (++digits == 4) {
+      const unsigned char bytes[3] = {static_cast<unsigned char>(group >> 16),
+                                      static_cast<unsigned char>(group >> 8),
+                                      static_cast<unsigned char>(group)};
+      out.insert(out.end(), bytes, bytes + 3 - padding);
+      group = 0;
+      digits = padding = 0;
+    }
+  }
+  if (digits != 0) {
+    return fmt::format("{} base64 characters, not a whole number of groups of four (truncated?)",
+                       significant);
+  }
+  return std::nullopt;
+}
 
 /// One VTU file: its XML parsed by pugixml, with the appended data (which is raw bytes in the
 /// "raw" encoding, not XML) cut out before parsing and kept aside.
@@ -197,10 +264,9 @@ class VtuReader {
   }
 
   Bytes decode_base64(std::string_view text, const pugi::xml_node& array, const std::string& label) const {
-    const std::string chars(text);
-    Bytes bytes = YAML::DecodeBase64(chars);
-    if (bytes.empty() && chars.find_first_not_of(" \t\r\n") != std::string::npos) {
-      fail(array, fmt::format("DataArray '{}': invalid base64 data", label));
+    Bytes bytes;
+    if (const std::optional<std::string> wrong = decode_base64_quanta(text, bytes)) {
+      fail(array, fmt::format("DataArray '{}': invalid base64 data: {}", label, *wrong));
     }
     return bytes;
   }

@@ -17,7 +17,8 @@ namespace fras::sim {
 /// normals of the boundary faces (assign_surfaces_by_normals). The mesh is not validated yet
 /// (read_mesh does that).
 /// @throws InputError naming the file and the line of the element at fault (malformed XML, a
-///   missing or inconsistent array, a bad number, data shorter than declared, an unsupported
+///   missing or inconsistent array, a bad number, malformed base64 (a byte outside the alphabet,
+///   misplaced padding, an incomplete group of four), data shorter than declared, an unsupported
 ///   compressor or type).
 TetMesh parse_vtu(std::string_view text, const std::string& name);
 

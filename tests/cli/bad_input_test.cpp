@@ -45,6 +45,12 @@ TEST(CliBadInput, MeshBeyondTheNodeLimitIsRefused) {
   expect_refused("config --dump --set tissue.size_mm=[1e9,1e9,5]", "tissue.max_nodes");
 }
 
+TEST(CliBadInput, MalformedBase64InAVtuMeshNamesTheFileAndTheArray) {
+  expect_refused(
+      "sim --mesh tests/sim/data/fuzz_vtu_base64_non_ascii.vtu --grasp 0,0 --lift 1",
+      "tests/sim/data/fuzz_vtu_base64_non_ascii.vtu: line 9: DataArray 'connectivity': invalid base64");
+}
+
 TEST(CliBadInput, TickAndDeadlineOutsideTheirBounds) {
   expect_refused("config --dump --set motion.tick_s=1e-9", "motion.tick_s");
   expect_refused("config --dump --set reasoner.deadline_ms=1e300", "reasoner.deadline_ms");

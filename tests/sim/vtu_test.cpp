@@ -227,6 +227,43 @@ TEST(VtuRead, InvalidBase64IsAnError) {
   expect_vtu_error(text, {"DataArray 'offsets': invalid base64"});
 }
 
+/// The input fuzz_mesh_vtu found: bytes above 0x7f in a base64 array made yaml-cpp's
+/// YAML::DecodeBase64 read far outside its table (a crash); now it is one InputError naming the
+/// file, the line and the DataArray.
+TEST(VtuRead, FuzzFoundNonAsciiBase64IsAnInputError) {
+  const std::string path = FRAS_SOURCE_DIR "/tests/sim/data/fuzz_vtu_base64_non_ascii.vtu";
+  try {
+    read_mesh(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), (path + ": line 9: DataArray 'connectivity': invalid base64 data: byte 0xc0 at "
+                                   "character 417 is not a base64 digit (A-Z, a-z, 0-9, +, /) or '=' padding")
+                               .c_str());
+  }
+}
+
+/// Each way base64 can be malformed (a byte outside the alphabet, misplaced padding, a digit
+/// after padding, an incomplete group), inline and appended, is an InputError naming the array.
+TEST(VtuRead, MalformedBase64NamesTheArrayAndTheByte) {
+  const std::string text = VtuWriter(Layout{"inline", Place::inline_single}).write(small_mesh());
+  const std::size_t data = text.find('\n', text.find("Name=\"offsets\"")) + 1;
+  const auto spoiled = [&](std::size_t at, const std::string& with) {
+    std::string damaged = text;
+    damaged.replace(data + at, with.size(), with);
+    return damaged;
+  };
+  expect_vtu_error(spoiled(5, "\xbe"), {"line 14: DataArray 'offsets'", "byte 0xbe at character 6 is not"});
+  expect_vtu_error(spoiled(4, "*"), {"DataArray 'offsets'", "'*' at character 5 is not a base64 digit"});
+  expect_vtu_error(spoiled(5, "="), {"'=' at character 6 is padding in place 2 of a group of four"});
+  expect_vtu_error(spoiled(6, "=A"), {"'A' at character 8 follows '=' padding in its group"});
+  std::string extra = text;  // one digit more after the last whole group
+  extra.insert(extra.find("\n</DataArray>", data), "A");
+  expect_vtu_error(extra, {"DataArray 'offsets'", "not a whole number of groups of four (truncated?)"});
+  std::string appended = VtuWriter(Layout{"base64", Place::appended_base64}).write(small_mesh());
+  appended[appended.find('_', appended.find("<AppendedData")) + 9] = '\x80';
+  expect_vtu_error(appended, {"DataArray 'Points'", "byte 0x80 at character 8"});
+}
+
 TEST(VtuRead, NodeIndexOutOfRangeNamesTheCell) {
   const TetMesh mesh = small_mesh();
   TetMesh bad = mesh;
