@@ -1,9 +1,10 @@
 #include "framework/trace.hpp"
 
 #include "core/errors.hpp"
+#include "framework/record.hpp"
+#include "sim/simulation.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -139,20 +140,6 @@ void TextTrace::on_end(const EpisodeResult& r) {
 
 // --- JsonlRecorder ----------------------------------------------------------------------
 
-namespace {
-
-nlohmann::json vec(const Vec3& v) {
-  return {v.x(), v.y(), v.z()};
-}
-
-nlohmann::json action_json(const Action& a) {
-  nlohmann::json j = {{"name", to_string(a.kind)}, {"arm", arm_name(a.arm)}, {"step", a.step}};
-  if (a.block) j["block"] = {a.block->i, a.block->j};
-  return j;
-}
-
-}  // namespace
-
 JsonlRecorder::JsonlRecorder(std::filesystem::path path) : path_(std::move(path)) {
   part_ = path_;
   part_ += ".part";
@@ -174,88 +161,59 @@ void JsonlRecorder::commit() {
   committed_ = true;
 }
 
+void JsonlRecorder::record_surface(const sim::TissueSimulation& tissue) {
+  tissue_ = &tissue;
+  surface_ = std::make_unique<TopSurface>(top_surface(tissue.mesh()));
+  if (started_) write_mesh();
+}
+
+void JsonlRecorder::write_mesh() {
+  last_surface_ = encode_surface(*surface_, tissue_->positions_mm());
+  out_ << mesh_line(*surface_, last_surface_) << '\n';
+}
+
 void JsonlRecorder::on_start(const Config& c, ScenarioKind s, const Environment& e, int nodes, int tets) {
-  nlohmann::json aps = nlohmann::json::array();
-  for (const AttachmentPatch& p : e.attachments) {
-    aps.push_back(
-        {{"block", {p.block.i, p.block.j}}, {"centre_mm", vec(p.centre_mm)}, {"radius_mm", p.radius_mm}});
-  }
-  out_ << nlohmann::json{{"type", "start"},
-                         {"scenario", to_string(s)},
-                         {"seed", e.seed},
-                         {"roi_mm", vec(e.roi_mm)},
-                         {"attachments", aps},
-                         {"nodes", nodes},
-                         {"tets", tets},
-                         {"grid", c.awareness.grid},
-                         {"tick_s", c.motion.tick_s},
-                         {"force_limit_N", c.force.limit_n}}
-              .dump()
-       << '\n';
+  out_ << start_line(c, s, e, nodes, tets) << '\n';
+  started_ = true;
+  if (tissue_) write_mesh();
 }
 
 void JsonlRecorder::on_plan(double t_s, const std::string& trigger, const Context& context,
                             const std::string& words, const Plan& plan) {
-  nlohmann::json actions = nlohmann::json::array();
-  for (const Action& a : plan.actions) actions.push_back(action_json(a));
-  out_ << nlohmann::json{{"type", "plan"},
-                         {"t_s", t_s},
-                         {"trigger", trigger},
-                         {"context_asp", context_to_asp(context, 1000000)},
-                         {"context_text", words},
-                         {"visibility", context.visibility},
-                         {"status", plan.status == PlanStatus::found          ? "found"
-                                    : plan.status == PlanStatus::goal_reached ? "goal_reached"
-                                                                              : "no_plan"},
-                         {"reason", plan.reason},
-                         {"actions", actions},
-                         {"explanation", plan.explanation},
-                         {"objective", plan.objective},
-                         {"optimal", plan.optimal},
-                         {"plan_ms", plan.total_ms}}
-              .dump()
-       << '\n';
+  out_ << plan_line(t_s, trigger, context, words, plan) << '\n';
 }
 
 void JsonlRecorder::on_action_start(double t_s, const Action& action, const Vec3& target_mm) {
-  out_ << nlohmann::json{{"type", "action_start"},
-                         {"t_s", t_s},
-                         {"action", action_json(action)},
-                         {"target_mm", vec(target_mm)}}
-              .dump()
-       << '\n';
+  out_ << action_start_line(t_s, action, target_mm) << '\n';
 }
 
 void JsonlRecorder::on_action_end(double t_s, const Action& action, const std::string& outcome) {
-  out_ << nlohmann::json{{"type", "action_end"},
-                         {"t_s", t_s},
-                         {"action", action_json(action)},
-                         {"outcome", outcome}}
-              .dump()
-       << '\n';
+  out_ << action_end_line(t_s, action, outcome) << '\n';
 }
 
 void JsonlRecorder::on_tick(const TickRecord& t) {
-  out_ << nlohmann::json{{"type", "tick"},
-                         {"tick", t.tick},
-                         {"t_s", t.t_s},
-                         {"tip_mm", {vec(t.tip_mm[0]), vec(t.tip_mm[1])}},
-                         {"jaw_deg", t.jaw_deg},
-                         {"tool_force_N", t.tool_force_n},
-                         {"max_node_force_N", t.max_node_force_n},
-                         {"visibility", t.visibility},
-                         {"action", t.action},
-                         {"action_progress", t.action_progress},
-                         {"lift_mm", t.lift_mm},
-                         {"newton_iterations", t.newton_iterations},
-                         {"sim_ms", t.sim_ms},
-                         {"context_id", t.context_id}}
-              .dump()
-       << '\n';
+  std::string surface;
+  std::array<std::vector<int>, 2> grasped;
+  bool grasp_changed = false;
+  if (tissue_) {
+    // Positions only when the quantised surface changed: reaches over a resting tissue add none.
+    surface = encode_surface(*surface_, tissue_->positions_mm());
+    if (surface == last_surface_)
+      surface.clear();
+    else
+      last_surface_ = surface;
+    for (Arm arm : kArms) {
+      const auto a = static_cast<std::size_t>(arm_index(arm));
+      grasped[a] = surface_vertices(*surface_, tissue_->grasped_nodes(arm));
+      grasp_changed = grasp_changed || grasped[a] != last_grasped_[a];
+    }
+    if (grasp_changed) last_grasped_ = grasped;
+  }
+  out_ << tick_line(t, surface, grasped, grasp_changed) << '\n';
 }
 
 void JsonlRecorder::on_end(const EpisodeResult& result) {
-  out_ << "{\"type\":\"end\",\"result\":" << to_json(result, false) << "}\n";
+  out_ << end_line(result) << '\n';
 }
 
 }  // namespace fras::framework

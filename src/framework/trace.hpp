@@ -12,10 +12,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+namespace fras::sim {
+class TissueSimulation;
+}
+
 namespace fras::framework {
+
+struct TopSurface;
 
 /// One control tick of the loop.
 struct TickRecord {
@@ -86,9 +93,9 @@ class TextTrace final : public EpisodeObserver {
   bool reporting_ = false;
 };
 
-/// Every tick, context and plan as JSON lines ({"type": "start"|"plan"|"action_start"|
-/// "action_end"|"tick"|"end", ...}). Writes to PATH.part; commit() renames it to PATH, so an
-/// episode that fails leaves nothing half-written under PATH.
+/// Every tick, context and plan as JSON lines in the format of framework/record.hpp. Writes to
+/// PATH.part; commit() renames it to PATH, so an episode that fails leaves nothing half-written
+/// under PATH.
 class JsonlRecorder final : public EpisodeObserver {
  public:
   /// @throws InputError if the file cannot be opened.
@@ -97,6 +104,10 @@ class JsonlRecorder final : public EpisodeObserver {
   JsonlRecorder(const JsonlRecorder&) = delete;
   JsonlRecorder& operator=(const JsonlRecorder&) = delete;
   void commit();
+  /// Also record the tissue's top surface (a mesh line after the start line, positions in the ticks
+  /// that changed them, the grasped vertices when they change); before or after on_start; `tissue`
+  /// must outlive the episode.
+  void record_surface(const sim::TissueSimulation& tissue);
 
   void on_start(const Config& c, ScenarioKind s, const Environment& e, int nodes, int tets) override;
   void on_plan(double t_s, const std::string& trigger, const Context& context, const std::string& words,
@@ -111,6 +122,13 @@ class JsonlRecorder final : public EpisodeObserver {
   std::filesystem::path part_;
   std::ofstream out_;
   bool committed_ = false;
+  void write_mesh();
+
+  bool started_ = false;
+  const sim::TissueSimulation* tissue_ = nullptr;
+  std::unique_ptr<TopSurface> surface_;
+  std::string last_surface_;
+  std::array<std::vector<int>, 2> last_grasped_;
 };
 
 }  // namespace fras::framework
