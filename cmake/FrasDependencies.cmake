@@ -8,6 +8,9 @@ find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(ZLIB REQUIRED)
+# cpp-httplib (Debian's libcpp-httplib-dev: a shared library and its pkg-config file), for the console.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # CHOLMOD (SuiteSparse 5.x in bookworm ships no CMake config).
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

@@ -1,0 +1,139 @@
+#include "monitor/api.hpp"
+
+#include "core/errors.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace fras::monitor {
+
+namespace {
+
+Response error(int status, const std::string& message) {
+  return {status, "application/json", nlohmann::json{{"error", message}}.dump()};
+}
+
+std::string read_file(const std::filesystem::path& path, const std::string& installed_by) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(
+        fmt::format("{}: not found (the console's page needs it; {})", path.string(), installed_by));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Constant-time comparison: the time taken does not tell how many leading characters match (the
+/// length is no secret: always 32 digits).
+bool same_secret(const std::string& given, const std::string& secret) {
+  if (given.size() != secret.size()) return false;
+  unsigned char difference = 0;
+  for (std::size_t k = 0; k < given.size(); ++k)
+    difference |= static_cast<unsigned char>(given[k] ^ secret[k]);
+  return difference == 0;
+}
+
+}  // namespace
+
+WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir) {
+  const std::string ours = "it is in the web/ folder of the fras source";
+  const std::string debian = "Debian's libjs-three installs it: bash scripts/setup.sh";
+  WebFiles files;
+  const std::filesystem::path web(web_dir), three(three_dir);
+  files["/"] = {"text/html; charset=utf-8", read_file(web / "index.html", ours)};
+  files["/console.js"] = {"text/javascript; charset=utf-8", read_file(web / "console.js", ours)};
+  files["/console.css"] = {"text/css; charset=utf-8", read_file(web / "console.css", ours)};
+  files["/vendor/three.min.js"] = {"text/javascript; charset=utf-8",
+                                   read_file(three / "build/three.min.js", debian)};
+  files["/vendor/OrbitControls.js"] = {"text/javascript; charset=utf-8",
+                                       read_file(three / "examples/js/controls/OrbitControls.js", debian)};
+  return files;
+}
+
+std::string default_web_dir() {
+  if (const char* dir = std::getenv("FRAS_WEB_DIR")) return dir;
+  for (const char* candidate : {FRAS_WEB_BUILD_DIR, FRAS_WEB_INSTALL_DIR})
+    if (std::filesystem::exists(std::filesystem::path(candidate) / "index.html")) return candidate;
+  return FRAS_WEB_BUILD_DIR;
+}
+
+std::string default_three_dir() {
+  if (const char* dir = std::getenv("FRAS_THREE_DIR")) return dir;
+  return "/usr/share/javascript/three";
+}
+
+bool authorized(const Request& request, const std::string& token) {
+  if (token.empty()) return false;
+  if (const auto it = request.headers.find("authorization"); it != request.headers.end()) {
+    const std::string prefix = "Bearer ";
+    if (it->second.compare(0, prefix.size(), prefix) == 0 &&
+        same_secret(it->second.substr(prefix.size()), token))
+      return true;
+  }
+  if (const auto it = request.query.find("token"); it != request.query.end())
+    return same_secret(it->second, token);
+  return false;
+}
+
+Response handle_request(const Request& request, Monitor& monitor, const std::string& token,
+                        const WebFiles& files) {
+  const bool get = request.method == "GET" || request.method == "HEAD";
+  if (request.path == "/api/state") {
+    if (!get) return error(405, "GET /api/state");
+    return {200, "application/json", monitor.state_json()};
+  }
+  if (request.path == "/api/mesh") {
+    if (!get) return error(405, "GET /api/mesh");
+    return {200, "application/json", monitor.mesh_json()};
+  }
+  if (request.path == "/api/control") {
+    if (request.method != "POST") return error(405, "POST /api/control with {\"command\": ...}");
+    if (!authorized(request, token))
+      return error(403,
+                   "a control request needs the run's token (Authorization: Bearer TOKEN or ?token=TOKEN)");
+    if (request.body.size() > kMaxControlBodyBytes)
+      return error(400, fmt::format("request body of {} bytes, expected at most {}", request.body.size(),
+                                    kMaxControlBodyBytes));
+    nlohmann::json body;
+    try {
+      body = nlohmann::json::parse(request.body);
+    } catch (const nlohmann::json::exception&) {
+      return error(400,
+                   "the body is not JSON: expected {\"command\": \"pause\"|\"resume\"|\"step\"|\"abort\"|"
+                   "\"approve\"|\"reject\"}");
+    }
+    if (!body.is_object() || !body.contains("command") || !body["command"].is_string())
+      return error(400,
+                   "expected {\"command\": \"pause\"|\"resume\"|\"step\"|\"abort\"|\"approve\"|\"reject\"}");
+    const CommandResult result = monitor.command(body["command"].get<std::string>());
+    if (result.status != 200) return error(result.status, result.message);
+    return {
+        200, "application/json",
+        nlohmann::json{
+            {"ok", true}, {"message", result.message}, {"state", nlohmann::json::parse(monitor.state_json())}}
+            .dump()};
+  }
+  if (request.path.rfind("/api/", 0) == 0)
+    return error(404, fmt::format("no such endpoint: {}", request.path.substr(0, 80)));
+  if (const auto it = files.find(request.path); it != files.end()) {
+    if (!get) return error(405, "the page is read with GET");
+    return {200, it->second.content_type, it->second.body};
+  }
+  return error(404, fmt::format("not found: {}", request.path.substr(0, 80)));
+}
+
+std::string make_token() {
+  std::random_device os;  // /dev/urandom (getrandom) on Linux
+  std::string token;
+  for (int k = 0; k < 4; ++k) token += fmt::format("{:08x}", static_cast<std::uint32_t>(os()));
+  return token;
+}
+
+}  // namespace fras::monitor

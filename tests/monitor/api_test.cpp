@@ -1,0 +1,95 @@
+#include "monitor/api.hpp"
+
+#include "monitor_fixture.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <set>
+
+namespace fras::monitor {
+namespace {
+
+const std::string kToken = "0123456789abcdef0123456789abcdef";
+
+class Api : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::start_episode(monitor_);
+    files_["/"] = {"text/html; charset=utf-8", "<html>console</html>"};
+  }
+  Response control(const std::string& body, const std::string& bearer = kToken) {
+    Request request{.method = "POST", .path = "/api/control", .body = body};
+    if (!bearer.empty()) request.headers["authorization"] = "Bearer " + bearer;
+    return handle_request(request, monitor_, kToken, files_);
+  }
+  Response get(const std::string& path) {
+    return handle_request(Request{.method = "GET", .path = path}, monitor_, kToken, files_);
+  }
+  Monitor monitor_{MonitorOptions{.pace = 0}};
+  WebFiles files_;
+};
+
+TEST_F(Api, ReadingNeedsNoToken) {
+  const Response state = get("/api/state");
+  EXPECT_EQ(state.status, 200);
+  EXPECT_EQ(nlohmann::json::parse(state.body)["plan"]["trigger"], "initial plan");
+  EXPECT_EQ(get("/api/mesh").status, 200);
+  EXPECT_EQ(get("/").body, "<html>console</html>");
+}
+
+TEST_F(Api, ControlWithoutTheTokenIs403AndChangesNothing) {
+  for (const std::string& bearer : {std::string(), std::string("wrong"), kToken.substr(0, 31) + "0"}) {
+    const Response r = control(R"({"command":"pause"})", bearer);
+    EXPECT_EQ(r.status, 403) << bearer;
+    EXPECT_TRUE(nlohmann::json::parse(r.body).contains("error"));
+  }
+  EXPECT_FALSE(testing::state(monitor_)["paused"].get<bool>());
+}
+
+TEST_F(Api, ControlWithTheTokenInTheHeaderOrTheQuery) {
+  EXPECT_EQ(control(R"({"command":"pause"})").status, 200);
+  EXPECT_TRUE(testing::state(monitor_)["paused"].get<bool>());
+  Request request{.method = "POST", .path = "/api/control", .body = R"({"command":"resume"})"};
+  request.query["token"] = kToken;
+  const Response r = handle_request(request, monitor_, kToken, files_);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_FALSE(nlohmann::json::parse(r.body)["state"]["paused"].get<bool>());
+}
+
+TEST_F(Api, MalformedControlIs400WithAJsonError) {
+  for (const std::string& body :
+       {std::string("{\"command\":"), std::string("[]"), std::string("{\"cmd\":\"pause\"}"),
+        std::string("{\"command\":7}"), std::string("{\"command\":\"warp\"}"), std::string(5000, ' ')}) {
+    const Response r = control(body);
+    EXPECT_EQ(r.status, 400) << body;
+    EXPECT_TRUE(nlohmann::json::parse(r.body).contains("error")) << body;
+  }
+  EXPECT_FALSE(testing::state(monitor_)["paused"].get<bool>());
+}
+
+TEST_F(Api, WrongMethodAndUnknownPath) {
+  EXPECT_EQ(get("/api/control").status, 405);
+  EXPECT_EQ(handle_request(Request{.method = "POST", .path = "/api/state"}, monitor_, kToken, files_).status,
+            405);
+  EXPECT_EQ(get("/api/nothing").status, 404);
+  EXPECT_EQ(get("/../etc/passwd").status, 404);
+}
+
+TEST(Token, IsThirtyTwoHexDigitsAndDiffers) {
+  std::set<std::string> tokens;
+  for (int k = 0; k < 8; ++k) {
+    const std::string token = make_token();
+    EXPECT_EQ(token.size(), 32u);
+    EXPECT_EQ(token.find_first_not_of("0123456789abcdef"), std::string::npos);
+    tokens.insert(token);
+  }
+  EXPECT_EQ(tokens.size(), 8u);
+}
+
+TEST(Token, EmptyTokenAuthorizesNothing) {
+  EXPECT_FALSE(authorized(Request{.headers = {{"authorization", "Bearer "}}}, ""));
+}
+
+}  // namespace
+}  // namespace fras::monitor
