@@ -24,7 +24,7 @@ packages=(
   libpugixml-dev zlib1g-dev libcpp-httplib-dev
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev
-  chromium nodejs
+  chromium nodejs libjs-three
 )
 
 sudo_cmd=()
@@ -105,9 +105,20 @@ SRC
   trap - EXIT
 fi
 
+# --- the console's browser test -----------------------------------------------------------
+# puppeteer-core (it downloads no browser; the test drives Debian's chromium) from npm into the
+# git-ignored tests/browser/node_modules, at the version tests/browser/package.json pins.
+browser="${root}/tests/browser"
+want="$(sed -n 's/.*"puppeteer-core": *"\([^"]*\)".*/\1/p' "${browser}/package.json")"
+have="$(sed -n 's/^ *"version": *"\([^"]*\)".*/\1/p' "${browser}/node_modules/puppeteer-core/package.json" 2>/dev/null | head -n1)"
+if [[ "$have" != "$want" ]]; then
+  echo "setup: installing puppeteer-core ${want} into tests/browser/node_modules (npm)"
+  (cd "$browser" && npm install --no-package-lock --no-audit --no-fund --loglevel=error >/dev/null)
+fi
+
 got="$(header_version "$hdr")"
 if [[ "$got" != "$upstream" ]]; then
   echo "setup: error: clingo header version ${got} in ${hdr} does not match libclingo ${upstream} (package gringo ${lib_version})" >&2
   exit 1
 fi
-echo "setup: ok (clingo ${got}, packages present)"
+echo "setup: ok (clingo ${got}, puppeteer-core ${want}, packages present)"

@@ -4,9 +4,13 @@
 #include "core/errors.hpp"
 #include "framework/fras_loop.hpp"
 #include "framework/trace.hpp"
+#include "monitor/monitor.hpp"
+#include "monitor/server.hpp"
+#include "signals.hpp"
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <memory>
 
 namespace fras::cli {
@@ -21,12 +25,34 @@ struct RunOptions {
   std::string record_path;
   std::string vtk_dir;
   bool quiet = false;
+  std::string monitor_address;  ///< --monitor [HOST:]PORT, "" = no console
+  bool start_paused = false;
+  bool approve = false;
+  double pace = 1.0;
+  bool pace_given = false;
 };
 
 int run(const RunOptions& o) {
   Config config = o.common.load();
   const framework::ScenarioKind scenario = framework::parse_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : config.seed;
+  if (o.monitor_address.empty()) {
+    // The console's options mean nothing without it: say so rather than run unsupervised.
+    for (const auto& [given, name] : {std::pair{o.start_paused, "--start-paused"},
+                                      std::pair{o.approve, "--approve"}, std::pair{o.pace_given, "--pace"}})
+      if (given) throw InputError(fmt::format("{} needs --monitor [HOST:]PORT", name));
+  }
+  std::unique_ptr<monitor::Monitor> console;
+  monitor::ListenAddress address;
+  monitor::WebFiles web_files;
+  if (!o.monitor_address.empty()) {
+    address = monitor::parse_listen_address(o.monitor_address, "--monitor");
+    if (!(o.pace >= 0.0))
+      throw InputError(fmt::format("--pace {}: expected a number ≥ 0 (0 = as fast as possible)", o.pace));
+    web_files = monitor::load_web_files(monitor::default_web_dir(), monitor::default_three_dir());
+    console = std::make_unique<monitor::Monitor>(
+        monitor::MonitorOptions{.pace = o.pace, .start_paused = o.start_paused, .approve_plans = o.approve});
+  }
   framework::TextTrace trace(stdout, o.quiet);
   std::unique_ptr<framework::JsonlRecorder> recorder;
   framework::ObserverList observers;
@@ -39,11 +65,32 @@ int run(const RunOptions& o) {
   options.scenario = scenario;
   options.seed = seed;
   options.vtk_dir = o.vtk_dir;
+  if (console) {
+    observers.add(console.get());
+    options.control = console.get();
+  }
   options.observer = &observers;
-  const framework::EpisodeResult result = framework::run_episode(config, options);
+  framework::Episode episode(config, options);
+  if (recorder) recorder->record_surface(episode.world().tissue());
+  std::unique_ptr<monitor::MonitorServer> server;
+  std::unique_ptr<InterruptGuard> interrupt;
+  if (console) {
+    console->attach(episode.world().tissue());
+    server = std::make_unique<monitor::MonitorServer>(*console, address, monitor::make_token(),
+                                                      std::move(web_files));
+    // Ctrl-C aborts the episode as the supervisor's abort does: motion stops, the result and the
+    // record are complete, the server stops.
+    interrupt = std::make_unique<InterruptGuard>();
+    console->set_interrupt_flag(&interrupt->flag());
+    fmt::print("monitor: {}\n", server->url());
+    std::fflush(stdout);
+  }
+  const framework::EpisodeResult result = episode.run();
+  if (server) server->stop(std::chrono::milliseconds(1000));  // the pages receive the end first
   if (recorder) recorder->commit();
   if (o.common.json) fmt::print("{}\n", framework::to_json(result, false));
-  return result.visible ? kExitOk : kExitNoSuccess;
+  // An episode the supervisor aborted did not succeed, even if the ROI happened to be exposed by then.
+  return result.visible && !episode.aborted() ? kExitOk : kExitNoSuccess;
 }
 
 }  // namespace
@@ -59,6 +106,17 @@ void add_run_command(CLI::App& app, Handler& handler) {
   command->add_option("--record", o->record_path, "Write every tick as JSON lines to this file");
   command->add_option("--vtk", o->vtk_dir, "Write the tissue as a VTU/PVD time series into this folder");
   command->add_flag("--quiet", o->quiet, "Only planning calls and action boundaries, no per-tick lines");
+  command->add_option(
+      "--monitor", o->monitor_address,
+      "Serve the supervisor's console at [HOST:]PORT (host 127.0.0.1 unless given; port 0 = a free "
+      "one); prints the page's address as 'monitor: URL'");
+  command->add_flag("--start-paused", o->start_paused,
+                    "With --monitor: hold before the first tick until play");
+  command->add_flag("--approve", o->approve,
+                    "With --monitor: every plan waits for the supervisor's approve/reject");
+  command->add_option("--pace", o->pace, "With --monitor: run at X × real time (0 = as fast as possible)")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->pace_given = true; });
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

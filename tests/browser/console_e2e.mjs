@@ -1,0 +1,214 @@
+// The console end to end, in a real browser (Debian's chromium, headless, driven by puppeteer-core):
+//   1. `fras run --monitor 0 --start-paused` serves an episode held before its first tick; the page
+//      loads, its 3-D canvas has drawn the tissue (pixels other than the background), it says PAUSED;
+//   2. Play: the plan's text and the force chart appear as the episode runs; Pause holds it (the tick
+//      count stays put); a screenshot of the console is saved;
+//   3. Abort (pressed twice, as the page asks): the episode ends "aborted by the supervisor", fras
+//      exits with a complete JSON result and a complete --record file;
+//   4. `fras monitor --replay` of that record shows it with a time slider; Ctrl-C stops it cleanly.
+// Usage: node console_e2e.mjs FRAS_EXECUTABLE SOURCE_DIR WORK_DIR [SCREENSHOT.png]
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import puppeteer from 'puppeteer-core';
+
+const [fras, sourceDir, workDir, screenshot = path.join(workDir, 'console.png')] = process.argv.slice(2);
+if (!fras || !sourceDir || !workDir) {
+  console.error('usage: node console_e2e.mjs FRAS_EXECUTABLE SOURCE_DIR WORK_DIR [SCREENSHOT.png]');
+  process.exit(2);
+}
+fs.mkdirSync(workDir, { recursive: true });
+const record = path.join(workDir, 'console_e2e.jsonl');
+fs.rmSync(record, { force: true });
+
+let failures = 0, passes = 0;
+function check(condition, what) {
+  if (condition) { passes += 1; console.log(`ok: ${what}`); } else { failures += 1; console.log(`FAILED: ${what}`); }
+  return condition;
+}
+const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+async function until(what, predicate, timeoutMs = 15000) {
+  const start = Date.now();
+  for (;;) {
+    const value = await predicate();
+    if (value) return value;
+    if (Date.now() - start > timeoutMs) throw new Error(`timed out waiting for ${what}`);
+    await sleep(100);
+  }
+}
+
+// Starts a fras command and resolves with the address of its 'monitor: URL' line.
+function startFras(args) {
+  const child = spawn(fras, args, { cwd: sourceDir, stdio: ['ignore', 'pipe', 'pipe'] });
+  child.out = '';
+  child.err = '';
+  child.stderr.on('data', (d) => { child.err += d; });
+  child.exited = new Promise((resolve) => child.on('exit', (code, signal) => resolve({ code, signal })));
+  child.url = new Promise((resolve, reject) => {
+    child.stdout.on('data', (d) => {
+      child.out += d;
+      const m = child.out.match(/^monitor: (http:\/\/\S+)/m);
+      if (m) resolve(m[1]);
+    });
+    child.exited.then(({ code }) => reject(new Error(`fras exited (${code}) before serving: ${child.err}`)));
+  });
+  return child;
+}
+
+const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'fras-console-chromium-'));
+const browser = await puppeteer.launch({
+  executablePath: '/usr/bin/chromium',
+  headless: true,
+  userDataDir,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync', '--use-angle=swiftshader',
+    '--enable-unsafe-swiftshader', '--window-size=1600,1000'],
+});
+const children = [];
+let page = null;
+try {
+  page = await browser.newPage();
+  await page.setViewport({ width: 1600, height: 1000 });
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  page.on('console', (m) => { if (m.type() === 'error') pageErrors.push(m.text()); });
+  // Only the fras server may be asked for anything: the page must work with no network.
+  await page.setRequestInterception(true);
+  const foreign = [];
+  page.on('request', (r) => {
+    if (/^http:\/\/127\.0\.0\.1:\d+\//.test(r.url())) r.continue();
+    else { foreign.push(r.url()); r.abort(); }
+  });
+
+  // 1. A held episode.
+  const run = startFras(['run', '--scenario', 'standard', '--seed', '1', '--quiet', '--json', '--monitor', '0',
+    '--start-paused', '--pace', '2', '--record', record]);
+  children.push(run);
+  const url = await run.url;
+  check(/^http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}$/.test(url), `monitor line: ${url}`);
+  await page.goto(url, { waitUntil: 'load' });
+  await until('the PAUSED status', () => page.$eval('#status', (e) => e.textContent === 'PAUSED'));
+  await until('the tissue mesh', () => page.evaluate(() => typeof S !== 'undefined' && !!S.mesh));
+  await sleep(400);
+  const drawn = await page.evaluate(() => {
+    const source = document.getElementById('scene');
+    const copy = document.createElement('canvas');
+    copy.width = source.width; copy.height = source.height;
+    const g = copy.getContext('2d');
+    g.drawImage(source, 0, 0);
+    const pixels = g.getImageData(0, 0, copy.width, copy.height).data;
+    let other = 0;
+    for (let k = 0; k < pixels.length; k += 4) {
+      if (Math.abs(pixels[k] - 0x0a) + Math.abs(pixels[k + 1] - 0x0d) + Math.abs(pixels[k + 2] - 0x12) > 24) other += 1;
+    }
+    return other / (pixels.length / 4);
+  });
+  check(drawn > 0.05, `the 3-D canvas has drawn: ${(100 * drawn).toFixed(1)}% of its pixels are not background`);
+  const heldTick = await page.$eval('#tick', (e) => e.textContent);
+  check(heldTick === '0', `held before the first tick (tick ${heldTick})`);
+
+  // 2. Play, then pause in the pull.
+  await page.click('#btn-play');
+  await until('the plan text', () => page.$eval('#plan-actions', (e) => e.children.length > 0));
+  const planText = await page.$eval('#plan-actions', (e) => e.textContent);
+  check(/reaches block|grasps block/.test(planText), `the plan in words: ${planText.slice(0, 80)}…`);
+  const contextText = await page.$eval('#context-text', (e) => e.textContent);
+  check(contextText.length > 20, 'the context in words');
+  // Pause during the reach; Step runs one tick at a time.
+  await until('ticks', () => page.evaluate(() => S.ticks.length > 2), 60000);
+  await page.click('#btn-pause');
+  await until('PAUSED after pause', () => page.$eval('#status', (e) => e.textContent === 'PAUSED'));
+  const pausedAt = await page.evaluate(() => S.ticks.length);
+  await sleep(700);
+  const stillAt = await page.evaluate(() => S.ticks.length);
+  check(stillAt === pausedAt, `paused: no tick ran in 0.7 s (${pausedAt} → ${stillAt})`);
+  let oneTickEach = true;
+  for (let k = 0; k < 3; ++k) {
+    const before = await page.evaluate(() => S.ticks.length);
+    await page.click('#btn-step');
+    await until('a stepped tick', () => page.evaluate((n) => S.ticks.length > n, before));
+    await sleep(300);
+    oneTickEach = oneTickEach && (await page.evaluate(() => S.ticks.length)) === before + 1;
+  }
+  check(oneTickEach, 'Step runs one tick at a time, then holds');
+  // Play on, and hold in the pull (through the API: the pull lasts about a second) for the screenshot.
+  await page.click('#btn-play');
+  const api = url.replace(/\?token=.*/, '');
+  const authorization = { Authorization: `Bearer ${url.replace(/.*\?token=/, '')}` };
+  await until('the pull', async () => {
+    const state = await (await fetch(`${api}api/state`)).json();
+    return /^pull/.test(state.action) && state.tool_force_N[1] + state.tool_force_N[0] > 0.15;
+  }, 120000);
+  await fetch(`${api}api/control`, { method: 'POST', headers: authorization, body: '{"command":"pause"}' });
+  const held = (await (await fetch(`${api}api/state`)).json()).tick;
+  await until('the page to catch up', () => page.evaluate((n) => S.ticks.length >= n && S.paused, held));
+  // The force line has risen above the chart's zero line (pixels of an arm's colour there).
+  const forceChart = await page.evaluate(() => {
+    const c = document.getElementById('force-chart');
+    const dpr = window.devicePixelRatio || 1;
+    const data = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let line = 0;
+    for (let y = Math.round(24 * dpr); y < c.height - Math.round(26 * dpr); ++y) {
+      for (let x = 0; x < c.width; ++x) {
+        const k = 4 * (y * c.width + x), r = data[k], g = data[k + 1], b = data[k + 2];
+        const psm1 = r < 120 && g > 100 && g < 180 && b > 200, psm2 = r < 110 && g > 160 && b > 90 && b < 160;
+        if (psm1 || psm2) line += 1;
+      }
+    }
+    return { line, force: Math.max(...S.ticks.map((t) => Math.max(...t.tool_force_N))) };
+  });
+  check(forceChart.line > 20 && forceChart.force > 0.1,
+    `the force chart draws the pull's force (${forceChart.line} px above zero, max ${forceChart.force.toFixed(3)} N)`);
+  const readOnly = await fetch(`${api}api/control`, { method: 'POST', body: '{"command":"resume"}' });
+  check(readOnly.status === 403, `a control request without the token is refused (${readOnly.status})`);
+  await sleep(300);
+  await page.screenshot({ path: screenshot });
+  check(fs.statSync(screenshot).size > 20000, `screenshot saved: ${screenshot}`);
+
+  // 3. Abort.
+  await page.click('#btn-abort');
+  await page.click('#btn-abort');
+  await until('the end of the episode', () => page.$eval('#status', (e) => /^ENDED/.test(e.textContent)));
+  const status = await page.$eval('#status', (e) => e.textContent);
+  check(/aborted by the supervisor/.test(status), `the page says: ${status}`);
+  const { code } = await run.exited;
+  const result = JSON.parse(run.out.trim().split('\n').pop());
+  check(code === 3 && result.end_reason === 'aborted by the supervisor', `fras exited ${code}: ${result.end_reason}`);
+  const lines = fs.readFileSync(record, 'utf8').trim().split('\n');
+  check(JSON.parse(lines[lines.length - 1]).type === 'end' && JSON.parse(lines[0]).version === 2,
+    `the record is complete (${lines.length} lines, ends with its end line)`);
+
+  // 4. Replay of that record.
+  const replay = startFras(['monitor', '--replay', record, '--port', '0']);
+  children.push(replay);
+  const replayUrl = await replay.url;
+  await page.goto(replayUrl, { waitUntil: 'load' });
+  await until('the replay slider', () => page.evaluate(() => !document.getElementById('replay').hidden
+    && Number(document.getElementById('slider').max) > 10));
+  await page.click('#btn-replay');
+  await until('the replay playing', () => page.evaluate(() => S.view > 5));
+  check(true, 'the replay plays under its time slider');
+  replay.kill('SIGINT');
+  const stopped = await replay.exited;
+  check(stopped.code === 0, `fras monitor stops cleanly on Ctrl-C (exit ${stopped.code})`);
+  check(pageErrors.length === 0, `no errors in the page${pageErrors.length ? ': ' + pageErrors.join(' | ') : ''}`);
+  check(foreign.length === 0, `the page asked nothing of any other host${foreign.length ? ': ' + foreign.join(' ') : ''}`);
+} catch (e) {
+  failures += 1;
+  console.log(`FAILED: ${e.message}`);
+  if (page) {
+    const failure = path.join(workDir, 'console_failure.png');
+    await page.screenshot({ path: failure }).catch(() => {});
+    const seen = await page.evaluate(() => (typeof S === 'undefined' ? 'no page state'
+      : `${S.ticks.length} ticks, last ${JSON.stringify(S.ticks[S.ticks.length - 1] || null).slice(0, 300)}`)).catch(() => '');
+    console.log(`the page had: ${seen}; screenshot ${failure}`);
+  }
+  for (const child of children) if (child.err) console.log(`fras stderr: ${child.err}`);
+} finally {
+  for (const child of children) if (child.exitCode === null) child.kill('SIGKILL');
+  await browser.close();
+  fs.rmSync(userDataDir, { recursive: true, force: true });
+}
+console.log(`${passes} passed, ${failures} failed`);
+process.exit(failures ? 1 : 0);
