@@ -13,9 +13,11 @@ constexpr double kMidLiftMm = 5.0;  // lifted to 5 + kMidLiftMm mm before measur
 constexpr double kLiftStartMm = 5.0 + kMidLiftMm;
 
 inline sim::TissueSimulation lifted(double element_mm, sim::Ordering ordering = sim::Ordering::least_fill,
-                                    sim::Factorization kind = sim::Factorization::automatic) {
+                                    sim::Factorization kind = sim::Factorization::automatic,
+                                    MaterialModel material = MaterialModel::stvk) {
   Config c;
   c.tissue.element_mm = element_mm;
+  c.tissue.material = material;
   c.solver.threads = 1;
   sim::TissueSimulation s(c, sim::make_box_mesh(c.tissue),
                           {{Vec3(-35, -45, 0), 5}, {Vec3(35, 45, 0), 5}, {Vec3(-35, 45, 0), 5}});

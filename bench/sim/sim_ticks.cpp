@@ -4,7 +4,8 @@
 // iterations, factorisations, wall time and tool force. Under callgrind only those ticks are
 // counted (issue 3, BENCHMARKS.md):
 //   valgrind --tool=callgrind --collect-atstart=no build/<dir>/bench/sim/sim_ticks 5 10
-// Arguments: element size in mm (default 5), ticks (default 10).
+// Arguments: element size in mm (default 5), ticks (default 10), material (stvk, neo_hookean or
+// corotated; default stvk).
 
 #include "lift.hpp"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) try {
   using namespace fras;
   double element_mm = 5.0;
   int ticks = 10;
+  MaterialModel material = MaterialModel::stvk;
   try {
     std::size_t used = 0;
     if (argc > 1 &&
@@ -35,12 +37,25 @@ int main(int argc, char** argv) try {
       throw std::invalid_argument(argv[1]);
     if (argc > 2 && (ticks = std::stoi(argv[2], &used), used != std::string(argv[2]).size() || ticks < 1))
       throw std::invalid_argument(argv[2]);
+    if (argc > 3) {
+      const std::string name = argv[3];
+      if (name == "corotated")
+        material = MaterialModel::corotated;
+      else if (name == "neo_hookean")
+        material = MaterialModel::neo_hookean;
+      else if (name != "stvk")
+        throw std::invalid_argument(name);
+    }
   } catch (const std::logic_error&) {
-    fmt::print(stderr, "sim_ticks: expected [ELEMENT_MM > 0] [TICKS >= 1], got '{}'\n",
-               argc > 2 ? fmt::format("{} {}", argv[1], argv[2]) : argv[1]);
+    fmt::print(stderr,
+               "sim_ticks: expected [ELEMENT_MM > 0] [TICKS >= 1] [stvk|neo_hookean|corotated], got '{}'\n",
+               argc > 3   ? fmt::format("{} {} {}", argv[1], argv[2], argv[3])
+               : argc > 2 ? fmt::format("{} {}", argv[1], argv[2])
+                          : argv[1]);
     return 2;
   }
-  sim::TissueSimulation s = bench::lifted(element_mm);
+  sim::TissueSimulation s =
+      bench::lifted(element_mm, sim::Ordering::least_fill, sim::Factorization::automatic, material);
   double total_ms = 0.0;
   FRAS_TOGGLE_COLLECT();
   for (int k = 1; k <= ticks; ++k) {

@@ -294,6 +294,28 @@ TEST(CorotatedCollapse, LargeStretchHasNoUninvertedLateralEquilibriumWithoutTheB
   EXPECT_GT(corotated.energy_density(principal(s1, 1e-4, 1e-4)), previous);
 }
 
+TEST(CorotatedProjection, ClosedFormIsTheNineByNineEigenvalueClamp) {
+  // The element routine clamps the twist eigenvalues in closed form (material.hpp); the generic
+  // path clamps the eigenvalues of the 9 × 9 ∂P/∂F numerically: the same matrix, on deformations
+  // with and without compression (where it differs from the exact Hessian).
+  const CorotatedLinear corotated(lame_from_young(3e3, 0.45));
+  const TetPositions rest = rest_tet();
+  const TetGeometry geometry = tet_geometry(rest);
+  std::mt19937 rng(31);
+  int clamped = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const TetPositions x = random_deformation(rng, rest);
+    if (deformation_gradient(geometry, x).determinant() <= 0.05) continue;
+    Mat12 exact, projected, generic;
+    corotated.element(geometry, x, nullptr, nullptr, &exact, false);
+    corotated.element(geometry, x, nullptr, nullptr, &projected, true);
+    corotated.Material::element(geometry, x, nullptr, nullptr, &generic, true);
+    EXPECT_LE((projected - generic).norm(), 1e-9 * generic.norm()) << "trial " << trial;
+    if ((projected - exact).norm() > 1e-6 * exact.norm()) ++clamped;
+  }
+  EXPECT_GT(clamped, 5) << "the test deformations should need the clamp";
+}
+
 TEST(CorotatedCollapse, BarrierGradientAndHessianMatchCentralDifferences) {
   const CorotatedLinear corotated(lame_from_young(3e3, 0.45));
   const TetPositions rest = rest_tet();

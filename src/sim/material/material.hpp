@@ -184,12 +184,35 @@ class StableNeoHookean final : public Material {
 /// σ₁ > 3 + 2μ/λ (3.22 for ν = 0.45), so a strongly stretched element has no uninverted
 /// equilibrium: a 12 mm lift 5 mm from an AP's edge stalled at 11 mm without it (test
 /// MaterialSolve.LiftNextToAnApIsSolvedAboveTheSupport).
+///
+/// The element routines (element_at and the lane kernels) take R from the scaled Newton
+/// iteration X ← ½ (ζX + ζ⁻¹X⁻ᵀ), ζ = (|X⁻¹|/|X|)^½ (Higham 1986, "Computing the polar
+/// decomposition — with applications", SIAM J. Sci. Stat. Comput. 7(4)), which converges
+/// quadratically to the rotation of F for det F > 0 (a few 3 × 3 inverses; the SVD where it has
+/// not converged in kPolarIterations), and write the Hessian in closed form: with
+/// L δF = axial(RᵀδF − δFᵀR), δR = R [A⁻¹ L δF]×, A = tr(S) I − S, so
+/// ∂P/∂F = 2μ I + λ vec(R) vec(R)ᵀ + Lᵀ G L with G = c A⁻¹, c = λ(tr S − 3) − 2μ, and the node
+/// block K_ab = V [2μ (g_a·g_b) I + λ (R g_a)(R g_b)ᵀ + N_aᵀ G N_b], N_a = [g_a]× Rᵀ. As L Lᵀ = 2I,
+/// vec(R) and the three twists Lᵀ v_i (v_i the eigenvectors of A, eigenvalues α_i = σ_j + σ_k)
+/// are eigenvectors of ∂P/∂F with eigenvalues 2μ + 3λ and 2μ + 2c/α_i, the other five 2μ, so the
+/// projection (the 9 × 9 eigenvalue clamp) is G = Σ max(c/α_i, −μ) v_i v_iᵀ.
+/// stress() and stress_derivative() keep the SVD and the column-by-column derivative: the
+/// reference the tests compare the element routines with.
 class CorotatedLinear final : public Material {
  public:
+  /// Newton polar iterations before the SVD takes over (scaled, the iteration needs ~9 even at a
+  /// condition number of 1e16; a tissue element ~5).
+  static constexpr int kPolarIterations = 30;
   explicit CorotatedLinear(Lame lame) : lame_(lame) {}
   double energy_density(const Mat3& F) const override;
   Mat3 stress(const Mat3& F) const override;
   Mat9 stress_derivative(const Mat3& F, bool project) const override;
+  void element(const TetGeometry& geometry, const TetPositions& x, double* energy, Vec12* gradient,
+               Mat12* hessian, bool project) const override;
+  void element_at(const TetGeometry& geometry, const Mat3& F, double* energy, Vec12* gradient, Mat12* hessian,
+                  bool project) const override;
+  void element_lanes(TetLanes& lanes, bool want_gradient) const override;
+  void hessian_lanes(HessianLanes& lanes) const override;
 
  private:
   Lame lame_;
