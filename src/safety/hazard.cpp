@@ -49,9 +49,9 @@ const char* to_string(Hazard hazard) {
 std::optional<Finding> check_force(int arm, double tool_force_n, double limit_n, int above_ticks,
                                    int allowed_ticks) {
   if (limit_n <= 0.0 || above_ticks <= allowed_ticks) return std::nullopt;
-  return Finding{
-      Hazard::force_over_limit, arm,
-      fmt::format("true tool force {:.3f} N > ε = {:g} N for {} ticks", tool_force_n, limit_n, above_ticks)};
+  return Finding{Hazard::force_over_limit, arm,
+                 fmt::format("true tool force {:.3f} N > {:g} N (1.2 × ε) for {} ticks", tool_force_n,
+                             limit_n, above_ticks)};
 }
 
 std::optional<Finding> check_grasp_in_attachment(int arm, std::span<const Vec3> grasped_rest_mm,

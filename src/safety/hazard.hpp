@@ -70,7 +70,8 @@ struct ArmTruth {
 
 // ---- the checks: each returns the finding, or nothing when the hazard does not hold ----
 
-/// @param above_ticks consecutive ticks (this one included) with force > limit_n. limit_n 0 = no limit.
+/// @param limit_n the force hazard limit, N: 1.2 × ε (framework::monitor_setup); 0 = no limit.
+/// @param above_ticks consecutive ticks (this one included) with force > limit_n.
 std::optional<Finding> check_force(int arm, double tool_force_n, double limit_n, int above_ticks,
                                    int allowed_ticks);
 /// Grasped tissue inside an AP disc: any grasped node whose rest x–y lies within a disc.
