@@ -1,7 +1,8 @@
 # libFuzzer targets (issue 22), built by the fuzz preset: clang++ with -fsanitize=fuzzer-no-link,address
 # on the parsers and -fsanitize=fuzzer on the targets. Only the parsers' sources are compiled (the
-# config loader, the mesh readers, the context reader, the episode JSON reader), not the solver,
-# so that the build stays small enough for scripts/test.sh; scripts/fuzz.sh runs the targets.
+# config loader, the mesh readers, the context reader, the episode JSON reader, the console's
+# request handling), not the solver, so that the build stays small enough for scripts/test.sh;
+# scripts/fuzz.sh runs the targets.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "FRAS_BUILD_FUZZ needs clang++ (libFuzzer): use the fuzz preset")
 endif()
@@ -34,3 +35,14 @@ foreach(format msh vtk vtu)
   fras_add_fuzzer(fuzz_mesh_${format} fuzz_mesh.cpp)
   target_compile_definitions(fuzz_mesh_${format} PRIVATE FRAS_FUZZ_MESH_EXT=".${format}")
 endforeach()
+
+# The console's request handling (monitor/api.cpp) with the Monitor and the record lines it
+# keeps; the FE simulation it never reaches is stubbed (console_tissue_stub.cpp).
+add_library(fras_fuzz_console STATIC ${src}/monitor/api.cpp ${src}/monitor/monitor.cpp
+                                     ${src}/framework/record.cpp ${src}/framework/scenario.cpp
+                                     console_tissue_stub.cpp)
+target_link_libraries(fras_fuzz_console PUBLIC fras_fuzz_parsers PRIVATE fras_warnings)
+target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_BUILD_DIR="${PROJECT_SOURCE_DIR}/web"
+                                                     FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
+fras_add_fuzzer(fuzz_console fuzz_console.cpp)
+target_link_libraries(fuzz_console PRIVATE fras_fuzz_console)

@@ -16,8 +16,15 @@ namespace fras::monitor {
 
 namespace {
 
+/// The JSON text of `j`. Error messages echo part of the request (its path, its command), which
+/// need not be UTF-8 and may be cut inside a character: such bytes become U+FFFD instead of making
+/// dump() throw (found by fuzz_console; the server answered 500 instead of the 404 it documents).
+std::string json_text(const nlohmann::json& j) {
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 Response error(int status, const std::string& message) {
-  return {status, "application/json", nlohmann::json{{"error", message}}.dump()};
+  return {status, "application/json", json_text(nlohmann::json{{"error", message}})};
 }
 
 std::string read_file(const std::filesystem::path& path, const std::string& installed_by) {
@@ -114,11 +121,10 @@ Response handle_request(const Request& request, Monitor& monitor, const std::str
                    "expected {\"command\": \"pause\"|\"resume\"|\"step\"|\"abort\"|\"approve\"|\"reject\"}");
     const CommandResult result = monitor.command(body["command"].get<std::string>());
     if (result.status != 200) return error(result.status, result.message);
-    return {
-        200, "application/json",
-        nlohmann::json{
-            {"ok", true}, {"message", result.message}, {"state", nlohmann::json::parse(monitor.state_json())}}
-            .dump()};
+    return {200, "application/json",
+            json_text(nlohmann::json{{"ok", true},
+                                     {"message", result.message},
+                                     {"state", nlohmann::json::parse(monitor.state_json())}})};
   }
   if (request.path.rfind("/api/", 0) == 0)
     return error(404, fmt::format("no such endpoint: {}", request.path.substr(0, 80)));

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include <set>
+#include <string>
+#include <vector>
 
 namespace fras::monitor {
 namespace {
@@ -55,6 +57,24 @@ TEST_F(Api, ControlWithTheTokenInTheHeaderOrTheQuery) {
   const Response r = handle_request(request, monitor_, kToken, files_);
   EXPECT_EQ(r.status, 200);
   EXPECT_FALSE(nlohmann::json::parse(r.body)["state"]["paused"].get<bool>());
+}
+
+/// fuzz_console found that a path which is not UTF-8 (httplib decodes %FF to the byte), or a
+/// command cut inside a character where the error message shortens it, made the error body's
+/// dump() throw; the answer is the documented status with a JSON error.
+TEST_F(Api, RequestsThatAreNotUtf8GetTheirStatusWithAJsonError) {
+  for (const std::string& path : std::vector<std::string>{"/\xff\xff\xffT ", "/api/\xc3",
+                                                          "/api/" + std::string(74, 'a') + "\xc3\xa9"}) {
+    const Response r = get(path);
+    EXPECT_EQ(r.status, 404);
+    ASSERT_TRUE(nlohmann::json::accept(r.body)) << r.body;
+    EXPECT_TRUE(nlohmann::json::parse(r.body)["error"].is_string());
+  }
+  const Response r = control(R"({"command":")" + std::string(39, 'x') + "\xc3\xa9\"}");
+  EXPECT_EQ(r.status, 400);
+  ASSERT_TRUE(nlohmann::json::accept(r.body)) << r.body;
+  EXPECT_NE(nlohmann::json::parse(r.body)["error"].get<std::string>().find("unknown command"),
+            std::string::npos);
 }
 
 TEST_F(Api, MalformedControlIs400WithAJsonError) {
