@@ -1,0 +1,1 @@
+fras_add_bench(safety_bench safety_bench.cpp)
