@@ -23,12 +23,9 @@ limit=(-max_total_time="$seconds")
 [[ -n "$runs" ]] && limit=(-runs="$runs")
 
 run_one() {
-  local t="$1" extra=()
-  # fuzz_console keeps its Monitor across inputs and starts a new one after a request changed it;
-  # libFuzzer's leak check reads each such input as a leak and scans the heap (20 times slower).
-  [[ "$t" == console ]] && extra=(-detect_leaks=0)
+  local t="$1"
   mkdir -p "build/fuzz/work/$t"
-  if build/fuzz/fuzz/"fuzz_$t" "${limit[@]}" "${extra[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if build/fuzz/fuzz/"fuzz_$t" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="build/fuzz/crash-$t-" "build/fuzz/work/$t" "fuzz/corpus/$t" \
       >"build/fuzz/log/$t.log" 2>&1; then
     echo "fuzz: $t ok ($(grep -h 'stat::number_of_executed_units' "build/fuzz/log/$t.log" | awk '{print $2}') inputs)"
