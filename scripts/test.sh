@@ -8,31 +8,36 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 jobs="${FRAS_JOBS:-$(nproc)}"
 start=$(date +%s)
+# Each phase's header carries the seconds since the start, so that a log gives the breakdown
+# (BENCHMARKS.md, "CI time").
+phase() { echo "== $1 (at $(($(date +%s) - start)) s)"; }
 
 bash scripts/setup.sh
 bash scripts/check-format.sh
 
-echo "== release build"
+phase "release build"
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
 # clang-tidy costs about 4.5 CPU minutes (BENCHMARKS.md, "Build layering"); FRAS_TIDY=0 skips it.
 if [[ "${FRAS_TIDY:-1}" != 0 ]]; then
-  echo "== clang-tidy"
+  phase "clang-tidy"
   bash scripts/tidy.sh build/release
 fi
-echo "== release tests"
+phase "release tests"
 ctest --preset release -j "$jobs"
 
-echo "== asan+ubsan build"
+phase "asan+ubsan build"
+# The asan preset builds the unit tests only (target fras_unit_tests, line tables -g1): the fras
+# executable, cli_test, benches and the Python module are built and run by the Release pass alone.
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$jobs"
-echo "== asan+ubsan unit tests"
+phase "asan+ubsan unit tests"
 # Heavy physics suites (names ending in Slow) run in the Release pass only.
 ctest --preset asan -j "$jobs" -E 'Slow\.'
 
 # FRAS_FUZZ=0 skips the bounded fuzzing run.
 if [[ "${FRAS_FUZZ:-1}" != 0 ]]; then
-  echo "== fuzz: each libFuzzer target ${FRAS_FUZZ_SECONDS:-30} s on its seed corpus (scripts/fuzz.sh)"
+  phase "fuzz: each libFuzzer target ${FRAS_FUZZ_SECONDS:-30} s on its seed corpus (scripts/fuzz.sh)"
   FRAS_JOBS="$jobs" bash scripts/fuzz.sh
 fi
 

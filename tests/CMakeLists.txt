@@ -1,9 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test executables of the unit label, all that the asan preset builds (CMakePresets.json): the
+# fras executable and cli_test are built and run by the Release pass only.
+add_custom_target(fras_unit_tests)
+
 # fras_add_test(NAME sources...): one test executable per module folder.
 function(fras_add_test name)
   add_executable(${name} ${ARGN})
+  add_dependencies(fras_unit_tests ${name})
   target_link_libraries(${name} PRIVATE fras::fras fras_allocator fras_warnings GTest::gtest_main GTest::gmock fmt::fmt
                                         nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
