@@ -101,9 +101,9 @@ namespace {
   return true;
 }
 
-/// |ΔX|² of a Newton polar step below which the step's quadratic convergence has left an error
-/// of ~|ΔX|² ≈ 1e-18, under round-off: the iterate is R.
-constexpr double kPolarConverged = 1e-18;
+/// |ΔX|² of a Newton polar step below which the iterate is R to round-off: the step's error is
+/// ~|ΔX|, so the quadratic convergence leaves ~|ΔX|² / (2σ_min) ≈ 1e-16 / (2σ_min).
+constexpr double kPolarConverged = 1e-16;
 /// |ΔX|² below which the steps are unscaled (ζ → 1 there; Higham 1986 §3).
 constexpr double kPolarUnscaled = 1e-4;
 
