@@ -292,6 +292,15 @@ bool is_group(const std::string& prefix) {
 
 void read_map(Config& config, const YAML::Node& node, const std::string& prefix, const std::string& where) {
   for (const auto& item : node) {
+    // A YAML complex key ("? a: b", a mapping or sequence as the key) or a null one has no name;
+    // as<std::string>() would throw YAML::BadConversion (found by fuzz_config).
+    if (!item.first.IsScalar()) {
+      throw InputError(fmt::format("{}:{}: {}expected a setting name as the key, got a {}", where,
+                                   item.first.Mark().line + 1, prefix.empty() ? "" : prefix + ": ",
+                                   item.first.IsMap()        ? "mapping"
+                                   : item.first.IsSequence() ? "sequence"
+                                                             : "null"));
+    }
     const std::string name = item.first.as<std::string>();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     if (const Field* field = find_field(key)) {

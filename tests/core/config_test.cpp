@@ -66,6 +66,20 @@ TEST(Config, UnknownKeyNamesFileAndDottedKey) {
   EXPECT_NE(error.find("tissue.youngs_modulus: unknown key"), std::string::npos) << error;
 }
 
+/// fuzz_config found that a YAML complex key ("? support:", a mapping as the key) threw yaml-cpp's
+/// BadConversion out of load_config (exit 1); a key that is not a name is an InputError naming
+/// the file and line.
+TEST(Config, AKeyThatIsNotANameIsAnInputError) {
+  const auto complex = write_yaml("complex_key", "tissue:\n  size_mm: [100, 120, 5]\n? support:\n");
+  EXPECT_EQ(error_of(complex), complex.string() + ":3: expected a setting name as the key, got a mapping");
+  EXPECT_NE(error_of(write_yaml("sequence_key", "tissue:\n  ? [a, b]\n  : 1\n"))
+                .find(":2: tissue: expected a setting name as the key, got a sequence"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(write_yaml("null_key", "~: 1\n")).find(":1: expected a setting name as the key, got a null"),
+      std::string::npos);
+}
+
 TEST(Config, UnknownTopLevelGroup) {
   EXPECT_NE(error_of(write_yaml("group", "robots: {n: 2}\n")).find("robots: unknown key"), std::string::npos);
 }
