@@ -69,5 +69,14 @@ visible_roi(t) :- visible_roi(t-1).
 % observation); the clingo CLI also prints pull/3 and move/3.
 #show pull_held/2.
 #show move_to_roi/2.
+
+% --- The recovery the plan carries out, for the episode's account of its re-plans (Scenarios B
+% and C of §IV-A): replan_kind(lateral), a lateral move; replan_kind(regrasp), a new grasp after a
+% release (of a grasp the force limit stopped, or of a jaw closed on nothing). released(t): some
+% arm was released before step t.
+released(t) :- release(A,t-1).
+released(t) :- released(t-1).
+#show replan_kind(lateral) : move_to_roi(A,t-1).
+#show replan_kind(regrasp) : grasp_target(A,t-1), released(t-1).
 #show pull(A,B,t-1) : pull_held(A,t-1), in_hand(A,B).
 #show move(A,R,t-1) : move_to_roi(A,t-1), above_roi(R).

@@ -17,8 +17,7 @@ arm(psm1). arm(psm2).
 % The numbers the grasp preference weighs (whole mm), from the context: clearance(B,X), the
 % distance from B to the nearest fixed block, capped; roi_distance(B,X), the distance from B to the
 % block above the ROI; ap_distance_sum(B,X), the paper's objective, the sum of the distinct
-% distances from B to the fixed blocks (written by the reasoner beside the context). A long-lived
-% solver sets them bit by bit instead (asp/reuse.lp).
+% distances from B to the fixed blocks (written by the reasoner beside the context).
 
 % --- Initial state: the fluents at t = 0 are the observation ------------------------------------
 closed_gripper(A,0) :- closed_gripper(A), arm(A).

@@ -9,8 +9,7 @@
 % --- Grasp-point preference (§III-A), over the plan's grasp point ---------------------------------
 % Maximising X is minimising C - X for a constant C: the costs stay non-negative (clasp 5.4's
 % multi-shot optimisation can stall on the negative weights of #maximize), and a plan without a
-% grasp point (a lateral move) costs nothing. asp/reuse.lp writes each level again over the binary
-% digits of the values, for the long-lived solver.
+% grasp point (a lateral move) costs nothing.
 % objective clearance, priority 2: as far from the APs as needed, i.e. maximise min(clearance, cap);
 % cost 255 - clearance. Scenario C's first grasp ignores the APs: this level is off with ignore_aps.
 #minimize { 255-X@2,A,B : target(A,B), clearance(B,X), not ignore_aps, objective = clearance }.
@@ -20,7 +19,7 @@
 % priority 1: as close to the ROI as possible, for a faster exposure.
 #minimize { X@1,A,B : target(A,B), roi_distance(B,X) }.
 % priority 0: equal grasp points are told apart by their grid order, so every run of the same
-% context (clingo CLI, C++ driver, either re-plan mode) returns the same plan.
+% context (clingo CLI, C++ driver, prepared Control or not) returns the same plan.
 #minimize { (J-1)*N+I@0,A : target(A,b(I,J)), grid(N) }.
 
 #program base.

@@ -19,7 +19,6 @@ struct PlanOptions {
   std::string context_path;
   bool explain = false;
   std::string encoding = "fras";
-  std::string replan = reasoner::to_string(reasoner::kDefaultReplanMode);
 };
 
 int run_plan(const CommonOptions& common, const PlanOptions& o) {
@@ -28,8 +27,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   if (!in) throw InputError(fmt::format("{}: cannot read the context file", o.context_path));
   std::stringstream text;
   text << in.rdbuf();
-  reasoner::Reasoner reasoner(config.reasoner, reasoner::encoding_from_string(o.encoding),
-                              reasoner::default_asp_dir(), reasoner::replan_mode_from_string(o.replan));
+  reasoner::Reasoner reasoner(config.reasoner, reasoner::encoding_from_string(o.encoding));
   Plan plan;
   try {
     plan = reasoner.plan_asp(text.str());
@@ -90,8 +88,6 @@ void add_plan_command(CLI::App& app, Handler& handler) {
                     "Print the context in words and each action with its reason");
   command
       ->add_option("--encoding", options->encoding, "Knowledge base: fras (asp/*.lp) or paper (asp/baseline)")
-      ->capture_default_str();
-  command->add_option("--replan", options->replan, "fresh: a new clingo Control per call; reuse: one Control")
       ->capture_default_str();
   command->callback(
       [&handler, common, options] { handler = [common, options] { return run_plan(*common, *options); }; });

@@ -20,7 +20,6 @@ struct PlanBenchCli {
   std::string aps = "10,30,50,70";
   int runs = 25;
   std::string encoding = "fras";
-  std::string replan = reasoner::to_string(reasoner::kDefaultReplanMode);
   std::uint64_t seed = 1;
 };
 
@@ -68,13 +67,11 @@ int run_plan_bench_command(const CommonOptions& common, const PlanBenchCli& o) {
   options.runs = o.runs;
   options.seed = o.seed;
   options.encoding = reasoner::encoding_from_string(o.encoding);
-  options.replan_mode = reasoner::replan_mode_from_string(o.replan);
   options.reasoner = config.reasoner;
   if (!common.json) {
-    fmt::print(
-        "plan-bench: encoding {}, re-plan {}, {} runs per cell, objective {}, deadline {} ms, heap {}\n",
-        o.encoding, o.replan, o.runs, to_string(config.reasoner.objective), config.reasoner.deadline_ms,
-        allocator_name());
+    fmt::print("plan-bench: encoding {}, {} runs per cell, objective {}, deadline {} ms, heap {}\n",
+               o.encoding, o.runs, to_string(config.reasoner.objective), config.reasoner.deadline_ms,
+               allocator_name());
     fmt::print("{:>3} {:>4} {:>18} {:>18} {:>18} {:>6}\n", "N", "f%", "plan ms", "re-plan B ms",
                "re-plan C ms", "cut");
   }
@@ -89,11 +86,8 @@ int run_plan_bench_command(const CommonOptions& common, const PlanBenchCli& o) {
     }
   });
   if (common.json) {
-    nlohmann::json out{{"encoding", o.encoding},
-                       {"replan_mode", o.replan},
-                       {"runs", o.runs},
-                       {"seed", o.seed},
-                       {"rows", nlohmann::json::array()}};
+    nlohmann::json out{
+        {"encoding", o.encoding}, {"runs", o.runs}, {"seed", o.seed}, {"rows", nlohmann::json::array()}};
     for (const auto& r : rows) {
       out["rows"].push_back({{"grid", r.grid},
                              {"aps", r.aps_percent},
@@ -131,7 +125,6 @@ void add_plan_bench_command(CLI::App& app, Handler& handler) {
   command->add_option("--aps", options->aps, "AP percentages f")->capture_default_str();
   command->add_option("--runs", options->runs, "Random contexts per (N, f)")->capture_default_str();
   command->add_option("--encoding", options->encoding, "fras or paper")->capture_default_str();
-  command->add_option("--replan", options->replan, "fresh or reuse")->capture_default_str();
   command->add_option("--seed", options->seed, "Seed of the random ROI and APs")
       ->check(seed_check())
       ->capture_default_str();

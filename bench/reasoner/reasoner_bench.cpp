@@ -1,7 +1,7 @@
 // The task reasoner's planning and re-planning times (issue 4): initial plan for N×N grids,
 // re-plans for Scenarios B (lateral move) and C (release and regrasp), with a fresh clingo
-// Control per call (prepared ahead between plans, or built in the call: Cold) and with one Control
-// reused over the episode. Results: BENCHMARKS.md.
+// Control per call, prepared ahead between plans or built in the call (Cold). Results:
+// BENCHMARKS.md.
 
 #include "core/rng.hpp"
 #include "experiments/plan_bench.hpp"
@@ -15,7 +15,6 @@ namespace {
 
 using fras::reasoner::Encoding;
 using fras::reasoner::Reasoner;
-using fras::reasoner::ReplanMode;
 
 enum class Phase { initial, lateral, regrasp };
 
@@ -28,12 +27,12 @@ fras::Context context_for(int grid, std::uint64_t seed) {
 /// built outside the timing, as in the episode loop.
 /// `ahead`: reasoner.prepare_ahead, the next Control built between plans (outside the timing, as
 /// an episode's motion would hide it); without it each plan builds its Control itself.
-void plan_phase(benchmark::State& state, Phase phase, ReplanMode mode, Encoding encoding, bool ahead = true) {
+void plan_phase(benchmark::State& state, Phase phase, Encoding encoding, bool ahead = true) {
   const int grid = static_cast<int>(state.range(0));
   fras::ReasonerConfig config;
   config.deadline_ms = 60000.0;
   config.prepare_ahead = ahead;
-  Reasoner reasoner(config, encoding, fras::reasoner::default_asp_dir(), mode);
+  Reasoner reasoner(config, encoding);
   std::vector<fras::Context> contexts;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const fras::Context c = context_for(grid, seed);
@@ -67,42 +66,30 @@ void plan_phase(benchmark::State& state, Phase phase, ReplanMode mode, Encoding 
 }
 
 void BM_InitialFresh(benchmark::State& s) {
-  plan_phase(s, Phase::initial, ReplanMode::fresh, Encoding::fras);
-}
-void BM_InitialReuse(benchmark::State& s) {
-  plan_phase(s, Phase::initial, ReplanMode::reuse, Encoding::fras);
+  plan_phase(s, Phase::initial, Encoding::fras);
 }
 void BM_LateralFresh(benchmark::State& s) {
-  plan_phase(s, Phase::lateral, ReplanMode::fresh, Encoding::fras);
-}
-void BM_LateralReuse(benchmark::State& s) {
-  plan_phase(s, Phase::lateral, ReplanMode::reuse, Encoding::fras);
+  plan_phase(s, Phase::lateral, Encoding::fras);
 }
 void BM_RegraspFresh(benchmark::State& s) {
-  plan_phase(s, Phase::regrasp, ReplanMode::fresh, Encoding::fras);
-}
-void BM_RegraspReuse(benchmark::State& s) {
-  plan_phase(s, Phase::regrasp, ReplanMode::reuse, Encoding::fras);
+  plan_phase(s, Phase::regrasp, Encoding::fras);
 }
 void BM_InitialCold(benchmark::State& s) {
-  plan_phase(s, Phase::initial, ReplanMode::fresh, Encoding::fras, false);
+  plan_phase(s, Phase::initial, Encoding::fras, false);
 }
 void BM_LateralCold(benchmark::State& s) {
-  plan_phase(s, Phase::lateral, ReplanMode::fresh, Encoding::fras, false);
+  plan_phase(s, Phase::lateral, Encoding::fras, false);
 }
 void BM_RegraspCold(benchmark::State& s) {
-  plan_phase(s, Phase::regrasp, ReplanMode::fresh, Encoding::fras, false);
+  plan_phase(s, Phase::regrasp, Encoding::fras, false);
 }
 void BM_InitialPaper(benchmark::State& s) {
-  plan_phase(s, Phase::initial, ReplanMode::fresh, Encoding::paper);
+  plan_phase(s, Phase::initial, Encoding::paper);
 }
 
 BENCHMARK(BM_InitialFresh)->Arg(2)->Arg(5)->Arg(7)->Arg(10)->Arg(20)->Arg(30)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_InitialReuse)->Arg(2)->Arg(5)->Arg(7)->Arg(10)->Arg(20)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LateralFresh)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_LateralReuse)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegraspFresh)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_RegraspReuse)->Arg(7)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InitialCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LateralCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegraspCold)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);

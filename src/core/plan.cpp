@@ -22,6 +22,15 @@ const char* to_string(ActionKind kind) {
   return "?";
 }
 
+const char* to_string(ReplanKind kind) {
+  switch (kind) {
+    case ReplanKind::lateral: return "lateral";
+    case ReplanKind::regrasp: return "regrasp";
+    case ReplanKind::other: return "other";
+  }
+  return "?";
+}
+
 std::string action_atom(const Action& action) {
   if (action.block) {
     return fmt::format("{}({},{},{})", to_string(action.kind), arm_name(action.arm),

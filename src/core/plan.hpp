@@ -37,6 +37,11 @@ Arm arm_from_string(const std::string& name);
 /// @throws InputError naming the atom and what was expected.
 Action parse_action(const std::string& atom);
 
+/// The recovery a plan carries out (Scenarios B and C of §IV-A), as the knowledge base shows it
+/// (replan_kind/1 of asp/actions.lp): a lateral move, a new grasp after a release, or neither.
+enum class ReplanKind { lateral, regrasp, other };
+const char* to_string(ReplanKind kind);
+
 enum class PlanStatus {
   found,         ///< a plan to the goal
   goal_reached,  ///< the ROI is already visible: empty plan
@@ -45,12 +50,13 @@ enum class PlanStatus {
 
 struct Plan {
   PlanStatus status = PlanStatus::no_plan;
-  std::vector<Action> actions;           ///< ordered by step
-  std::vector<long long> objective;      ///< clingo cost vector, highest priority first
-  bool optimal = false;                  ///< proven optimal before the deadline
-  std::string reason;                    ///< for no_plan: why; otherwise empty
-  std::vector<std::string> explanation;  ///< context in words, then one line per action
-  std::vector<std::string> atoms;        ///< the answer set's shown atoms
+  std::vector<Action> actions;                 ///< ordered by step
+  std::vector<long long> objective;            ///< clingo cost vector, highest priority first
+  bool optimal = false;                        ///< proven optimal before the deadline
+  std::string reason;                          ///< for no_plan: why; otherwise empty
+  std::vector<std::string> explanation;        ///< context in words, then one line per action
+  std::vector<std::string> atoms;              ///< the answer set's shown atoms
+  ReplanKind replan_kind = ReplanKind::other;  ///< from replan_kind/1 (fras's encoding only)
   double ground_ms = 0.0;
   double solve_ms = 0.0;
   double total_ms = 0.0;

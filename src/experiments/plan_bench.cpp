@@ -104,8 +104,7 @@ std::vector<PlanBenchRow> run_plan_bench(const PlanBenchOptions& options,
           if (p.status == PlanStatus::no_plan) ++row.no_plan;
         };
         // Episode A/B: the initial plan, then the force limit stops its pull.
-        reasoner::Reasoner episode(options.reasoner, options.encoding, reasoner::default_asp_dir(),
-                                   options.replan_mode);
+        reasoner::Reasoner episode(options.reasoner, options.encoding);
         const Plan initial = episode.plan(context);
         tally(initial);
         plan_ms.push_back(initial.total_ms);
@@ -122,8 +121,7 @@ std::vector<PlanBenchRow> run_plan_bench(const PlanBenchOptions& options,
         lateral_ms.push_back(lateral.total_ms);
         if (!lateral.actions.empty() && lateral.actions.front().kind == ActionKind::move) ++row.lateral_moves;
         // Episode C: the first grasp ignores the APs and lands near one; the limit trips at once.
-        reasoner::Reasoner episode_c(options.reasoner, options.encoding, reasoner::default_asp_dir(),
-                                     options.replan_mode);
+        reasoner::Reasoner episode_c(options.reasoner, options.encoding);
         Context first = context;
         first.ignore_aps = true;
         tally(episode_c.plan(first));

@@ -40,7 +40,6 @@ struct PlanBenchOptions {
   int replan_aps_percent = 50;  ///< f at which re-planning is measured (Table I)
   std::uint64_t seed = 1;
   reasoner::Encoding encoding = reasoner::Encoding::fras;
-  reasoner::ReplanMode replan_mode = reasoner::kDefaultReplanMode;
   ReasonerConfig reasoner;
 };
 

@@ -39,15 +39,6 @@ Config scenario_config(Config config, ScenarioKind kind) {
   return config;
 }
 
-const char* to_string(ReplanKind kind) {
-  switch (kind) {
-    case ReplanKind::lateral: return "lateral";
-    case ReplanKind::regrasp: return "regrasp";
-    case ReplanKind::other: return "other";
-  }
-  return "?";
-}
-
 bool EpisodeResult::replanned(ReplanKind kind) const {
   return std::any_of(replans.begin(), replans.end(), [kind](const Replan& r) { return r.kind == kind; });
 }

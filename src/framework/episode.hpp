@@ -28,9 +28,8 @@ ScenarioKind parse_scenario(const std::string& name);
 /// nolimit sets force.limit_n = 0 and puts the safety monitor in shadow mode).
 Config scenario_config(Config config, ScenarioKind kind);
 
-/// Why the reasoner was called again.
-enum class ReplanKind { lateral, regrasp, other };
-const char* to_string(ReplanKind kind);
+/// How a re-plan recovers: the plan's replan_kind (core/plan.hpp), read from the knowledge base.
+using fras::ReplanKind;
 
 struct Replan {
   ReplanKind kind = ReplanKind::other;

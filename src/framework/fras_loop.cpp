@@ -23,17 +23,6 @@
 namespace fras::framework {
 namespace {
 
-/// How a re-plan recovers, read off the new plan (Scenarios B and C of §IV-A).
-ReplanKind classify(const Plan& plan) {
-  if (!plan.actions.empty() && plan.actions.front().kind == ActionKind::move) return ReplanKind::lateral;
-  bool released = false;
-  for (const Action& a : plan.actions) {
-    released = released || a.kind == ActionKind::release;
-    if (released && a.kind == ActionKind::grasp) return ReplanKind::regrasp;
-  }
-  return ReplanKind::other;
-}
-
 /// The block a plan grasps first (or reaches, when it grasps none).
 std::optional<BlockId> chosen_block(const Plan& plan) {
   for (ActionKind kind : {ActionKind::grasp, ActionKind::reach}) {
@@ -84,7 +73,7 @@ EpisodeResult Episode::run() {
         continue;
       }
       if (plan.status == PlanStatus::no_plan) return finish("no plan: " + plan.reason);
-      if (replans > 0) result_.replans.push_back({classify(plan), t_s_, trigger});
+      if (replans > 0) result_.replans.push_back({plan.replan_kind, t_s_, trigger});
       if (replans > config_.reasoner.max_replans) {
         return finish(fmt::format("re-plan limit ({}) reached", config_.reasoner.max_replans));
       }

@@ -35,12 +35,14 @@ std::tuple<int, int, int> preference_key(const ContextView& view, const BlockVie
   return {first, b.roi_distance_mm, ordinal};
 }
 
-std::string reach_reason(const ContextView& view, const BlockView& chosen, Objective objective, Arm arm) {
+std::string reach_reason(const ContextView& view, const BlockView& chosen, Objective objective, Arm arm,
+                         const std::optional<std::vector<BlockId>>& admissible) {
   const BlockView* runner_up = nullptr;
-  for (const BlockView& b : view.blocks) {
-    if (b.id == chosen.id || !view.admissible(b)) continue;
-    if (!runner_up || preference_key(view, b, objective) < preference_key(view, *runner_up, objective)) {
-      runner_up = &b;
+  for (const BlockId id : admissible ? *admissible : std::vector<BlockId>{}) {
+    const BlockView* b = view.find(id);
+    if (!b || id == chosen.id) continue;
+    if (!runner_up || preference_key(view, *b, objective) < preference_key(view, *runner_up, objective)) {
+      runner_up = b;
     }
   }
   auto numbers = [&](const BlockView& b, bool short_form) {
@@ -58,7 +60,7 @@ std::string reach_reason(const ContextView& view, const BlockView& chosen, Objec
   out += numbers(chosen, false);
   if (runner_up) {
     out += fmt::format(" (runner-up {}: {})", block_label(runner_up->id), numbers(*runner_up, true));
-  } else {
+  } else if (admissible) {
     out += " (the only admissible block)";
   }
   return out;
@@ -82,15 +84,6 @@ std::optional<BlockId> ContextView::roi_block() const {
     if (b.above_roi) return b.id;
   }
   return std::nullopt;
-}
-
-bool ContextView::admissible(const BlockView& block) const {
-  if (!block.reachable_by || block.failed) return false;
-  if (block.fixed && !ignore_aps) return false;
-  for (const ArmView& arm : arms) {
-    if (arm.max_height && arm.in_hand == block.id) return false;
-  }
-  return true;
 }
 
 int ap_distance_sum_mm(const ContextView& view, const BlockView& block) {
@@ -174,7 +167,8 @@ std::vector<std::string> describe_context(const ContextView& view) {
   return lines;
 }
 
-void explain(const ContextView& view, Objective objective, Plan& plan) {
+void explain(const ContextView& view, Objective objective, Plan& plan,
+             const std::optional<std::vector<BlockId>>& admissible) {
   plan.explanation = describe_context(view);
   switch (plan.status) {
     case PlanStatus::goal_reached:
@@ -196,7 +190,7 @@ void explain(const ContextView& view, Objective objective, Plan& plan) {
     const std::string label = action.block ? block_label(*action.block) : std::string();
     switch (action.kind) {
       case ActionKind::reach:
-        action.reason = block ? reach_reason(view, *block, objective, action.arm)
+        action.reason = block ? reach_reason(view, *block, objective, action.arm, admissible)
                               : fmt::format("{} reach block {}", arm_name(action.arm), label);
         break;
       case ActionKind::grasp:

@@ -44,9 +44,6 @@ struct ContextView {
 
   const BlockView* find(BlockId id) const;
   std::optional<BlockId> roi_block() const;
-  /// admissible/2 of asp/domain.lp: reachable, not failed, not the grasp the force limit stopped,
-  /// and not fixed unless the APs are ignored.
-  bool admissible(const BlockView& block) const;
 };
 
 /// The view of a Context, with the same numbers context_to_asp renders (clearance capped at
@@ -63,8 +60,11 @@ int ap_distance_sum_mm(const ContextView& view, const BlockView& block);
 
 /// Fills `plan.explanation` (context in words, then one line per action) and each action's
 /// `reason`, e.g. "psm1 reach block (3,5): 42 mm from the nearest attachment point, 11 mm from the
-/// ROI (runner-up (4,5): 38 mm, 9 mm)".
-void explain(const ContextView& view, Objective objective, Plan& plan);
+/// ROI (runner-up (4,5): 38 mm, 9 mm)". `admissible`: the blocks admissible/2 of asp/domain.lp
+/// holds for, as the solver derived them, among which the runner-up is chosen; none given (the
+/// paper's encoding has no such atom): no runner-up is named.
+void explain(const ContextView& view, Objective objective, Plan& plan,
+             const std::optional<std::vector<BlockId>>& admissible = std::nullopt);
 
 /// The context alone in words (the first lines of an explanation).
 std::vector<std::string> describe_context(const ContextView& view);

@@ -17,7 +17,6 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
-#include <unordered_set>
 
 namespace fras::reasoner {
 namespace {
@@ -39,17 +38,12 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI, and
-/// asp/reuse.lp (the observation as externals) only serves the long-lived Control of mode reuse: a
-/// fresh Control would pay for its statements at every plan without grounding them. asp/prepared.lp
-/// (the externals that let the steps be ground before the observation) is loaded on its own.
-std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding,
-                                            ReplanMode mode) {
+/// The knowledge-base files of each encoding, in load order; asp/incmode.lp only drives the CLI.
+/// asp/prepared.lp (the externals that let the steps be ground before the observation) is loaded
+/// on its own.
+std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding) {
   if (encoding == Encoding::paper) return {dir / "baseline" / "paper.lp"};
-  std::vector<std::filesystem::path> files{dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp",
-                                           dir / "goal.lp"};
-  if (mode == ReplanMode::reuse) files.push_back(dir / "reuse.lp");
-  return files;
+  return {dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp", dir / "goal.lp"};
 }
 
 /// Parses the knowledge-base files into statements, each file from `#program base.` on and without
@@ -270,12 +264,23 @@ std::string ap_sum_facts(const ContextView& view) {
 /// Collects the models of one solve call; clingo calls on_model from its solving thread.
 class ModelCollector : public Clingo::SolveEventHandler {
  public:
+  /// `watched`: atoms whose truth in the last model is kept (watched_true()).
+  explicit ModelCollector(std::vector<Clingo::Symbol> watched = {}) : watched_(std::move(watched)) {}
+
   bool on_model(Clingo::Model& model) override {
     std::lock_guard<std::mutex> lock(mutex_);
     symbols_ = model.symbols(Clingo::ShowType::Shown);
     cost_ = model.cost();
+    watched_true_.clear();
+    for (const Clingo::Symbol& atom : watched_) {
+      if (model.contains(atom)) watched_true_.push_back(atom);
+    }
     ++models_;
     return true;
+  }
+  std::vector<Clingo::Symbol> watched_true() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return watched_true_;
   }
   int models() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -294,8 +299,31 @@ class ModelCollector : public Clingo::SolveEventHandler {
   mutable std::mutex mutex_;
   std::vector<Clingo::Symbol> symbols_;
   std::vector<int64_t> cost_;
+  std::vector<Clingo::Symbol> watched_;
+  std::vector<Clingo::Symbol> watched_true_;
   int models_ = 0;
 };
+
+/// The atoms admissible(A,B) of asp/domain.lp that the ground program holds (those that may be
+/// true), for the model to say which are.
+std::vector<Clingo::Symbol> admissible_candidates(const Clingo::Control& ctl) {
+  std::vector<Clingo::Symbol> atoms;
+  const Clingo::SymbolicAtoms symbolic = ctl.symbolic_atoms();
+  for (auto it = symbolic.begin(Clingo::Signature("admissible", 2)); it != symbolic.end(); ++it) {
+    atoms.push_back(it->symbol());
+  }
+  return atoms;
+}
+
+/// The blocks of the true admissible(A,B) atoms.
+std::vector<BlockId> admissible_blocks(const std::vector<Clingo::Symbol>& atoms) {
+  std::vector<BlockId> blocks;
+  blocks.reserve(atoms.size());
+  for (const Clingo::Symbol& atom : atoms) {
+    if (const std::optional<BlockId> b = block_of(atom.arguments()[1])) blocks.push_back(*b);
+  }
+  return blocks;
+}
 
 /// The blocks that fras's actions on an arm's grasp point, on the grasp held since the observation
 /// and on the ROI leave implicit (asp/actions.lp): reach_target(A,T) with target(A,B) is
@@ -347,8 +375,7 @@ std::optional<Action> action_of(Clingo::Symbol s, const ImplicitBlocks& blocks, 
 }
 
 /// The observed arm facts and the two flags of a view as atoms: closed_gripper(A), max_height(A),
-/// moved(A), at(A,B), in_hand(A,B), visible_roi, ignore_aps (facts of a fresh Control, externals
-/// of a reused one).
+/// moved(A), at(A,B), in_hand(A,B), visible_roi, ignore_aps.
 std::vector<Clingo::Symbol> arm_atoms(const ContextView& view) {
   using Clingo::Function;
   std::vector<Clingo::Symbol> atoms;
@@ -460,21 +487,12 @@ Observation observation_of(const ContextView& view, bool with_sums) {
 const char* to_string(Encoding encoding) {
   return encoding == Encoding::fras ? "fras" : "paper";
 }
-const char* to_string(ReplanMode mode) {
-  return mode == ReplanMode::fresh ? "fresh" : "reuse";
-}
 
 Encoding encoding_from_string(const std::string& name) {
   if (name == "fras") return Encoding::fras;
   if (name == "paper") return Encoding::paper;
   throw InputError(fmt::format("--encoding: expected fras or paper, got '{}'", name));
 }
-ReplanMode replan_mode_from_string(const std::string& name) {
-  if (name == "fresh") return ReplanMode::fresh;
-  if (name == "reuse") return ReplanMode::reuse;
-  throw InputError(fmt::format("--replan: expected fresh or reuse, got '{}'", name));
-}
-
 std::filesystem::path default_asp_dir() {
   if (const char* env = std::getenv("FRAS_ASP_DIR"); env && *env) return env;
   if (std::filesystem::exists(std::filesystem::path(FRAS_ASP_BUILD_DIR) / "domain.lp"))
@@ -658,7 +676,6 @@ class Prepared {
 struct Reasoner::Impl {
   ReasonerConfig config;
   Encoding encoding;
-  ReplanMode mode;
   std::unique_ptr<Watchdog> watchdog = std::make_unique<Watchdog>();
   /// The knowledge base, parsed once: adding the statements to a Control costs a third of adding
   /// the text (0.18 against 0.54 ms at every plan, measured), since clingo's parser runs only once.
@@ -668,7 +685,7 @@ struct Reasoner::Impl {
   std::vector<Clingo::AST::Statement> observation;
   /// asp/prepared.lp, parsed once: the externals through which the steps are ground first.
   std::vector<Clingo::AST::Statement> interface;
-  /// The Control of the next plan from an observation (fras, fresh mode, prepare_ahead).
+  /// The Control of the next plan from an observation (fras's encoding, prepare_ahead).
   std::unique_ptr<Prepared> prepared;
 
   void add_kb(Clingo::Control& ctl, bool with_observation, bool with_interface = false) const {
@@ -692,7 +709,7 @@ struct Reasoner::Impl {
     return ctl;
   }
   /// The steps of the longest recovery (release, reach, grasp, pull) within max_horizon: what a
-  /// regrasp grounds at once, and what the reused and the prepared Controls hold.
+  /// plan grounds at once, and what the prepared Control holds.
   int recovery_horizon() const { return std::min(4, config.max_horizon); }
   /// The goal at `horizon` only (query/1) and the fras steps beyond it switched off (blocked/1),
   /// over the steps ground; horizon −1 leaves every goal off and every step blocked.
@@ -725,11 +742,7 @@ struct Reasoner::Impl {
   }
   std::vector<std::string> control_args;
 
-  // reuse mode: the long-lived Control of the episode and what it holds
-  std::unique_ptr<Clingo::Control> control;
-  int control_grid = 0;
-  int grounded_horizon = -1;
-  std::vector<Clingo::Symbol> true_externals;  ///< set true by the previous call
+  int grounded_horizon = -1;  ///< the steps the Control of the running plan holds
 
   std::unique_ptr<Clingo::Control> make_control() const {
     std::vector<const char*> args;
@@ -738,29 +751,14 @@ struct Reasoner::Impl {
                                              [](Clingo::WarningCode, char const*) {});
   }
 
-  /// The steps ground with base and check(0), since each ground call has a fixed cost (clingo
-  /// converts and analyses every statement of the parts it grounds: a second call for a regrasp cost
-  /// 18% of the plan). fras's encoding grounds the steps the observed state needs: 3 with no jaw
-  /// closed (reach, grasp, pull); 4 for a grasp that the force limit stopped with no lateral move
-  /// left or a jaw closed on nothing (release first; the conditions of asp/recovery.lp); else 1
-  /// (a pull or a lateral move). The reused Control grounds the 4 steps of the longest recovery once,
-  /// and so does a Control prepared ahead, before the observation (recovery_horizon()).
-  /// Only a grounding schedule: the horizon still grows one step at a time from 0, the steps beyond
-  /// it switched off by blocked(t), and one more step is ground whenever the horizon passes them.
+  /// The steps ground with base and check(0) when no Control was prepared ahead: those of the
+  /// longest recovery for fras's encoding, whatever the observed state, as the prepared Control
+  /// holds them (each ground call has a fixed cost, so one call grounds all that a plan may need;
+  /// which recovery the state calls for is the knowledge base's to say, asp/recovery.lp). Only a
+  /// grounding schedule: the horizon still grows one step at a time from 0, the steps beyond it
+  /// switched off by blocked(t), and one more step is ground whenever the horizon passes them.
   /// The paper's encoding grows one step at a time from 0 as clingo's incremental mode does.
-  int first_horizon(const ContextView& view) const {
-    if (encoding == Encoding::paper) return 0;
-    if (mode == ReplanMode::reuse) return recovery_horizon();
-    int steps = 3;
-    for (const ArmView& a : view.arms) {
-      if (!a.closed_gripper) continue;
-      steps = 1;
-      if (!a.in_hand) return recovery_horizon();
-      const BlockView* held = view.find(*a.in_hand);
-      if (a.max_height && (a.moved || (held && (held->fixed || held->above_roi)))) return recovery_horizon();
-    }
-    return view.visible_roi ? 0 : std::min(steps, config.max_horizon);
-  }
+  int first_horizon() const { return encoding == Encoding::paper ? 0 : recovery_horizon(); }
   static void add_steps(std::vector<Clingo::Part>& parts, int from, int to) {
     for (int t = from; t <= to; ++t) {
       parts.emplace_back("step", Clingo::SymbolSpan{&step_number(t), 1});
@@ -775,31 +773,6 @@ struct Reasoner::Impl {
       return n;
     }();
     return numbers.at(static_cast<std::size_t>(t));
-  }
-
-  /// Observation atoms for the externals of asp/reuse.lp (reuse mode).
-  static std::vector<Clingo::Symbol> observation_atoms(const ContextView& view) {
-    using Clingo::Function;
-    using Clingo::Number;
-    std::vector<Clingo::Symbol> atoms;
-    atoms.reserve(view.blocks.size() * 12);
-    auto bits = [&atoms](const char* name, Clingo::Symbol block, int value, int nbits) {
-      for (int k = 0; k < nbits; ++k) {
-        if ((value >> k) & 1) atoms.push_back(Function(name, {block, Number(k)}));
-      }
-    };
-    for (const BlockView& b : view.blocks) {
-      const Clingo::Symbol bs = block_symbol(b.id);
-      if (b.reachable_by) atoms.push_back(Function("reachable", {arm_symbol(*b.reachable_by), bs}));
-      if (b.fixed) atoms.push_back(Function("fixed", {bs}));
-      if (b.above_roi) atoms.push_back(Function("above_roi", {bs}));
-      if (b.failed) atoms.push_back(Function("failed", {bs}));
-      if (b.clearance_mm > 0) bits("clearance_bit", bs, b.clearance_mm, 8);
-      if (b.roi_distance_mm > 0) bits("roi_distance_bit", bs, b.roi_distance_mm, 9);
-      if (b.ap_distance_sum_mm > 0) bits("ap_distance_sum_bit", bs, b.ap_distance_sum_mm, 16);
-    }
-    for (const Clingo::Symbol& atom : arm_atoms(view)) atoms.push_back(atom);
-    return atoms;
   }
 
   void check_view(const ContextView& view) const {
@@ -839,66 +812,38 @@ struct Reasoner::Impl {
     const auto start = Clock::now();
     check_view(view);
     Plan plan;
-    const bool reuse = mode == ReplanMode::reuse && encoding == Encoding::fras;
     std::unique_ptr<Clingo::Control> fresh;
-    Clingo::Control* ctl = nullptr;
-    if (reuse) {
-      if (!control || control_grid != view.grid) {
-        control = make_control();
-        control_grid = view.grid;
-        std::string domain = fmt::format("grid({}).\n", view.grid);
-        for (const BlockView& b : view.blocks) domain += fmt::format("block({}).\n", block_term(b.id));
-        const auto g0 = Clock::now();
-        add_kb(*control, false);
-        control->add("base", {}, domain.c_str());
-        grounded_horizon = first_horizon(view);
-        std::vector<Clingo::Part> parts{{"base", {}}, {"reuse", {}}, {"check", {&step_number(0), 1}}};
-        add_steps(parts, 1, grounded_horizon);
-        control->ground(parts);
-        plan.ground_ms += ms_since(g0);
-        true_externals.clear();
-      }
-      ctl = control.get();
-      const std::vector<Clingo::Symbol> atoms = observation_atoms(view);
-      const std::unordered_set<Clingo::Symbol> now(atoms.begin(), atoms.end());
-      for (const Clingo::Symbol& s : true_externals) {
-        if (!now.count(s)) ctl->assign_external(s, Clingo::TruthValue::False);
-      }
-      for (const Clingo::Symbol& s : atoms) ctl->assign_external(s, Clingo::TruthValue::True);
-      true_externals = atoms;
+    const auto g0 = Clock::now();
+    bool ahead = false;  // a Control prepared ahead: check(0) and the steps are ground
+    if (obs) {
+      if (prepared) fresh = prepared->take();
+      ahead = fresh != nullptr;
+      if (!fresh) fresh = observation_control();
     } else {
-      const auto g0 = Clock::now();
-      bool ahead = false;  // a Control prepared ahead: check(0) and the steps are ground
-      if (obs) {
-        if (prepared) fresh = prepared->take();
-        ahead = fresh != nullptr;
-        if (!fresh) fresh = observation_control();
-      } else {
-        fresh = make_control();
-        add_kb(*fresh, false);
-        fresh->add("base", {}, facts ? facts->c_str() : "");
-      }
-      ctl = fresh.get();
-      if (facts && encoding == Encoding::fras && config.objective == Objective::paper &&
-          facts->find("ap_distance_sum(") == std::string::npos) {
-        ctl->add("base", {}, ap_sum_facts(view).c_str());
-      }
-      std::vector<Clingo::Part> parts{{"base", {}}};
-      if (ahead) {
-        grounded_horizon = recovery_horizon();
-      } else {
-        grounded_horizon = first_horizon(view);
-        parts.emplace_back("check", Clingo::SymbolSpan{&step_number(0), 1});
-        add_steps(parts, 1, grounded_horizon);
-      }
-      if (obs) {
-        ctl->ground(parts, [obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
-                                 Clingo::SymbolSpanCallback report) { obs->serve(name, report); });
-      } else {
-        ctl->ground(parts);
-      }
-      plan.ground_ms += ms_since(g0);
+      fresh = make_control();
+      add_kb(*fresh, false);
+      fresh->add("base", {}, facts ? facts->c_str() : "");
     }
+    Clingo::Control* ctl = fresh.get();
+    if (facts && encoding == Encoding::fras && config.objective == Objective::paper &&
+        facts->find("ap_distance_sum(") == std::string::npos) {
+      ctl->add("base", {}, ap_sum_facts(view).c_str());
+    }
+    std::vector<Clingo::Part> parts{{"base", {}}};
+    if (ahead) {
+      grounded_horizon = recovery_horizon();
+    } else {
+      grounded_horizon = first_horizon();
+      parts.emplace_back("check", Clingo::SymbolSpan{&step_number(0), 1});
+      add_steps(parts, 1, grounded_horizon);
+    }
+    if (obs) {
+      ctl->ground(parts, [obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
+                               Clingo::SymbolSpanCallback report) { obs->serve(name, report); });
+    } else {
+      ctl->ground(parts);
+    }
+    plan.ground_ms += ms_since(g0);
 
     // The deadline: the watchdog interrupts the solve running at that moment (or the next one at
     // its start); grounding is not interruptible.
@@ -906,17 +851,19 @@ struct Reasoner::Impl {
                                       std::chrono::duration<double, std::milli>(config.deadline_ms));
     const Watchdog::Armed armed(*watchdog, *ctl, deadline);
 
-    ModelCollector collector;
+    // admissible/2 of fras's encoding, for the explanation's runner-up (the paper's has none).
+    ModelCollector collector(encoding == Encoding::fras ? admissible_candidates(*ctl)
+                                                        : std::vector<Clingo::Symbol>{});
     bool exhausted = false;
     bool timed_out = false;
     int horizon = 0;
     for (horizon = 0; horizon <= config.max_horizon; ++horizon) {
       if (horizon > grounded_horizon) {
-        const auto g0 = Clock::now();
-        std::vector<Clingo::Part> parts;
-        add_steps(parts, horizon, horizon);
-        ctl->ground(parts);
-        plan.ground_ms += ms_since(g0);
+        const auto step_start = Clock::now();
+        std::vector<Clingo::Part> step_parts;
+        add_steps(step_parts, horizon, horizon);
+        ctl->ground(step_parts);
+        plan.ground_ms += ms_since(step_start);
         grounded_horizon = horizon;
       }
       assign_horizon(*ctl, horizon, grounded_horizon);
@@ -963,6 +910,12 @@ struct Reasoner::Impl {
         } else if (!shown_explicit) {
           plan.atoms.push_back(s.to_string());
         }
+        if (name == "replan_kind" && s.arguments().size() == 1 &&
+            s.arguments()[0].type() == Clingo::SymbolType::Function) {
+          const std::string_view kind = s.arguments()[0].name();
+          if (kind == "lateral") plan.replan_kind = ReplanKind::lateral;
+          if (kind == "regrasp") plan.replan_kind = ReplanKind::regrasp;
+        }
         if (name == "no_plan") {
           plan.status = PlanStatus::no_plan;
           plan.reason =
@@ -980,14 +933,15 @@ struct Reasoner::Impl {
         plan.status = plan.actions.empty() ? PlanStatus::goal_reached : PlanStatus::found;
     }
     plan.total_ms = ms_since(start);
-    explain(view, config.objective, plan);
+    std::optional<std::vector<BlockId>> admissible;
+    if (encoding == Encoding::fras) admissible = admissible_blocks(collector.watched_true());
+    explain(view, config.objective, plan, admissible);
     if (prepared && obs) prepared->request(std::move(fresh));
     return plan;
   }
 };
 
-Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesystem::path asp_dir,
-                   ReplanMode mode)
+Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesystem::path asp_dir)
     : impl_(std::make_unique<Impl>()) {
   if (!(config.clearance_cap_mm >= 0.0 && config.clearance_cap_mm <= 255.0)) {
     throw InputError(
@@ -1002,11 +956,10 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   }
   impl_->config = config;
   impl_->encoding = encoding;
-  impl_->mode = encoding == Encoding::paper ? ReplanMode::fresh : mode;
-  const bool ahead = config.prepare_ahead && encoding == Encoding::fras && impl_->mode == ReplanMode::fresh;
+  const bool ahead = config.prepare_ahead && encoding == Encoding::fras;
   {
     const std::lock_guard<std::mutex> lock(clingo_mutex());
-    impl_->kb = parse_kb(kb_files(asp_dir, encoding, impl_->mode));
+    impl_->kb = parse_kb(kb_files(asp_dir, encoding));
     if (ahead) impl_->interface = parse_kb({asp_dir / "prepared.lp"});
     if (encoding == Encoding::fras) {
       const std::string rules = observation_rules();
@@ -1047,9 +1000,6 @@ double Reasoner::last_prepare_ms() const {
 Encoding Reasoner::encoding() const {
   return impl_->encoding;
 }
-ReplanMode Reasoner::mode() const {
-  return impl_->mode;
-}
 
 Plan Reasoner::plan(const Context& context) {
   const std::lock_guard<std::mutex> lock(clingo_mutex());
@@ -1062,7 +1012,6 @@ Plan Reasoner::plan(const Context& context) {
   // from ap_distance_sum/2; the paper's encoding computes them itself).
   const bool sums = impl_->config.objective == Objective::paper && impl_->encoding == Encoding::fras;
   const ContextView view = view_of(context, cap, sums);
-  if (impl_->mode == ReplanMode::reuse) return impl_->run(view, nullptr);
   // The paper's encoding reads the block points (block_point/4): it gets the full rendering.
   if (impl_->encoding == Encoding::paper) {
     const std::string facts = context_to_asp(context, cap);

@@ -16,23 +16,9 @@ namespace fras::reasoner {
 /// (asp/baseline/paper.lp, issue 4 point 6).
 enum class Encoding { fras, paper };
 
-/// How re-plans are solved (issue 4, point 3):
-/// fresh — a new clingo Control per call, the context added as facts, the horizon grown from 0;
-/// reuse — one Control per episode (per grid size): base ground once, step(t) parts kept, the
-///   context set by assigning externals, steps beyond the horizon switched off by blocked(t).
-/// Both give the same plan; the default, fresh, is the faster one measured (BENCHMARKS.md): the
-/// reused program holds externals over every block (the observation, and the distances digit by
-/// digit), several times the atoms of a fresh one holding only the observed facts, and every solve
-/// call pays for them. The paper's encoding always runs fresh (its block positions are not
-/// externals).
-enum class ReplanMode { fresh, reuse };
-inline constexpr ReplanMode kDefaultReplanMode = ReplanMode::fresh;
-
 const char* to_string(Encoding encoding);
-const char* to_string(ReplanMode mode);
-/// @throws InputError for a name other than fras|paper or fresh|reuse.
+/// @throws InputError for a name other than fras or paper.
 Encoding encoding_from_string(const std::string& name);
-ReplanMode replan_mode_from_string(const std::string& name);
 
 /// asp/ of the source tree (FRAS_ASP_BUILD_DIR) or the installed copy (FRAS_ASP_INSTALL_DIR);
 /// the environment variable FRAS_ASP_DIR overrides both.
@@ -57,7 +43,7 @@ class Reasoner {
   /// Loads the knowledge base once. @throws InputError when asp_dir lacks the .lp files or the
   /// config is out of range (clearance_cap_mm in [0, 255], deadline_ms > 0, max_horizon in [1, 64]).
   explicit Reasoner(const ReasonerConfig& config, Encoding encoding = Encoding::fras,
-                    std::filesystem::path asp_dir = default_asp_dir(), ReplanMode mode = kDefaultReplanMode);
+                    std::filesystem::path asp_dir = default_asp_dir());
   ~Reasoner();
   Reasoner(Reasoner&&) noexcept;
   Reasoner& operator=(Reasoner&&) noexcept;
@@ -73,8 +59,8 @@ class Reasoner {
   /// @throws InputError when the facts do not parse or lack grid/1 and block/1.
   Plan plan_asp(const std::string& facts);
 
-  /// Returns once the Control of the next plan is prepared. With reasoner.prepare_ahead (fresh
-  /// re-plan mode, fras's encoding), a Control holding the loaded knowledge base, with check(0) and
+  /// Returns once the Control of the next plan is prepared. With reasoner.prepare_ahead (fras's
+  /// encoding), a Control holding the loaded knowledge base, with check(0) and
   /// the first 4 steps already ground (asp/prepared.lp), is built in a background thread after each
   /// plan, while the arms move; the next plan then grounds only base with the observation and
   /// solves (a plan that finds none ready builds its own). plan-bench calls this before timing a
@@ -84,7 +70,6 @@ class Reasoner {
   double last_prepare_ms() const;
 
   Encoding encoding() const;
-  ReplanMode mode() const;
 
  private:
   struct Impl;

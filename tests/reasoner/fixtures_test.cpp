@@ -59,21 +59,9 @@ TEST(ReasonerFixtures, EveryFixtureHasAnExpectedPlan) {
 }
 
 TEST(ReasonerFixtures, FreshControlGivesTheExpectedPlans) {
-  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   for (const auto& name : fixture_names()) {
     expect_fixture(name, reasoner.plan_asp(read_file(asp_dir() / "tests" / (name + ".lp"))));
-  }
-}
-
-TEST(ReasonerFixtures, ReusedControlGivesTheExpectedPlansInAnyOrder) {
-  // One Control for all fixtures (same grid size where possible): externals must be reset.
-  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
-  auto names = fixture_names();
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const auto& name : names) {
-      expect_fixture(name, reasoner.plan_asp(read_file(asp_dir() / "tests" / (name + ".lp"))));
-    }
-    std::reverse(names.begin(), names.end());
   }
 }
 
@@ -81,8 +69,15 @@ TEST(ReasonerFixtures, RecoveryRulesAreNamedInTheAnswerSet) {
   Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan b = reasoner.plan_asp(read_file(asp_dir() / "tests" / "scenario_b.lp"));
   EXPECT_NE(std::find(b.atoms.begin(), b.atoms.end(), "lateral(psm1,b(2,3))"), b.atoms.end());
+  EXPECT_EQ(b.replan_kind, ReplanKind::lateral);
   const Plan c = reasoner.plan_asp(read_file(asp_dir() / "tests" / "scenario_c.lp"));
   EXPECT_NE(std::find(c.atoms.begin(), c.atoms.end(), "regrasp(psm1)"), c.atoms.end());
+  EXPECT_EQ(c.replan_kind, ReplanKind::regrasp);
+  // replan_kind/1 (asp/actions.lp): a lateral move, a grasp after a release, or neither.
+  EXPECT_EQ(reasoner.plan_asp(read_file(asp_dir() / "tests" / "scenario_a.lp")).replan_kind,
+            ReplanKind::other);
+  EXPECT_EQ(reasoner.plan_asp(read_file(asp_dir() / "tests" / "lateral_done.lp")).replan_kind,
+            ReplanKind::regrasp);
   ASSERT_FALSE(c.actions.empty());
   EXPECT_NE(c.actions.front().reason.find("close to an attachment point"), std::string::npos)
       << c.actions.front().reason;

@@ -82,8 +82,10 @@ TEST(Reasoner, GoalReachedGivesTheEmptyPlan) {
 TEST(Reasoner, UnsatisfiableContextIsReportedNotHung) {
   Context c = random_context(5, 0.3, 4);
   for (BlockFacts& b : c.blocks) b.reachable_by.reset();
-  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
-    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), mode);
+  for (bool ahead : {true, false}) {
+    ReasonerConfig config = testing::test_config();
+    config.prepare_ahead = ahead;
+    Reasoner reasoner(config, Encoding::fras, asp_dir());
     const Plan plan = reasoner.plan(c);
     EXPECT_EQ(plan.status, PlanStatus::no_plan);
     EXPECT_NE(plan.reason.find("no admissible grasp"), std::string::npos) << plan.reason;
@@ -102,21 +104,23 @@ TEST(Reasoner, HeldGraspIsUsedWhenNoOtherBlockIsAdmissible) {
     if (!b.fixed && !b.above_roi && b.reachable_by) held = b.id;
   }
   ASSERT_GT(held.i, 0);
-  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
+  for (bool ahead : {true, false}) {
     Context pulling = stopped_grasp_context(c, held, *c.block(held).reachable_by);
     for (BlockFacts& b : pulling.blocks) {
       if (b.id != held) b.reachable_by.reset();
     }
     Context stopped = pulling;
     pulling.arms[arm_index(*c.block(held).reachable_by)].max_height = false;
-    Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir(), mode);
+    ReasonerConfig config = testing::test_config();
+    config.prepare_ahead = ahead;
+    Reasoner reasoner(config, Encoding::fras, asp_dir());
     const Plan pull = reasoner.plan(pulling);
-    ASSERT_EQ(pull.status, PlanStatus::found) << to_string(mode) << ": " << pull.reason;
+    ASSERT_EQ(pull.status, PlanStatus::found) << ahead << ": " << pull.reason;
     EXPECT_EQ(action_atoms(pull),
               std::vector<std::string>{
                   fmt::format("pull({},{},0)", arm_name(*c.block(held).reachable_by), block_term(held))});
     const Plan move = reasoner.plan(stopped);
-    ASSERT_EQ(move.status, PlanStatus::found) << to_string(mode) << ": " << move.reason;
+    ASSERT_EQ(move.status, PlanStatus::found) << ahead << ": " << move.reason;
     ASSERT_EQ(move.actions.size(), 1u);
     EXPECT_EQ(move.actions[0].kind, ActionKind::move);
     EXPECT_NE(std::find(move.atoms.begin(), move.atoms.end(),
@@ -144,8 +148,9 @@ TEST(Reasoner, DeadlineIsRespected) {
   const Context c = random_context(20, 0.3, 6);
   ReasonerConfig config;
   config.deadline_ms = 1e-3;  // passes during grounding: no solve may start
-  for (ReplanMode mode : {ReplanMode::fresh, ReplanMode::reuse}) {
-    Reasoner reasoner(config, Encoding::fras, asp_dir(), mode);
+  for (bool ahead : {true, false}) {
+    config.prepare_ahead = ahead;
+    Reasoner reasoner(config, Encoding::fras, asp_dir());
     const Plan plan = reasoner.plan(c);
     EXPECT_EQ(plan.status, PlanStatus::no_plan);
     EXPECT_FALSE(plan.optimal);
@@ -153,14 +158,14 @@ TEST(Reasoner, DeadlineIsRespected) {
   }
 }
 
-TEST(Reasoner, ExternalsAreResetBetweenCalls) {
-  // A reused Control that saw a stopped grasp, a failed block and Scenario C must plan the
-  // initial context exactly as a fresh Reasoner does.
+TEST(Reasoner, EarlierPlansLeaveNoTrace) {
+  // A Reasoner that planned a stopped grasp, a failed block and Scenario C (on Controls prepared
+  // ahead) must plan the initial context exactly as a new Reasoner does.
   const Context c = random_context(7, 0.5, 7);
-  Reasoner fresh(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
+  Reasoner fresh(testing::test_config(), Encoding::fras, asp_dir());
   const Plan expected = fresh.plan(c);
   ASSERT_EQ(expected.status, PlanStatus::found);
-  Reasoner reused(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
+  Reasoner reused(testing::test_config(), Encoding::fras, asp_dir());
   Context noisy = stopped_grasp_context(c, *expected.actions[0].block, expected.actions[0].arm);
   noisy.block(*expected.actions[0].block).failed = true;
   noisy.ignore_aps = true;
@@ -242,25 +247,6 @@ TEST(Reasoner, ReasonerEndsWhilePreparingAhead) {
   }
 }
 
-TEST(Reasoner, FreshAndReusedControlsAgreeOnEpisodes) {
-  for (std::uint64_t seed = 20; seed < 26; ++seed) {
-    const Context c = random_context(6 + static_cast<int>(seed % 3), 0.5, seed);
-    Reasoner fresh(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::fresh);
-    Reasoner reused(testing::test_config(), Encoding::fras, asp_dir(), ReplanMode::reuse);
-    const Plan a = fresh.plan(c);
-    EXPECT_EQ(action_atoms(reused.plan(c)), action_atoms(a));
-    ASSERT_EQ(a.status, PlanStatus::found);
-    const Context b = stopped_grasp_context(c, *a.actions[0].block, a.actions[0].arm);
-    EXPECT_EQ(action_atoms(reused.plan(b)), action_atoms(fresh.plan(b))) << seed;
-    const BlockId near_ap = *experiments::nearest_fixed_to_roi(c);
-    Context cc = stopped_grasp_context(c, near_ap, *c.block(near_ap).reachable_by);
-    cc.block(near_ap).failed = true;
-    const Plan fc = fresh.plan(cc);
-    EXPECT_EQ(fc.actions.size(), 4u);
-    EXPECT_EQ(action_atoms(reused.plan(cc)), action_atoms(fc)) << seed;
-  }
-}
-
 TEST(Reasoner, SameSeedSameResult) {
   const Context a = random_context(8, 0.3, 42);
   const Context b = random_context(8, 0.3, 42);
@@ -331,6 +317,33 @@ TEST(Reasoner, ExplanationGivesContextAndReasons) {
   EXPECT_NE(reach.find("from the ROI"), std::string::npos) << reach;
   EXPECT_NE(reach.find("runner-up"), std::string::npos) << reach;
   for (const Action& a : plan.actions) EXPECT_FALSE(a.reason.empty());
+}
+
+TEST(Reasoner, ReplanKindAndAdmissibleBlocksAreTheSolvers) {
+  // The re-plan kind is replan_kind/1 and the runner-up is chosen among the admissible/2 atoms of
+  // the answer set (asp/), not re-derived from the context.
+  const Context c = random_context(7, 0.5, 21);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
+  const Plan initial = reasoner.plan(c);
+  ASSERT_EQ(initial.status, PlanStatus::found);
+  EXPECT_EQ(initial.replan_kind, ReplanKind::other);
+  // A jaw closed on nothing is opened and the tissue grasped anew: a re-grasp.
+  Context empty_jaw = c;
+  empty_jaw.arms[arm_index(initial.actions[0].arm)].closed_gripper = true;
+  const Plan regrasp = reasoner.plan(empty_jaw);
+  ASSERT_EQ(regrasp.status, PlanStatus::found);
+  EXPECT_EQ(regrasp.actions.front().kind, ActionKind::release);
+  EXPECT_EQ(regrasp.replan_kind, ReplanKind::regrasp);
+  // One admissible block left: the reach says so.
+  Context alone = c;
+  for (BlockFacts& b : alone.blocks) {
+    if (b.id != *initial.actions[0].block) b.reachable_by.reset();
+  }
+  const Plan only = reasoner.plan(alone);
+  ASSERT_EQ(only.status, PlanStatus::found);
+  EXPECT_NE(only.actions[0].reason.find("(the only admissible block)"), std::string::npos)
+      << only.actions[0].reason;
+  EXPECT_EQ(only.actions[0].reason.find("runner-up"), std::string::npos) << only.actions[0].reason;
 }
 
 TEST(Reasoner, ExportedContextPlansLikeTheContext) {
