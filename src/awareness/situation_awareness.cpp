@@ -249,18 +249,17 @@ std::optional<std::string> SituationAwareness::action_failure(const TissueObserv
                      force, start);
 }
 
-void SituationAwareness::note_action_start(const Action& /*action*/) {
+void SituationAwareness::note_action_start() {
   move_start_force_n_ = -1.0;
 }
 
-void SituationAwareness::note_grasp(Arm arm, const Context& after, std::optional<BlockId> target,
-                                    bool captured) {
+void SituationAwareness::note_grasp(Arm arm, BlockId block, bool captured) {
   ignore_aps_ = false;  // Scenario C ignores the APs for the first grasp only
   if (!captured) {
-    if (target) note_failed(*target);
+    note_failed(block);
     return;
   }
-  grasped_block_[arm_index(arm)] = target ? target : after.arms[arm_index(arm)].at;
+  grasped_block_[arm_index(arm)] = block;
 }
 
 void SituationAwareness::note_release(Arm arm, std::optional<BlockId> target) {

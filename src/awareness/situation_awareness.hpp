@@ -84,9 +84,11 @@ class SituationAwareness {
   std::optional<std::string> action_failure(const TissueObservation& observation, const Action& action,
                                             double lift_mm);
 
-  /// Events the context must remember (see the header comment).
-  void note_action_start(const Action& action);
-  void note_grasp(Arm arm, const Context& after, std::optional<BlockId> target, bool captured);
+  /// Events the context must remember (see the header comment). note_action_start: a new action
+  /// starts (the lateral move's guard reads its start force afresh); note_grasp: the grasp of
+  /// `block` closed on tissue (`captured`) or on nothing (the block is then failed/1).
+  void note_action_start();
+  void note_grasp(Arm arm, BlockId block, bool captured);
   void note_release(Arm arm, std::optional<BlockId> target);
   void note_completed_without_exposure(Arm arm);
   void note_moved(Arm arm);

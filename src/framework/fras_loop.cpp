@@ -147,7 +147,7 @@ std::optional<std::string> Episode::execute(const Action& action) {
                                           config_.motion, world_.tissue_top_z_mm());
   const double start_z = robot.tip_mm[arm].z();
   observer_->on_action_start(t_s_, action, primitive->final_tip_mm());
-  awareness_.note_action_start(action);
+  awareness_.note_action_start();
   if (action.kind == ActionKind::release) {
     awareness_.note_release(action.arm, action.block);
     world_.release(action.arm);
@@ -225,7 +225,7 @@ std::optional<std::string> Episode::execute(const Action& action) {
   if (action.kind == ActionKind::move) awareness_.note_moved(action.arm);
   if (!failure && action.kind == ActionKind::grasp) {
     const bool captured = world_.grasp(action.arm) > 0;
-    awareness_.note_grasp(action.arm, sense(), action.block, captured);
+    awareness_.note_grasp(action.arm, *action.block, captured);  // a grasp names its block (core/plan.hpp)
     if (!captured) failure = "grasp captured no tissue";
   }
   if (!failure) failure = missing_effect(action, sense());

@@ -151,7 +151,7 @@ TEST(SituationAwareness, GraspedBlockStaysInHandWhereverTheTissueIsCarried) {
   RobotState r = parked();
   r.tip_mm[0] = Vec3(20.0, 24.0, 5.0);  // at block (4,4)'s point
   r.jaw_deg[0] = 10.0;
-  sa.note_grasp(Arm::psm1, sa.compute_fluents(o, r), BlockId{4, 4}, true);
+  sa.note_grasp(Arm::psm1, BlockId{4, 4}, true);
   // The grasp lifts the block's tissue 20 mm and carries it 25 mm toward the ROI.
   for (Vec3& p : o.top_points_mm) {
     if (p.isApprox(Vec3(20.0, 24.0, 5.0))) p = Vec3(-5.0, 24.0, 25.0);
@@ -293,7 +293,7 @@ TEST(SituationAwareness, RemembersForceStopsMovesFailedGraspsAndTheFirstGraspOfS
   SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
   sa.set_ignore_aps_until_first_grasp(true);
   EXPECT_TRUE(sa.compute_fluents(o, parked()).ignore_aps);
-  sa.note_grasp(Arm::psm2, sa.compute_fluents(o, parked()), BlockId{2, 2}, false);  // captured nothing
+  sa.note_grasp(Arm::psm2, BlockId{2, 2}, false);  // captured nothing
   Context c = sa.compute_fluents(o, parked());
   EXPECT_FALSE(c.ignore_aps);
   EXPECT_TRUE(c.block({2, 2}).failed);
@@ -309,7 +309,7 @@ TEST(SituationAwareness, RemembersForceStopsMovesFailedGraspsAndTheFirstGraspOfS
   Action move;
   move.kind = ActionKind::move;
   move.block = BlockId{3, 3};
-  sa.note_action_start(move);
+  sa.note_action_start();
   o.tool_force_n = {0.6, 0.0};
   EXPECT_FALSE(sa.action_failure(o, move, 0.0));
   o.tool_force_n = {0.64, 0.0};
