@@ -110,7 +110,8 @@ fi
 # git-ignored tests/browser/node_modules, at the version tests/browser/package.json pins.
 browser="${root}/tests/browser"
 want="$(sed -n 's/.*"puppeteer-core": *"\([^"]*\)".*/\1/p' "${browser}/package.json")"
-have="$(sed -n 's/^ *"version": *"\([^"]*\)".*/\1/p' "${browser}/node_modules/puppeteer-core/package.json" 2>/dev/null | head -n1)"
+# (no node_modules yet, as on a fresh clone: sed fails, which must not end the script under pipefail)
+have="$(sed -n 's/^ *"version": *"\([^"]*\)".*/\1/p' "${browser}/node_modules/puppeteer-core/package.json" 2>/dev/null | head -n1 || true)"
 if [[ "$have" != "$want" ]]; then
   echo "setup: installing puppeteer-core ${want} into tests/browser/node_modules (npm)"
   (cd "$browser" && npm install --no-package-lock --no-audit --no-fund --loglevel=error >/dev/null)
