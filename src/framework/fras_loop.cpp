@@ -340,7 +340,8 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
 EpisodeResult Episode::finish(const std::string& end_reason) {
   const Context final_context = sense();
   result_.visibility = final_context.visibility;
-  result_.visible = final_context.visibility >= config_.awareness.visibility_threshold;
+  // Success is what situation awareness says (visible above δ, Alg. 1), not a second reading of δ.
+  result_.visible = final_context.visible_roi;
   result_.end_reason = end_reason;
   const safety::MonitorSummary& safety = monitor_->summary();
   result_.safety_violations = safety.violations;
