@@ -1,4 +1,9 @@
-# The paper's standard setup (DESIGN.md domain table; §IV). Units are in the key names.
+# The paper-reproduction profile (§IV-A of the paper; EXPERIMENTS.md, "Two profiles"): the paper's
+# strategy and every value it states (tissue 100 × 120 × 5 mm, E = 3 kPa, ν = 0.45, N = 7, ε = 0.5 N
+# on the force applied to the tissue, δ = 70 %, h = 50 mm, grasp capture 5 mm, the ROI placed at
+# random as close to the APs as the discs allow). What the paper leaves open is chosen on the
+# calibration seeds 1001 onwards (scripts/study.sh), marked "calibrated" below; the rest is fras's
+# default. configs/robust.yaml is fras's own strategy.
 seed: 1
 tissue:
   size_mm: [100, 120, 5]     # x × y × z (§IV)
@@ -6,7 +11,7 @@ tissue:
   layers: 2                  # element layers through the thickness
   mesh: ""                   # patient-specific tetrahedral mesh (.msh, .vtk, .vtu); "" = box
   max_nodes: 50000           # larger meshes are refused (element_mm 1 gives 36 663 nodes)
-  material: stvk             # stvk | neo_hookean | corotated (§IV: St Venant–Kirchhoff)
+  material: corotated        # calibrated: §IV names StVK, whose stiffening at large stretch gives 55 N without a force limit (paper: 1.25 N); corotated is SOFA's usual tissue element (TetrahedronFEMForceField, method "large")
   young_modulus_kpa: 3.0     # §IV
   poisson_ratio: 0.45        # §IV
   density_kg_m3: 1000
@@ -19,7 +24,7 @@ attachments:
   spring_stiffness_n_m: 1000 # spring: one AP disc's stiffness, N/m, shared equally by its nodes
 roi:
   margin_mm: 15              # ROI at least this far inside the tissue edges
-  attachment_clearance_mm: 10 # ...and this far from every AP disc edge (0 = just outside)
+  attachment_clearance_mm: 0  # the paper: pROI and Pf drawn at random, so the ROI may lie just outside an AP disc
 awareness:
   grid: 7                    # N (§IV-A)
   visibility_threshold: 0.7  # δ (§IV)
@@ -43,7 +48,7 @@ motion:
   jaw_time_s: 0.5
   stop_at_exposure: false    # true: stop pulling once the ROI is visible (paper: pull on to h)
 reasoner:
-  objective: clearance       # clearance | paper
+  objective: clearance       # §III-A "maximizes the distance from known APs, while minimizing the distance from ROI", read as: far enough (cap) first, then nearest the ROI; the literal sum of distances (paper) grasps corners far from the ROI (EXPERIMENTS.md)
   clearance_cap_mm: 15       # "far enough" from the APs (≈ one block at N = 7; see EXPERIMENTS.md)
   deadline_ms: 1000
   max_replans: 5

@@ -16,7 +16,7 @@ namespace fras::python {
 namespace py = pybind11;
 
 /// load_config(path, overrides): `config` is a path (str or os.PathLike) or None (the built-in
-/// defaults, equal to configs/paper.yaml); `overrides` is None, a mapping {"dotted.key": value}
+/// defaults, equal to configs/robust.yaml); `overrides` is None, a mapping {"dotted.key": value}
 /// (bool → true/false, list/tuple → a YAML flow list, other values by str()) or a sequence of
 /// "key=value" strings as `fras --set` takes them.
 /// @throws InputError (ValueError in Python) as load_config, or for an override of another type.

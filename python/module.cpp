@@ -110,7 +110,7 @@ PYBIND11_MODULE(_fras, m) {
 
 scenario: "standard", "ignore_aps" or "nolimit" (§IV-A).
 seed: the environment's seed (int >= 0); None = the config's seed.
-config: a YAML config path; None = the built-in defaults (equal to configs/paper.yaml).
+config: a YAML config path; None = the built-in defaults (equal to configs/robust.yaml).
 overrides: {"dotted.key": value} or ["key=value", ...], as `--set`.
 force_curve: also return "force_curve", [[lift_mm, tool_force_N], ...] at every pull tick.
 

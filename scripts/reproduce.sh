@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Reproduces the paper's §IV with fras (EXPERIMENTS.md): 100 episodes each of standard,
-# ignore_aps and nolimit at N = 7, ε = 0.5 N, δ = 70% on the same seeds, Table I with
-# `fras plan-bench` for both encodings, and the figures (gnuplot PNGs) made from the JSON.
-# Usage: bash scripts/reproduce.sh [OUT_DIR]   (default out/reproduce; figures in docs/figures)
+# Reproduces the paper's §IV with fras (EXPERIMENTS.md): for each profile (configs/paper.yaml, the
+# paper's strategy; configs/robust.yaml, fras's own) 100 episodes each of standard, ignore_aps and
+# nolimit at N = 7, ε = 0.5 N, δ = 70% on the same seeds (1–100), Table I with `fras plan-bench` for
+# both encodings, and the figures (gnuplot PNGs) made from the JSON.
+# Usage: bash scripts/reproduce.sh [OUT_DIR]   (default out/reproduce, one folder per profile;
+# figures in docs/figures). FRAS_PROFILES="paper robust" chooses the profiles.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -25,9 +27,13 @@ timed() {  # timed NAME COMMAND...: runs it, keeps stdout in $out/NAME.txt and t
 }
 
 total_start=$(date +%s)
-for scenario in standard ignore_aps nolimit; do
-  timed "campaign_$scenario" "$fras" campaign --scenario "$scenario" --episodes "$episodes" --seed0 1 \
-    --jobs "$jobs" --out "$out/episodes_$scenario.jsonl" --json
+profiles="${FRAS_PROFILES:-paper robust}"
+for profile in $profiles; do
+  mkdir -p "$out/$profile"
+  for scenario in standard ignore_aps nolimit; do
+    timed "$profile/campaign_$scenario" "$fras" campaign --config "configs/$profile.yaml" --scenario "$scenario" \
+      --episodes "$episodes" --seed0 1 --jobs "$jobs" --out "$out/$profile/episodes_$scenario.jsonl" --json
+  done
 done
 timed plan_bench_fras "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" --encoding fras --json
 # The paper's encoding on its own decision problem (objective paper); a 10 x 10 plan takes seconds,
@@ -36,8 +42,12 @@ timed plan_bench_paper "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "
   --encoding paper --set reasoner.objective=paper --set reasoner.deadline_ms=60000 --json
 echo "== total: $(( $(date +%s) - total_start )) s" | tee "$out/total.time"
 
-python3 scripts/figures/extract.py "$out"
-for plot in scripts/figures/*.gp; do
-  gnuplot -e "data='$out'; outdir='docs/figures'" "$plot"
+for profile in $profiles; do
+  python3 scripts/figures/extract.py "$out/$profile"
+  for plot in scripts/figures/force.gp scripts/figures/visibility.gp; do
+    gnuplot -e "data='$out/$profile'; outdir='docs/figures'; profile='$profile'" "$plot"
+  done
 done
+python3 scripts/figures/extract.py "$out"
+gnuplot -e "data='$out'; outdir='docs/figures'" scripts/figures/planning.gp
 echo "figures written to docs/figures"

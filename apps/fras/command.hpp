@@ -47,7 +47,8 @@ void add_monitor_command(CLI::App& app, Handler& handler);
 /// into a std::uint64_t as 2^64 − 1 (issue 22).
 CLI::Validator seed_check();
 
-/// The default config file: configs/paper.yaml in the source tree or the installed copy.
+/// The default config file: configs/robust.yaml (fras's own strategy, the built-in defaults) in the source
+/// tree or the installed copy.
 std::string default_config_path();
 
 }  // namespace fras::cli

@@ -37,10 +37,10 @@ CLI::Validator seed_check() {
 }
 
 std::string default_config_path() {
-  for (const char* candidate : {"configs/paper.yaml", FRAS_CONFIG_INSTALL_PATH}) {
+  for (const char* candidate : {"configs/robust.yaml", FRAS_CONFIG_INSTALL_PATH}) {
     if (std::filesystem::exists(candidate)) return candidate;
   }
-  return "configs/paper.yaml";
+  return "configs/robust.yaml";
 }
 
 }  // namespace fras::cli

@@ -1,5 +1,5 @@
 // The safety monitor's cost per control tick (issue 22: at most 2 % of a tick), on the paper's
-// world (configs/paper.yaml, seed 1's environment, solver.threads = 1) with PSM1 holding the tissue
+// world (configs/robust.yaml, seed 1's environment, solver.threads = 1) with PSM1 holding the tissue
 // at the centre of its top surface, lifted 10 mm. Each iteration is one control tick moving the
 // tip 0.5 mm (up and down in turn, so the state stays put):
 //   BM_Tick             the tick without the monitor (both PSMs advance, the FE solve);
@@ -41,7 +41,7 @@ struct Field {
   bool up = true;
 
   Field() {
-    config = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml", {"solver.threads=1"});
+    config = load_config(FRAS_SOURCE_DIR "/configs/robust.yaml", {"solver.threads=1"});
     environment = framework::make_environment(config, 1);
     world = std::make_unique<framework::World>(config, environment);
     // Bring PSM1's tip to the top of the tissue's centre at the loop's speed, grasp, lift.

@@ -43,7 +43,7 @@ def run_baseline(env, seed, attempts=3):
 
 def run_fras(env, seed, max_replans=5):
     """The FRAS loop: plan, run the plan until an action fails, re-plan (at most max_replans
-    times, reasoner.max_replans of configs/paper.yaml, as `fras run` stops)."""
+    times, reasoner.max_replans of configs/robust.yaml, as `fras run` stops)."""
     env.reset(seed=seed)
     trips = 0
     for replans in range(max_replans + 2):

@@ -70,7 +70,7 @@ class RetractionEnv(_RetractionEnv):
     ``env = RetractionEnv(config=None, overrides=None, scenario="standard", reward=None,
     force_penalty=0.5, max_steps=100, max_episode_s=600.0)``
 
-    - ``config``: YAML path; None = the built-in defaults (equal to configs/paper.yaml).
+    - ``config``: YAML path; None = the built-in defaults (equal to configs/robust.yaml).
     - ``overrides``: {"dotted.key": value} or ["key=value", ...], as ``fras --set``.
     - ``scenario``: "standard", "ignore_aps" or "nolimit" (§IV-A).
     - ``reward``: None for the default below, or a callable

@@ -1,7 +1,7 @@
 # Tool force against lift height, one panel per scenario, with the force limit ε.
 set terminal pngcairo size 1500,450 font ",11"
-set output outdir.'/force_vs_lift.png'
-set multiplot layout 1,3 title "Tool force during pulls (each line one episode)"
+set output outdir.'/force_vs_lift_'.profile.'.png'
+set multiplot layout 1,3 title "Tool force during pulls, configs/".profile.".yaml (each line one episode)" noenhanced
 eps = 0.5
 set xlabel "lift above grasp height [mm]"
 set ylabel "tool force [N]"

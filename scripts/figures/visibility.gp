@@ -1,7 +1,7 @@
 # Histogram of the final ROI visibility per scenario, with δ.
 set terminal pngcairo size 900,500 font ",11"
-set output outdir.'/visibility_histogram.png'
-set title "Final ROI visibility per scenario (same seeds)"
+set output outdir.'/visibility_histogram_'.profile.'.png'
+set title "Final ROI visibility per scenario, configs/".profile.".yaml (same seeds)" noenhanced
 set xlabel "visibility [%]"
 set ylabel "episodes"
 set grid ytics

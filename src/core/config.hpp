@@ -1,6 +1,8 @@
 #pragma once
-/// Every setting of fras, grouped as in configs/paper.yaml. Defaults are the paper's values
-/// (DESIGN.md, domain table); units are in the names. Loaded and validated by load_config().
+/// Every setting of fras, grouped as in configs/robust.yaml. Defaults are fras's own strategy: the
+/// paper's values where it states one (DESIGN.md, domain table), fras's choices elsewhere;
+/// configs/paper.yaml is the paper-reproduction profile. Units are in the names. Loaded and
+/// validated by load_config().
 
 #include <array>
 #include <cstdint>
@@ -192,7 +194,7 @@ struct Config {
 };
 
 /// Loads a YAML config, applies `key=value` overrides (dotted keys), validates everything.
-/// An empty path means the built-in defaults (equal to configs/paper.yaml).
+/// An empty path means the built-in defaults (equal to configs/robust.yaml).
 /// @throws InputError one line naming the file, the dotted key and the allowed range.
 Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 

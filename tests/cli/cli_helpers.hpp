@@ -25,7 +25,7 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
-/// Runs `fras <args>` in the source tree (so configs/paper.yaml is found).
+/// Runs `fras <args>` in the source tree (so configs/robust.yaml is found).
 inline CliResult run_cli(const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();

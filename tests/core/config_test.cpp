@@ -24,15 +24,31 @@ std::string error_of(const std::filesystem::path& path, const std::vector<std::s
   return "";
 }
 
-TEST(Config, PaperFileEqualsBuiltInDefaults) {
+TEST(Config, RobustFileEqualsBuiltInDefaults) {
+  const Config robust = load_config(FRAS_SOURCE_DIR "/configs/robust.yaml");
+  EXPECT_EQ(dump_config(robust), dump_config(Config{}));
+}
+
+/// The paper profile as overrides of the built-in defaults.
+const std::vector<std::string> kPaperProfileKeys{
+    "roi.attachment_clearance_mm=0",
+    "tissue.material=corotated",
+};
+
+/// The keys in which the paper profile differs from fras's own strategy (EXPERIMENTS.md, "Two
+/// profiles"): a changed default shows up here as an unexpected difference.
+TEST(Config, PaperProfileKeepsThePapersValuesAndDiffersOnlyInItsListedKeys) {
   const Config paper = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml");
-  EXPECT_EQ(dump_config(paper), dump_config(Config{}));
-  EXPECT_DOUBLE_EQ(paper.tissue.young_modulus_kpa, 3.0);
-  EXPECT_DOUBLE_EQ(paper.tissue.poisson_ratio, 0.45);
-  EXPECT_EQ(paper.awareness.grid, 7);
-  EXPECT_DOUBLE_EQ(paper.awareness.visibility_threshold, 0.7);
-  EXPECT_DOUBLE_EQ(paper.force.limit_n, 0.5);
-  EXPECT_DOUBLE_EQ(paper.motion.pull_height_mm, 50.0);
+  for (const Config& c : {paper, Config{}}) {  // §IV: both profiles share the paper's stated values
+    EXPECT_DOUBLE_EQ(c.tissue.young_modulus_kpa, 3.0);
+    EXPECT_DOUBLE_EQ(c.tissue.poisson_ratio, 0.45);
+    EXPECT_EQ(c.awareness.grid, 7);
+    EXPECT_DOUBLE_EQ(c.awareness.visibility_threshold, 0.7);
+    EXPECT_DOUBLE_EQ(c.force.limit_n, 0.5);
+    EXPECT_DOUBLE_EQ(c.motion.pull_height_mm, 50.0);
+  }
+  const Config expected = load_config("", kPaperProfileKeys);
+  EXPECT_EQ(dump_config(paper), dump_config(expected));
 }
 
 TEST(Config, DumpRoundTrips) {
@@ -154,13 +170,13 @@ TEST(Config, MissingFile) {
 
 TEST(Config, SetOverridesAreAppliedAndValidated) {
   const Config c = load_config(
-      FRAS_SOURCE_DIR "/configs/paper.yaml",
+      FRAS_SOURCE_DIR "/configs/robust.yaml",
       {"awareness.grid=10", "force.limit_n=0", "reasoner.objective=paper", "tissue.size_mm=[80, 90, 4]"});
   EXPECT_EQ(c.awareness.grid, 10);
   EXPECT_DOUBLE_EQ(c.force.limit_n, 0.0);
   EXPECT_EQ(c.reasoner.objective, Objective::paper);
   EXPECT_DOUBLE_EQ(c.tissue.size_mm[1], 90.0);
-  EXPECT_NE(error_of(FRAS_SOURCE_DIR "/configs/paper.yaml", {"awareness.grid=1"})
+  EXPECT_NE(error_of(FRAS_SOURCE_DIR "/configs/robust.yaml", {"awareness.grid=1"})
                 .find("--set: awareness.grid: expected"),
             std::string::npos);
   EXPECT_NE(error_of("", {"awareness.gird=7"}).find("--set: awareness.gird: unknown key"), std::string::npos);

@@ -19,7 +19,7 @@ def without_timings(d):
 
 
 def cli_json(cli, *args):
-    # From the source tree, where the CLI's default config configs/paper.yaml lies.
+    # From the source tree, where the CLI's default config configs/robust.yaml lies.
     out = subprocess.run([cli, *args, "--json", *SMALL_SET], capture_output=True, text=True, check=False,
                          cwd=os.environ.get("FRAS_SOURCE_DIR"))
     assert out.returncode in (0, 3), out.stderr

@@ -9,7 +9,7 @@ int main(int argc, char** argv) {
   if (argc != 2) return 1;
   const std::filesystem::path prefix = argv[1];
   const fras::Config config =
-      fras::load_config(prefix / "share/fras/configs/paper.yaml", {"awareness.grid=9"});
+      fras::load_config(prefix / "share/fras/configs/robust.yaml", {"awareness.grid=9"});
   if (config.awareness.grid != 9) return 1;
   if (!std::filesystem::exists(FRAS_ASP_DIR)) {
     std::cerr << "installed knowledge base missing: " << FRAS_ASP_DIR << "\n";
