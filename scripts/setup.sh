@@ -25,6 +25,7 @@ packages=(
   python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev
   chromium nodejs libjs-three
+  jq curl
 )
 
 sudo_cmd=()
