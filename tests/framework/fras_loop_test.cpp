@@ -6,27 +6,13 @@
 #include "framework/fras_loop.hpp"
 #include "experiments/campaign.hpp"
 
+#include "episode_log.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 namespace fras::framework {
 namespace {
-
-/// Keeps every plan the loop made and every action it started.
-class PlanLog final : public EpisodeObserver {
- public:
-  void on_plan(double, const std::string& trigger, const Context& context, const std::string&,
-               const Plan& plan) override {
-    triggers.push_back(trigger);
-    contexts.push_back(context);
-    plans.push_back(plan);
-  }
-  void on_action_start(double, const Action& action, const Vec3&) override { started.push_back(action); }
-  std::vector<std::string> triggers;
-  std::vector<Context> contexts;
-  std::vector<Plan> plans;
-  std::vector<Action> started;
-};
 
 /// What a test changes in the paper's setup.
 struct Setup {
@@ -40,7 +26,7 @@ struct Setup {
 };
 
 /// One episode of the paper's setup.
-EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, PlanLog* log = nullptr,
+EpisodeResult run(ScenarioKind scenario, std::uint64_t seed, EpisodeLog* log = nullptr,
                   const Setup& setup = {}) {
   Config config;
   config.solver.threads = 1;
@@ -73,7 +59,7 @@ constexpr std::uint64_t kSeedRegrasp = 4;
 constexpr std::uint64_t kSeedNolimit = 1;
 
 TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
-  PlanLog log;
+  EpisodeLog log;
   const EpisodeResult r = run(ScenarioKind::standard, kSeedStandard, &log);
   ASSERT_FALSE(log.plans.empty());
   EXPECT_EQ(kinds(log.plans.front()),
@@ -87,7 +73,7 @@ TEST(EpisodeSlow, StandardExposesRoiWithReachGraspPull) {
 }
 
 TEST(EpisodeSlow, ForceLimitDuringPullTriggersLateralMove) {
-  PlanLog log;
+  EpisodeLog log;
   const EpisodeResult r =
       run(ScenarioKind::standard, kSeedLateral, &log, {.max_replans = 0, .roi_clearance_mm = 0});
   ASSERT_TRUE(r.replanned(ReplanKind::lateral)) << r.end_reason;
@@ -116,7 +102,7 @@ TEST(EpisodeSlow, GraspedBlockIsTrackedThroughTheLateralMoveAndNotGraspedAgain) 
   config.solver.threads = 1;
   config.reasoner.objective = Objective::paper;
   config.reasoner.max_replans = 2;
-  PlanLog log;
+  EpisodeLog log;
   EpisodeOptions options;
   options.seed = 5003;
   options.observer = &log;
@@ -147,7 +133,7 @@ TEST(EpisodeSlow, GraspedBlockIsTrackedThroughTheLateralMoveAndNotGraspedAgain) 
 }
 
 TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
-  PlanLog log;
+  EpisodeLog log;
   const EpisodeResult r =
       run(ScenarioKind::ignore_aps, kSeedRegrasp, &log, {.max_replans = 0, .roi_clearance_mm = 0});
   ASSERT_TRUE(r.replanned(ReplanKind::regrasp)) << r.end_reason;
@@ -170,7 +156,7 @@ TEST(EpisodeSlow, IgnoreApsRegraspsAfterGraspingNearAnAttachmentPoint) {
 }
 
 TEST(EpisodeSlow, StopAtExposureEndsThePullOnceTheRoiIsVisible) {
-  PlanLog log;
+  EpisodeLog log;
   const EpisodeResult full = run(ScenarioKind::standard, kSeedStandard);
   const EpisodeResult stopped = run(ScenarioKind::standard, kSeedStandard, &log, {.stop_at_exposure = true});
   EXPECT_TRUE(stopped.visible) << stopped.end_reason;

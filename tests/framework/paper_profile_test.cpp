@@ -9,30 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "core/config.hpp"
+#include "episode_log.hpp"
 
 namespace fras::framework {
 namespace {
 
-/// Every action the loop started, in order, with the trigger of each planning call.
-class ActionLog final : public EpisodeObserver {
- public:
-  void on_plan(double, const std::string& trigger, const Context& context, const std::string&,
-               const Plan&) override {
-    triggers.push_back(trigger);
-    contexts.push_back(context);
-  }
-  void on_action_start(double, const Action& action, const Vec3&) override { started.push_back(action); }
-  std::vector<ActionKind> kinds() const {
-    std::vector<ActionKind> out;
-    for (const Action& a : started) out.push_back(a.kind);
-    return out;
-  }
-  std::vector<std::string> triggers;
-  std::vector<Context> contexts;
-  std::vector<Action> started;
-};
-
-EpisodeResult run_paper(ScenarioKind scenario, std::uint64_t seed, ActionLog& log) {
+EpisodeResult run_paper(ScenarioKind scenario, std::uint64_t seed, EpisodeLog& log) {
   Config config = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml");
   config.solver.threads = 1;
   EpisodeOptions options;
@@ -46,25 +28,25 @@ using K = ActionKind;
 
 // Scenario A (Fig. 3): the force stays below ε, the pull exposes the ROI.
 TEST(PaperProfileSlow, ScenarioAPullExposesTheRoi) {
-  ActionLog log;
+  EpisodeLog log;
   const EpisodeResult r = run_paper(ScenarioKind::standard, 1014, log);
   EXPECT_EQ(r.end_reason, "ROI exposed");
   EXPECT_TRUE(r.visible);
   EXPECT_TRUE(r.replans.empty());
-  EXPECT_EQ(log.kinds(), (std::vector<K>{K::reach, K::grasp, K::pull}));
+  EXPECT_EQ(log.started_kinds(), (std::vector<K>{K::reach, K::grasp, K::pull}));
   EXPECT_LT(r.max_tool_force_n, 0.5 * 1.1);  // the limit checked once per tick
 }
 
 // Scenario B (Fig. 4): ε stops the pull with the ROI still covered; the arm moves the tissue
 // laterally over the ROI at that height, which exposes it.
 TEST(PaperProfileSlow, ScenarioBLateralMoveAfterTheForceLimitExposesTheRoi) {
-  ActionLog log;
+  EpisodeLog log;
   const EpisodeResult r = run_paper(ScenarioKind::standard, 1005, log);
   EXPECT_EQ(r.end_reason, "ROI exposed");
   ASSERT_EQ(r.replans.size(), 1u);
   EXPECT_EQ(r.replans[0].kind, ReplanKind::lateral);
   EXPECT_NE(r.replans[0].trigger.find("force limit"), std::string::npos) << r.replans[0].trigger;
-  EXPECT_EQ(log.kinds(), (std::vector<K>{K::reach, K::grasp, K::pull, K::move}));
+  EXPECT_EQ(log.started_kinds(), (std::vector<K>{K::reach, K::grasp, K::pull, K::move}));
   // The move goes over the block above the ROI, with the grasped block away from the APs.
   ASSERT_GE(log.contexts.size(), 2u);
   const Context& at_limit = log.contexts[1];
@@ -79,12 +61,12 @@ TEST(PaperProfileSlow, ScenarioBLateralMoveAfterTheForceLimitExposesTheRoi) {
 // AP; ε is reached right after grasping; the arm releases and grasps away from the APs, and the
 // pull there exposes the ROI.
 TEST(PaperProfileSlow, ScenarioCRegraspAwayFromTheApsExposesTheRoi) {
-  ActionLog log;
+  EpisodeLog log;
   const EpisodeResult r = run_paper(ScenarioKind::ignore_aps, 1011, log);
   EXPECT_EQ(r.end_reason, "ROI exposed");
   ASSERT_EQ(r.replans.size(), 1u);
   EXPECT_EQ(r.replans[0].kind, ReplanKind::regrasp);
-  EXPECT_EQ(log.kinds(),
+  EXPECT_EQ(log.started_kinds(),
             (std::vector<K>{K::reach, K::grasp, K::pull, K::release, K::reach, K::grasp, K::pull}));
   const BlockId first = *log.started[0].block;
   const BlockId second = *log.started[4].block;
