@@ -5,7 +5,8 @@
 # then the mesh-convergence check (the tool force 15 mm up next to an AP on three meshes) and the
 # table. Rows marked "stvk" start from the paper profile with St Venant–Kirchhoff, the material
 # the paper names, so that every other choice is seen on the material it states.
-# Usage: bash scripts/study.sh [OUT_DIR] [ROW...]   (default out/study, every row)
+# Usage: bash scripts/study.sh [OUT_DIR] [ROW...]   (default out/study, every row; with the AP-spring
+# rows it also draws docs/figures/ap_stiffness_tradeoff.png)
 # FRAS_STUDY_EPISODES (default 50) episodes per scenario, FRAS_JOBS threads.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -56,3 +57,8 @@ if (( ! ${#wanted[@]} )) || [[ " ${wanted[*]} " == *" mesh "* ]]; then
   done
 fi
 python3 scripts/figures/study.py "$out"
+# The AP-stiffness trade-off figure, once the spring rows have run.
+if [[ -s "$out/ap_stiffness.dat" ]]; then
+  gnuplot -e "data='$out'; outdir='docs/figures'" scripts/figures/tradeoff.gp
+  echo "figure written to docs/figures/ap_stiffness_tradeoff.png"
+fi
