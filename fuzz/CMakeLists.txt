@@ -1,8 +1,8 @@
 # libFuzzer targets (issue 22), built by the fuzz preset: clang++ with -fsanitize=fuzzer-no-link,address
 # on the parsers and -fsanitize=fuzzer on the targets. Only the parsers' sources are compiled (the
 # config loader, the mesh readers, the context reader, the episode JSON reader, the console's
-# request handling), not the solver, so that the build stays small enough for scripts/test.sh;
-# scripts/fuzz.sh runs the targets.
+# request handling, the record reader and its replay), not the solver, so that the build stays
+# small enough for scripts/test.sh; scripts/fuzz.sh runs the targets.
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "FRAS_BUILD_FUZZ needs clang++ (libFuzzer): use the fuzz preset")
 endif()
@@ -46,3 +46,7 @@ target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_BUILD_DIR="${PROJE
                                                      FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
 fras_add_fuzzer(fuzz_console fuzz_console.cpp)
 target_link_libraries(fuzz_console PRIVATE fras_fuzz_console)
+
+# The record reader (framework/record.cpp) and the console's replay of a record (monitor.cpp).
+fras_add_fuzzer(fuzz_record fuzz_record.cpp)
+target_link_libraries(fuzz_record PRIVATE fras_fuzz_console)

@@ -16,7 +16,7 @@ cmake --build --preset fuzz -j "${FRAS_JOBS:-2}"
 
 targets=("$@")
 if ((${#targets[@]} == 0)); then
-  targets=(config mesh_msh mesh_vtk mesh_vtu context episode_json console)
+  targets=(config mesh_msh mesh_vtk mesh_vtu context episode_json console record)
 fi
 mkdir -p build/fuzz/work build/fuzz/log
 limit=(-max_total_time="$seconds")

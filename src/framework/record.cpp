@@ -267,9 +267,70 @@ std::string end_line(const EpisodeResult& result) {
   return "{\"type\":\"end\",\"result\":" + to_json(result, false) + "}";
 }
 
+namespace {
+
+/// Why `j` (one line of type `type`) is not as fras writes it, in what the console reads of it
+/// (monitor::Monitor::replay and its /api/state): the field and the JSON type it must have, or
+/// "" when it is fine. Fields the console does not read are not checked.
+std::string misshapen_field(const std::string& type, const nlohmann::json& j) {
+  using Kind = bool (nlohmann::json::*)() const noexcept;
+  struct Field {
+    const char* name;
+    Kind is;
+    const char* what;
+  };
+  auto first_wrong = [&j](std::initializer_list<Field> fields) -> std::string {
+    for (const Field& f : fields) {
+      if (j.contains(f.name) && !(j[f.name].*f.is)())
+        return fmt::format("\"{}\" must be {}, found {}", f.name, f.what, j[f.name].type_name());
+    }
+    return "";
+  };
+  const Field t_s{"t_s", &nlohmann::json::is_number, "a number"};
+  const Field visibility{"visibility", &nlohmann::json::is_number, "a number"};
+  if (type == "tick") {
+    std::string wrong = first_wrong({{"tick", &nlohmann::json::is_number_integer, "an integer"},
+                                     t_s,
+                                     visibility,
+                                     {"action", &nlohmann::json::is_string, "a string"},
+                                     {"action_progress", &nlohmann::json::is_number, "a number"},
+                                     {"tool_force_N", &nlohmann::json::is_array, "an array of two numbers"}});
+    if (wrong.empty() && j.contains("tool_force_N")) {
+      const nlohmann::json& force = j["tool_force_N"];
+      if (force.size() != 2 || !force[0].is_number() || !force[1].is_number())
+        wrong = fmt::format("\"tool_force_N\" must be an array of two numbers, found {}", force.dump().substr(0, 40));
+    }
+    return wrong;
+  }
+  if (type == "plan") {
+    return first_wrong({t_s,
+                        visibility,
+                        {"trigger", &nlohmann::json::is_string, "a string"},
+                        {"status", &nlohmann::json::is_string, "a string"},
+                        {"context_text", &nlohmann::json::is_string, "a string"},
+                        {"context_asp", &nlohmann::json::is_string, "a string"},
+                        {"actions", &nlohmann::json::is_array, "an array"},
+                        {"explanation", &nlohmann::json::is_array, "an array"}});
+  }
+  if (type == "end" && j.contains("result")) {
+    if (!j["result"].is_object())
+      return fmt::format("\"result\" must be an object, found {}", j["result"].type_name());
+    if (j["result"].contains("end_reason") && !j["result"]["end_reason"].is_string())
+      return fmt::format("\"result\".\"end_reason\" must be a string, found {}",
+                         j["result"]["end_reason"].type_name());
+  }
+  return "";
+}
+
+}  // namespace
+
 std::vector<std::string> read_record(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the record", path.string()));
+  return read_record(in, path.string());
+}
+
+std::vector<std::string> read_record(std::istream& in, const std::string& name) {
   std::vector<std::string> lines;
   std::string line;
   std::string last_type;
@@ -282,32 +343,33 @@ std::vector<std::string> read_record(const std::filesystem::path& path) {
     try {
       j = nlohmann::json::parse(line);
     } catch (const nlohmann::json::exception&) {
-      throw InputError(fmt::format("{}:{}: not a JSON line of a fras record{}", path.string(), number,
+      throw InputError(fmt::format("{}:{}: not a JSON line of a fras record{}", name, number,
                                    in.peek() == EOF ? " (the record was cut short)" : ""));
     }
     if (!j.is_object() || !j.contains("type") || !j["type"].is_string())
-      throw InputError(fmt::format("{}:{}: expected a JSON object with a \"type\"", path.string(), number));
+      throw InputError(fmt::format("{}:{}: expected a JSON object with a \"type\"", name, number));
     last_type = j["type"].get<std::string>();
     if (lines.empty()) {
       if (last_type != "start")
-        throw InputError(fmt::format("{}:1: expected the start line of a fras record, found \"{}\"",
-                                     path.string(), last_type));
+        throw InputError(fmt::format("{}:{}: expected the start line of a fras record, found \"{}\"", name,
+                                     number, last_type.substr(0, 40)));
       if (!j.contains("version") || !j["version"].is_number_integer())
         throw InputError(fmt::format(
-            "{}:1: record written by an older fras (format 1, no \"version\"); this fras reads version {}: "
+            "{}:{}: record written by an older fras (format 1, no \"version\"); this fras reads version {}: "
             "record it again with fras run --record",
-            path.string(), kRecordVersion));
-      if (j["version"].get<int>() != kRecordVersion)
-        throw InputError(fmt::format("{}:1: record format version {}, this fras reads version {}",
-                                     path.string(), j["version"].get<int>(), kRecordVersion));
+            name, number, kRecordVersion));
+      if (j["version"] != kRecordVersion)
+        throw InputError(fmt::format("{}:{}: record format version {}, this fras reads version {}", name, number,
+                                     j["version"].dump(), kRecordVersion));
     }
+    if (const std::string wrong = misshapen_field(last_type, j); !wrong.empty())
+      throw InputError(fmt::format("{}:{}: {} line: {}", name, number, last_type, wrong));
     lines.push_back(std::move(line));
   }
-  if (lines.empty())
-    throw InputError(fmt::format("{}: empty record, expected a fras run --record file", path.string()));
+  if (lines.empty()) throw InputError(fmt::format("{}: empty record, expected a fras run --record file", name));
   if (last_type != "end")
     throw InputError(fmt::format("{}:{}: the record was cut short: its last line is \"{}\", expected \"end\"",
-                                 path.string(), last_number, last_type));
+                                 name, last_number, last_type.substr(0, 40)));
   return lines;
 }
 

@@ -19,6 +19,7 @@
 
 #include <array>
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -62,9 +63,14 @@ std::string tick_line(const TickRecord& tick, const std::string& surface_positio
 std::string end_line(const EpisodeResult& result);
 
 /// Reads a record and checks that it is one this fras wrote whole: every line JSON with a
-/// "type", the first a start line of version kRecordVersion, the last an end line.
+/// "type", the first a start line of version kRecordVersion, the last an end line, and the
+/// fields the console reads of a line (monitor::Monitor::replay, /api/state) of the JSON type
+/// fras writes them with.
 /// @returns the lines, in order.
-/// @throws InputError "<path>:<line>: ..." naming what is wrong (older version, cut short, bad JSON).
+/// @throws InputError "<path>:<line>: ..." naming what is wrong (older version, cut short, bad JSON,
+///         a field of the wrong type).
 std::vector<std::string> read_record(const std::filesystem::path& path);
+/// The same from a stream; `name` stands for the path in the errors.
+std::vector<std::string> read_record(std::istream& in, const std::string& name);
 
 }  // namespace fras::framework

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -179,6 +180,46 @@ TEST_F(RecordFile, RecordCutShortIsRejected) {
     EXPECT_NE(std::string(e.what()).find("noend.jsonl:4: the record was cut short"), std::string::npos)
         << e.what();
   }
+}
+
+TEST_F(RecordFile, FieldsTheConsoleReadsOfAnotherTypeAreRejected) {
+  // Each of these crashed fuzz_record before the fix (inputs written by hand while writing the
+  // target): fras monitor --replay read the lines with nlohmann's value(), which threw type_error
+  // out of Monitor::replay (std::terminate) or cast 1e300 to int (undefined behaviour).
+  std::ifstream in(record());
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);  // start, mesh, tick, tick, end
+  const auto with = [&](std::size_t k, const char* key, const nlohmann::json& value, bool in_result = false) {
+    std::vector<std::string> changed = lines;
+    nlohmann::json j = nlohmann::json::parse(changed[k]);
+    (in_result ? j["result"][key] : j[key]) = value;
+    changed[k] = j.dump();
+    std::string text;
+    for (const std::string& line : changed) text += line + '\n';
+    return text;
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with(2, "action", 1), "run.jsonl:3: tick line: \"action\" must be a string, found number"},
+      {with(3, "tick", 1e300), "run.jsonl:4: tick line: \"tick\" must be an integer, found number"},
+      {with(3, "tool_force_N", nlohmann::json::array({0.1})),
+       "run.jsonl:4: tick line: \"tool_force_N\" must be an array of two numbers"},
+      {with(4, "end_reason", nlohmann::json::array({1}), true),
+       "run.jsonl:5: end line: \"result\".\"end_reason\" must be a string, found array"},
+      {with(4, "result", "ROI exposed"), "run.jsonl:5: end line: \"result\" must be an object, found string"},
+  };
+  for (const auto& [text, message] : cases) {
+    std::istringstream stream(text);
+    try {
+      read_record(stream, "run.jsonl");
+      ADD_FAILURE() << "no error for " << message;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  std::string plan = R"j({"type":"plan","t_s":0,"trigger":["initial plan"]})j";
+  std::istringstream stream(lines[0] + "\n" + plan + "\n" + lines[4] + "\n");
+  EXPECT_THROW(read_record(stream, "run.jsonl"), InputError);
 }
 
 TEST_F(RecordFile, NotARecordIsRejected) {
