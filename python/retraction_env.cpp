@@ -138,6 +138,10 @@ class RetractionEnv {
       }
     }
     ++steps_;
+    // The safety monitor's safe stop (a hazard, or a failed FE solve in any scenario) ends the
+    // episode as one thrown out of the loop does: the arms hold in FAULT, nothing more can run.
+    if (safe_stop.empty() && !episode.safe_stop_reason().empty())
+      safe_stop = "safe stop: " + episode.safe_stop_reason();
     if (!safe_stop.empty()) failure = safe_stop;
     trigger_ = failure.value_or("plan completed");
     const Context after = episode.sense();

@@ -188,8 +188,9 @@ std::optional<std::string> Episode::execute(const Action& action) {
       }
       break;
     }
+    // A failed solve always starts a safe stop (SafetyMonitor::check), in shadow mode too.
     const std::optional<std::string> stop = after_tick(t_s_ + config_.motion.tick_s, solver_error);
-    if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // shadow mode: as before
+    if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // not reached
     const TissueObservation observation = observed();
     const double force = awareness_.measured_force_n(observation, action.arm);
     result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);

@@ -74,11 +74,15 @@ std::vector<Finding> SafetyMonitor::check(const TickInputs& in) {
   if (!found.empty()) {
     ++summary_.hazard_ticks;
     for (const Finding& f : found) ++summary_.per_hazard[static_cast<std::size_t>(f.hazard)];
+    // A failed solve leaves no equilibrium to go on from: it stops the episode in shadow mode too
+    // (safety.react = false, the nolimit scenario), and then it is the reason named.
+    const auto solver = std::find_if(found.begin(), found.end(),
+                                     [](const Finding& f) { return f.hazard == Hazard::solver_failure; });
     if (summary_.safe_stop) {
       // Already stopping: the loop has halted motion; nothing more to count.
-    } else if (s.react) {
+    } else if (s.react || solver != found.end()) {
       summary_.safe_stop = true;
-      const Finding& first = found.front();
+      const Finding& first = s.react ? found.front() : *solver;
       summary_.safe_stop_reason = fmt::format(
           "{}{}: {}", to_string(first.hazard),
           first.arm >= 0 ? std::string(" (") + arm_name(kArms[static_cast<std::size_t>(first.arm)]) + ")"

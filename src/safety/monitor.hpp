@@ -4,7 +4,8 @@
 /// forces, the arms' measured joints) and on the readings the loop worked from, and asks for a
 /// safe stop when one holds. It counts safety_violations: ticks on which a hazard held while no
 /// safe stop had been started (nonzero only in shadow mode, safety.react = false, or if the loop
-/// failed to stop).
+/// failed to stop). A failed FE solve stops the episode in shadow mode too: without an
+/// equilibrium there is nothing to simulate on from.
 
 #include "core/config.hpp"
 #include "core/types.hpp"
@@ -64,9 +65,10 @@ class SafetyMonitor {
   explicit SafetyMonitor(MonitorSetup setup);
 
   /// Checks one tick. @returns the hazards that hold (empty: none). When safety.react is on and
-  /// something holds, the monitor marks the safe stop as started: the caller must stop now.
+  /// something holds, or the solve failed (whatever safety.react), the monitor marks the safe stop
+  /// as started: the caller must stop now.
   std::vector<Finding> check(const TickInputs& in);
-  /// True once a hazard asked for a safe stop (react on).
+  /// True once a hazard asked for a safe stop (react on, or a failed solve).
   bool stop_requested() const { return summary_.safe_stop; }
   const MonitorSummary& summary() const { return summary_; }
   const MonitorSetup& setup() const { return setup_; }

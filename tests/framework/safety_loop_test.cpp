@@ -66,6 +66,32 @@ TEST(SafetyLoop, InjectedSolverFailureEndsInASafeStopWithTheArmsHeld) {
   }
 }
 
+TEST(SafetyLoop, FailedSolveIsASafeStopInTheNolimitScenarioToo) {
+  // nolimit runs the monitor in shadow mode (it counts, never stops), but without an equilibrium
+  // the episode cannot go on: it ends as a safe stop naming the solve, the arms held, the failed
+  // tick and the action's end recorded before the end.
+  Config config = base_config();
+  config.faults.fe_nonconvergence = 1.0;
+  Counts counts;
+  EpisodeOptions options = seeded(3, &counts);
+  options.scenario = ScenarioKind::nolimit;
+  Episode episode(config, options);
+  ASSERT_FALSE(episode.config().safety.react);
+  const EpisodeResult r = episode.run();
+  EXPECT_TRUE(r.safe_stop) << r.end_reason;
+  EXPECT_EQ(r.safety_hazard, "solver_failure") << r.end_reason;
+  EXPECT_EQ(r.end_reason.rfind("safe stop: solver_failure: ", 0), 0u) << r.end_reason;
+  EXPECT_NE(r.end_reason.find("injected FE non-convergence"), std::string::npos) << r.end_reason;
+  EXPECT_EQ(r.safety_violations, 0);
+  EXPECT_EQ(counts.ticks, 1);
+  EXPECT_EQ(counts.ends, 1);
+  EXPECT_EQ(counts.last_outcome, r.end_reason);
+  for (Arm arm : kArms) {
+    EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
+    EXPECT_NE(episode.world().psm(arm).fault_reason().find("solver_failure"), std::string::npos);
+  }
+}
+
 TEST(SafetyLoop, InjectedDeadlineMissesAreRetriedThenGiveUp) {
   Config config = base_config();
   config.faults.deadline_miss = 1.0;  // every call misses: the loop asks max_replans + 1 times

@@ -203,3 +203,17 @@ def test_a_second_thread_is_refused_while_a_step_runs():
                 outcomes.add("busy")
         worker.join()
         assert "busy" in outcomes and env.steps == 1
+
+
+@pytest.mark.parametrize("scenario", ["standard", "nolimit"])
+def test_a_failed_fe_solve_ends_the_episode_as_a_safe_stop(scenario):
+    """Every solve fails (faults.fe_nonconvergence = 1): the first step is the episode's last, in the
+    nolimit scenario (monitor in shadow mode) as in the others."""
+    with fras.RetractionEnv(overrides={**SMALL, "faults.fe_nonconvergence": 1.0}, scenario=scenario) as env:
+        env.reset(seed=3)
+        obs, reward, terminated, truncated, info = env.step("reach(psm1,b(1,3))")
+        assert truncated and not terminated
+        assert info["end_reason"].startswith("safe stop: solver_failure: "), info["end_reason"]
+        assert "injected FE non-convergence" in info["end_reason"]
+        with pytest.raises(fras.FrasError, match="the episode has ended"):
+            env.step("reach(psm1,b(1,3))")

@@ -127,6 +127,26 @@ TEST(SafetyMonitor, SolverFailureSkipsTheStrainOfTheUnsolvedState) {
   EXPECT_EQ(found.front().hazard, Hazard::solver_failure);
 }
 
+TEST(SafetyMonitor, SolverFailureStopsInShadowModeToo) {
+  // Shadow mode (the nolimit scenario) counts the force hazard, but a failed solve leaves nothing
+  // to simulate on from: the monitor starts the safe stop and names the solver, not the force.
+  const Fixture fx;
+  SafetyMonitor monitor(fx.setup(/*react=*/false));
+  EXPECT_TRUE(monitor.check(fx.tick(0.05, 2.0, 2.0)).empty());  // one tick above ε is allowed
+  EXPECT_FALSE(monitor.check(fx.tick(0.10, 2.0, 2.0)).empty());
+  EXPECT_FALSE(monitor.stop_requested());
+  EXPECT_EQ(monitor.summary().violations, 1);
+  TickInputs in = fx.tick(0.15, 2.0, 2.0);
+  in.solver_failed = true;
+  in.solver_reason = "no equilibrium (injected)";
+  const auto found = monitor.check(in);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found.front().hazard, Hazard::force_over_limit);
+  EXPECT_TRUE(monitor.stop_requested());
+  EXPECT_EQ(monitor.summary().safe_stop_reason, "solver_failure: no equilibrium (injected)");
+  EXPECT_EQ(monitor.summary().violations, 1) << "the tick that starts the stop is not a violation";
+}
+
 TEST(SafetyMonitor, TipJumpIsASpeedHazard) {
   const Fixture fx;
   SafetyMonitor monitor(fx.setup(true));
