@@ -14,10 +14,24 @@ if [[ ! -f "$build/compile_commands.json" ]]; then
   exit 2
 fi
 start=$(date +%s)
-# clang 14 cannot compile the sparse Cholesky factorisation (target_clones on templates; see .clang-tidy).
-mapfile -t files < <(git ls-files -co --exclude-standard -- 'src/*.cpp' | grep -v -E '^src/sim/(linalg/)?(sparse_cholesky|approximate_solve).cpp$')
+# The translation units are those of the build's compile commands: the library's src/**/*.cpp, or,
+# in a unity build (the release preset), the unity files that include them, whose included sources
+# HeaderFilterRegex reports on like headers. clang 14 cannot compile the sparse Cholesky
+# factorisation (target_clones on templates; see .clang-tidy), which unity builds keep on its own.
+build_abs="$(cd "$build" && pwd)"
+mapfile -t files < <(jq -r '.[].file' "$build/compile_commands.json" |
+  grep -E "^($root/src/.*\.cpp|$build_abs/src/.*/Unity/unity_[0-9]+_cxx\.cxx)\$" |
+  grep -v -E '^'"$root"'/src/sim/(linalg/)?(sparse_cholesky|approximate_solve)\.cpp$' | sort -u)
+if ((${#files[@]} == 0)); then
+  echo "tidy: no library sources in $build/compile_commands.json" >&2
+  exit 2
+fi
 checks=()
 if [[ -n "${FRAS_TIDY_CHECKS:-}" ]]; then checks=("--checks=-*,${FRAS_TIDY_CHECKS}"); fi
+# A unity file includes .cpp files by design, which bugprone-suspicious-include would report.
+if printf '%s\n' "${files[@]}" | grep -q '/Unity/unity_'; then
+  checks=("--checks=${FRAS_TIDY_CHECKS:+-*,${FRAS_TIDY_CHECKS},}-bugprone-suspicious-include")
+fi
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 status=0

@@ -9,7 +9,6 @@ namespace fras::robot {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 Eigen::Isometry3d dh_transform(const DhLink& link, double q) {
   const double theta = link.theta_rad + (link.type == JointType::revolute ? link.offset + q : 0.0);

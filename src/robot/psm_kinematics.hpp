@@ -16,12 +16,15 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <numbers>
 #include <optional>
 #include <string>
 
 namespace fras::robot {
 
 inline constexpr int kPsmJoints = 6;
+/// Radians per degree: the dVRK documents its joint limits in degrees.
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 using JointVector = Eigen::Matrix<double, kPsmJoints, 1>;
 
 enum class JointType { revolute, prismatic };

@@ -13,3 +13,7 @@ target_sources(fras_sim PRIVATE mesh.cpp mesh_io.cpp vtu_reader.cpp vtk_series.c
 find_library(FRAS_OPENBLAS_LIBRARY NAMES openblas REQUIRED)
 target_link_libraries(fras_sim PRIVATE ${FRAS_OPENBLAS_LIBRARY} fras_cholmod TBB::tbb fmt::fmt
                                        pugixml::pugixml yaml-cpp ZLIB::ZLIB)
+# Compiled on their own in unity builds, so that scripts/tidy.sh can check every other unity
+# file with clang 14, which cannot compile these two (their target_clones on templates).
+set_source_files_properties(linalg/sparse_cholesky.cpp linalg/approximate_solve.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -18,11 +18,6 @@ namespace {
 constexpr Ordering kDefaultOrdering = Ordering::least_fill;
 constexpr Factorization kDefaultFactorization = Factorization::automatic;
 
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 void validate(const TissueConfig& tissue, const SolverConfig& solver, const GraspConfig& grasp,
               const AttachmentConfig& attachment) {
   if (!(tissue.density_kg_m3 > 0.0)) throw InputError("tissue.density_kg_m3: expected > 0");

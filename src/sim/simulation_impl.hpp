@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -16,6 +17,12 @@
 namespace fras::sim {
 
 constexpr double kMm = 1e-3;  // m per mm
+
+/// The steady clock in ms, for the ticks' wall times (TickResult).
+inline double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 /// What holds a node: nothing, an AP, or an arm's grasp (fixed as a Dirichlet node, or by a spring:
 /// NodalTerms::fixed, springs).

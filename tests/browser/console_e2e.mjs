@@ -38,6 +38,13 @@ async function until(what, predicate, timeoutMs = 15000) {
   }
 }
 
+// Clicks a control once the page has enabled it: the page enables Pause only after the server has
+// answered Play, so a click before its next render would land on a disabled button.
+async function clickEnabled(page, selector) {
+  await until(`${selector} enabled`, () => page.$eval(selector, (e) => !e.disabled));
+  await page.click(selector);
+}
+
 // Starts a fras command and resolves with the address of its 'monitor: URL' line.
 function startFras(args) {
   const child = spawn(fras, args, { cwd: sourceDir, stdio: ['ignore', 'pipe', 'pipe'] });
@@ -83,7 +90,7 @@ try {
 
   // 1. A held episode.
   const run = startFras(['run', '--scenario', 'standard', '--seed', '1', '--quiet', '--json', '--monitor', '0',
-    '--start-paused', '--pace', '2', '--record', record]);
+    '--start-paused', '--pace', '1', '--record', record]);
   children.push(run);
   const url = await run.url;
   check(/^http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}$/.test(url), `monitor line: ${url}`);
@@ -109,7 +116,7 @@ try {
   check(heldTick === '0', `held before the first tick (tick ${heldTick})`);
 
   // 2. Play, then pause in the pull.
-  await page.click('#btn-play');
+  await clickEnabled(page, '#btn-play');
   await until('the plan text', () => page.$eval('#plan-actions', (e) => e.children.length > 0));
   const planText = await page.$eval('#plan-actions', (e) => e.textContent);
   check(/reaches block|grasps block/.test(planText), `the plan in words: ${planText.slice(0, 80)}…`);
@@ -117,7 +124,7 @@ try {
   check(contextText.length > 20, 'the context in words');
   // Pause during the reach; Step runs one tick at a time.
   await until('ticks', () => page.evaluate(() => S.ticks.length > 2), 60000);
-  await page.click('#btn-pause');
+  await clickEnabled(page, '#btn-pause');
   await until('PAUSED after pause', () => page.$eval('#status', (e) => e.textContent === 'PAUSED'));
   const pausedAt = await page.evaluate(() => S.ticks.length);
   await sleep(700);
@@ -126,14 +133,14 @@ try {
   let oneTickEach = true;
   for (let k = 0; k < 3; ++k) {
     const before = await page.evaluate(() => S.ticks.length);
-    await page.click('#btn-step');
+    await clickEnabled(page, '#btn-step');
     await until('a stepped tick', () => page.evaluate((n) => S.ticks.length > n, before));
     await sleep(300);
     oneTickEach = oneTickEach && (await page.evaluate(() => S.ticks.length)) === before + 1;
   }
   check(oneTickEach, 'Step runs one tick at a time, then holds');
   // Play on, and hold in the pull (through the API: the pull lasts about a second) for the screenshot.
-  await page.click('#btn-play');
+  await clickEnabled(page, '#btn-play');
   const api = url.replace(/\?token=.*/, '');
   const authorization = { Authorization: `Bearer ${url.replace(/.*\?token=/, '')}` };
   await until('the pull', async () => {
@@ -167,7 +174,7 @@ try {
   check(fs.statSync(screenshot).size > 20000, `screenshot saved: ${screenshot}`);
 
   // 3. Abort.
-  await page.click('#btn-abort');
+  await clickEnabled(page, '#btn-abort');
   await page.click('#btn-abort');
   await until('the end of the episode', () => page.$eval('#status', (e) => /^ENDED/.test(e.textContent)));
   const status = await page.$eval('#status', (e) => e.textContent);

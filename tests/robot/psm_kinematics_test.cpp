@@ -9,8 +9,6 @@
 namespace fras::robot {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 JointVector random_joints(const PsmKinematics& k, std::mt19937& rng, double shrink) {
   JointVector q;
   for (int i = 0; i < kPsmJoints; ++i) {

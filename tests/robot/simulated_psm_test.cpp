@@ -11,7 +11,6 @@
 namespace fras::robot {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 const std::array<double, 3> kTissue{100.0, 120.0, 5.0};
 
 Eigen::Isometry3d down_pose(const Vec3& tip_mm) {

@@ -5,6 +5,7 @@
 
 #include "sim/mesh.hpp"
 #include "sim/simulation.hpp"
+#include "sim_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,12 +17,7 @@
 namespace fras::sim {
 namespace {
 
-Config small_config(double x_mm = 20.0, double y_mm = 20.0) {
-  Config c;
-  c.tissue.size_mm = {x_mm, y_mm, 5.0};
-  c.solver.threads = 1;
-  return c;
-}
+using test_support::small_config;
 
 /// d̂ of the 20 × 20 × 5 mm box (SupportBarrier), mm.
 const double kLayerMm = 1e-3 * std::sqrt(20.0 * 20.0 * 2 + 5.0 * 5.0);
@@ -93,7 +89,7 @@ TEST(PotentialDerivatives, DefaultModelsMatchFiniteDifferences) {
 
 TEST(PotentialDerivatives, InertiaOfImplicitEulerMatchesFiniteDifferences) {
   // solver.dynamic: after a step the potential has the inertia term m/(2Δt²)|x − x̃|² of the next.
-  Config c = small_config();
+  Config c = small_config(20.0, 20.0);
   c.solver.dynamic = true;
   c.solver.dt_s = 0.01;
   const TetMesh mesh = make_box_mesh(c.tissue);

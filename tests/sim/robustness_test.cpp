@@ -5,6 +5,7 @@
 #include "core/errors.hpp"
 #include "sim/mesh.hpp"
 #include "sim/simulation.hpp"
+#include "sim_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,11 +16,7 @@
 namespace fras::sim {
 namespace {
 
-double lowest_z_mm(const TissueSimulation& s) {
-  double low = 1e300;
-  for (const auto& p : s.positions_mm()) low = std::min(low, p.z());
-  return low;
-}
+using test_support::lowest_z_mm;
 
 TEST(NoEquilibrium, NothingHoldingTheTissueIsAnInputErrorBeforeAnySolve) {
   Config c;

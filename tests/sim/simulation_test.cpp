@@ -7,6 +7,7 @@
 #include "sim/mesh.hpp"
 #include "sim/mesh_io.hpp"
 #include "sim/vtk_series.hpp"
+#include "sim_test_support.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -21,22 +22,12 @@
 namespace fras::sim {
 namespace {
 
+using test_support::lowest_z_mm;
+using test_support::small_config;
+
 namespace fs = std::filesystem;
 
 constexpr double kSupportTolerance_mm = 0.01;  // issue 3: no node below z = 0 by more than this
-
-Config small_config(double x_mm = 40.0, double y_mm = 40.0) {
-  Config c;
-  c.tissue.size_mm = {x_mm, y_mm, 5.0};
-  c.solver.threads = 1;
-  return c;
-}
-
-double lowest_z_mm(const TissueSimulation& s) {
-  double low = 1e300;
-  for (const auto& p : s.positions_mm()) low = std::min(low, p.z());
-  return low;
-}
 
 /// Lifts `arm` from `tip` by `height_mm` in 1 mm ticks; returns the last tick.
 TickResult lift(TissueSimulation& s, Arm arm, const Vec3& tip, double height_mm) {

@@ -4,6 +4,7 @@
 
 #include "sim/mesh.hpp"
 #include "sim/simulation.hpp"
+#include "sim_test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,12 +15,7 @@
 namespace fras::sim {
 namespace {
 
-Config small_config(double x_mm = 40.0, double y_mm = 40.0) {
-  Config c;
-  c.tissue.size_mm = {x_mm, y_mm, 5.0};
-  c.solver.threads = 1;
-  return c;
-}
+using test_support::small_config;
 
 /// The tool force and AP reaction of a 12 mm lift at the centre of the 40 × 40 mm tissue, next to an
 /// AP disc at (−15, 0) (its nodes 5 mm or more from the grasped ones).

@@ -26,11 +26,6 @@ constexpr double kRelaxMinDt = 1e-5;    // s
 constexpr int kRelaxMaxSteps = 200;
 constexpr int kRelaxSubsteps = 8;
 
-double now_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
 }  // namespace
 
 /// One tick's load: where it started and where the tools go.
