@@ -5,6 +5,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <arpa/inet.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -47,7 +52,55 @@ bool same_secret(const std::string& given, const std::string& secret) {
   return difference == 0;
 }
 
+bool is_ipv6(const std::string& host) {
+  std::array<unsigned char, 16> address{};
+  return inet_pton(AF_INET6, host.c_str(), address.data()) == 1;
+}
+
+bool is_ip_literal(const std::string& host) {
+  std::array<unsigned char, 16> address{};
+  return inet_pton(AF_INET, host.c_str(), address.data()) == 1 || is_ipv6(host);
+}
+
+std::string lower_case(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
 }  // namespace
+
+bool host_allowed(const Request& request, const std::string& bound_host, int port) {
+  const auto header = request.headers.find("host");
+  if (header == request.headers.end()) return true;
+  const std::string& value = header->second;
+  std::string host;
+  std::string port_text;
+  if (!value.empty() && value.front() == '[') {  // [v6]:port
+    const std::size_t close = value.find(']');
+    if (close == std::string::npos) return false;
+    host = value.substr(1, close - 1);
+    if (close + 1 < value.size()) {
+      if (value[close + 1] != ':') return false;
+      port_text = value.substr(close + 2);
+    }
+    if (!is_ipv6(host)) return false;
+  } else {
+    const std::size_t colon = value.find(':');
+    host = value.substr(0, colon);
+    if (colon != std::string::npos) port_text = value.substr(colon + 1);
+  }
+  int given_port = 80;
+  if (!port_text.empty()) {
+    if (port_text.size() > 5 || !std::all_of(port_text.begin(), port_text.end(),
+                                             [](unsigned char c) { return std::isdigit(c) != 0; }))
+      return false;
+    given_port = std::stoi(port_text);
+  }
+  if (given_port != port) return false;
+  host = lower_case(host);
+  return is_ip_literal(host) || host == "localhost" || host == lower_case(bound_host);
+}
 
 WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir) {
   const std::string ours = "it is in the web/ folder of the fras source";

@@ -57,6 +57,14 @@ inline constexpr std::size_t kMaxControlBodyBytes = 4096;
 /// True when the request carries `token` (compared in constant time).
 bool authorized(const Request& request, const std::string& token);
 
+/// True when the request's Host header names this console as a browser on this machine or the
+/// network would: an IP address (v4, or v6 in brackets), `localhost`, or the host it was bound to,
+/// with the port it listens on (no port: 80). A page of another site whose DNS name was re-bound
+/// to this machine's address sends that name instead, and is refused (DNS rebinding), so that it
+/// cannot read the state nor drive the controls. A request without a Host header is not from a
+/// browser and is allowed.
+bool host_allowed(const Request& request, const std::string& bound_host, int port);
+
 /// Everything but /api/events.
 Response handle_request(const Request& request, Monitor& monitor, const std::string& token,
                         const WebFiles& files);

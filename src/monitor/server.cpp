@@ -79,8 +79,18 @@ struct MonitorServer::Impl {
 
   void serve(const httplib::Request& req, httplib::Response& res) {
     set_common_headers(res);
+    const Request request = to_request(req);
+    if (!host_allowed(request, host, port)) {
+      res.status = 403;
+      res.set_content(nlohmann::json{{"error",
+                                      "the Host header does not name this console: open it by IP address "
+                                      "or localhost (a re-bound DNS name is refused)"}}
+                          .dump(),
+                      "application/json");
+      return;
+    }
     if (req.path == "/api/events") return stream(req, res);
-    const Response out = handle_request(to_request(req), monitor, token, files);
+    const Response out = handle_request(request, monitor, token, files);
     res.status = out.status;
     res.set_content(out.body, out.content_type.c_str());
   }

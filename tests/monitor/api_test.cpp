@@ -96,6 +96,28 @@ TEST_F(Api, WrongMethodAndUnknownPath) {
   EXPECT_EQ(get("/../etc/passwd").status, 404);
 }
 
+Request with_host(const std::string& host) {
+  Request r{.method = "GET", .path = "/api/state"};
+  r.headers["host"] = host;
+  return r;
+}
+
+TEST(HostHeader, IpAddressesLocalhostAndTheBoundHostAtThePortAreThisConsole) {
+  for (const char* host : {"127.0.0.1:8080", "localhost:8080", "LOCALHOST:8080", "[::1]:8080",
+                           "192.168.1.20:8080", "console.lan:8080"})
+    EXPECT_TRUE(host_allowed(with_host(host), "console.lan", 8080)) << host;
+  EXPECT_TRUE(host_allowed(with_host("localhost"), "127.0.0.1", 80));
+  EXPECT_TRUE(host_allowed(Request{.method = "GET", .path = "/"}, "127.0.0.1", 8080))
+      << "no Host: not a browser";
+}
+
+TEST(HostHeader, AReBoundDnsNameAnotherPortOrGarbageIsRefused) {
+  for (const char* host :
+       {"evil.example:8080", "127.0.0.1.evil.example:8080", "localhost:8081", "localhost", "127.0.0.1:80800",
+        "127.0.0.1:80a", "[::1", "[::1]x8080", "[evil]:8080", "", ":8080", "console.lan:8080"})
+    EXPECT_FALSE(host_allowed(with_host(host), "127.0.0.1", 8080)) << host;
+}
+
 TEST(Token, IsThirtyTwoHexDigitsAndDiffers) {
   std::set<std::string> tokens;
   for (int k = 0; k < 8; ++k) {

@@ -57,6 +57,25 @@ TEST_F(Server, ServesTheStateAndThePageOnAFreePort) {
   EXPECT_EQ(page->body, "<html>console</html>");
 }
 
+TEST_F(Server, ARequestNamingAnotherHostIs403) {
+  const auto rebound =
+      client_->Get("/api/state", {{"Host", "evil.example:" + std::to_string(server_->port())}});
+  ASSERT_TRUE(rebound);
+  EXPECT_EQ(rebound->status, 403);
+  EXPECT_NE(nlohmann::json::parse(rebound->body)["error"].get<std::string>().find("Host header"),
+            std::string::npos);
+  const auto stream =
+      client_->Get("/api/events", {{"Host", "evil.example:" + std::to_string(server_->port())}});
+  ASSERT_TRUE(stream);
+  EXPECT_EQ(stream->status, 403);
+  const auto control =
+      client_->Post("/api/control", {{"Host", "evil.example"}, {"Authorization", "Bearer " + token_}},
+                    R"({"command":"pause"})", "application/json");
+  ASSERT_TRUE(control);
+  EXPECT_EQ(control->status, 403);
+  EXPECT_FALSE(nlohmann::json::parse(client_->Get("/api/state")->body)["paused"].get<bool>());
+}
+
 TEST_F(Server, ControlChecksTheTokenAndTheBody) {
   auto r = control(R"({"command":"pause"})", "");
   ASSERT_TRUE(r);
@@ -127,7 +146,8 @@ TEST_F(Server, APageThatStopsReadingDoesNotHoldTheLoop) {
   address.sin_port = htons(static_cast<std::uint16_t>(server_->port()));
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   ASSERT_EQ(::connect(stalled, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
-  const std::string request = "GET /api/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string request =
+      "GET /api/events HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server_->port()) + "\r\n\r\n";
   ASSERT_EQ(::send(stalled, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
   for (int wait = 0; wait < 500 && server_->streams() < 1; ++wait) std::this_thread::sleep_for(10ms);
   ASSERT_EQ(server_->streams(), 1);
