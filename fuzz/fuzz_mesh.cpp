@@ -1,10 +1,10 @@
-// libFuzzer target: the volume-mesh readers (sim/mesh_io.hpp), one binary per format chosen by
+// libFuzzer target: the volume-mesh readers (sim/mesh/mesh_io.hpp), one binary per format chosen by
 // FRAS_FUZZ_MESH_EXT (".msh", ".vtk", ".vtu"). Bad input must be an InputError; a mesh that
 // reads must be valid (read_mesh validates it) and index only its own nodes.
 
 #include "core/errors.hpp"
-#include "sim/mesh.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <unistd.h>
 

@@ -3,8 +3,8 @@
 
 #include "command.hpp"
 #include "core/errors.hpp"
-#include "sim/mesh.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 #include "sim/simulation.hpp"
 #include "sim/vtk_series.hpp"
 

@@ -4,7 +4,7 @@
 /// pull), the top surface grasped at the centre and lifted to 10 mm in 1 mm ticks; the ticks
 /// measured continue from there.
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "sim/simulation.hpp"
 
 namespace fras::bench {

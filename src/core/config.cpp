@@ -324,7 +324,7 @@ void validate(const Config& c, const std::string& where) {
     fail(where, "tissue.element_mm", "expected at most the smaller tissue side");
   }
   if (c.tissue.mesh.empty()) {
-    // The box mesh's node count (sim/mesh.cpp: make_box_mesh), in double so that it cannot wrap.
+    // The box mesh's node count (sim/mesh/mesh.cpp: make_box_mesh), in double so that it cannot wrap.
     const auto cells = [&c](double side) { return std::max(1.0, std::round(side / c.tissue.element_mm)); };
     const double nodes =
         (cells(c.tissue.size_mm[0]) + 1) * (cells(c.tissue.size_mm[1]) + 1) * (c.tissue.layers + 1.0);

@@ -15,7 +15,7 @@
 #include "framework/episode.hpp"
 #include "framework/scenario.hpp"
 #include "framework/trace.hpp"
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include <array>
 #include <filesystem>

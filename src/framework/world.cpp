@@ -1,8 +1,8 @@
 #include "framework/world.hpp"
 
 #include "core/errors.hpp"
-#include "sim/mesh.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <fmt/format.h>
 

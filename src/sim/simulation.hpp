@@ -19,7 +19,7 @@
 #include "core/observation.hpp"
 #include "core/types.hpp"
 #include "sim/linalg/sparse_cholesky.hpp"
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include <array>
 #include <memory>

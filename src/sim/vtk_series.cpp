@@ -1,7 +1,7 @@
 #include "sim/vtk_series.hpp"
 
 #include "core/errors.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 #include "core/errors.hpp"
 #include "framework/scenario.hpp"
 #include "framework/trace.hpp"
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "sim/simulation.hpp"
 
 #include <gtest/gtest.h>

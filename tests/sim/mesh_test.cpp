@@ -1,9 +1,9 @@
 // Meshes: the structured box, MSH/VTK/VTU round trips and the invalid-mesh errors of issue 3,
 // point 1.
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "core/errors.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>

@@ -3,7 +3,7 @@
 // gradient, with every term acting: elastic, gravity, the support barrier, AP and grasp springs,
 // and implicit Euler's inertia.
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "sim/simulation.hpp"
 #include "sim_test_support.hpp"
 

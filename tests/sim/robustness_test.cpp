@@ -3,7 +3,7 @@
 // stalls; a setup without any equilibrium is an input error before any solve.
 
 #include "core/errors.hpp"
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "sim/simulation.hpp"
 #include "sim_test_support.hpp"
 

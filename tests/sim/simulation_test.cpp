@@ -4,8 +4,8 @@
 #include "sim/simulation.hpp"
 #include "core/errors.hpp"
 #include "sim/material/material.hpp"
-#include "sim/mesh.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 #include "sim/vtk_series.hpp"
 #include "sim_test_support.hpp"
 

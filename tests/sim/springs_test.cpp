@@ -2,7 +2,7 @@
 // reaction read-out: the physics of spring-held and through-thickness attachments and of a spring
 // grasp (potential_test.cpp checks the spring terms' derivatives).
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 #include "sim/simulation.hpp"
 #include "sim_test_support.hpp"
 

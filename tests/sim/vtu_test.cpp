@@ -1,12 +1,12 @@
-// The VTU reader (sim/vtu_reader.hpp): every data layout VTK writes (inline base64, appended raw
+// The VTU reader (sim/mesh/vtu_reader.hpp): every data layout VTK writes (inline base64, appended raw
 // or base64; UInt32 or UInt64 headers; either byte order; uncompressed or zlib) reads back the same
 // mesh, and bad input is one InputError naming the file and what is wrong, never a crash.
 
-#include "sim/vtu_reader.hpp"
+#include "sim/mesh/vtu_reader.hpp"
 
 #include "core/errors.hpp"
-#include "sim/mesh.hpp"
-#include "sim/mesh_io.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/binary.h>

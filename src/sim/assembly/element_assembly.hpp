@@ -22,7 +22,7 @@
 
 #include "sim/linalg/node_block_matrix.hpp"
 #include "sim/material/material.hpp"
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include <tbb/task_arena.h>
 #include <Eigen/Core>

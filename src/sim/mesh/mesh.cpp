@@ -1,4 +1,4 @@
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include "core/errors.hpp"
 

@@ -1,6 +1,7 @@
-#include "sim/vtu_reader.hpp"
+#include "sim/mesh/vtu_reader.hpp"
 
 #include "core/errors.hpp"
+#include "sim/mesh/mesh_text.hpp"
 
 #include <fmt/format.h>
 #include <zlib.h>
@@ -12,10 +13,8 @@
 #include <climits>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <optional>
 #include <span>
-#include <sstream>
 #include <vector>
 
 namespace fras::sim {
@@ -447,11 +446,7 @@ TetMesh parse_vtu(std::string_view text, const std::string& name) {
 }
 
 TetMesh read_vtu(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the mesh file", path.string()));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_vtu(buffer.str(), path.string());
+  return parse_vtu(detail::read_mesh_file(path), path.string());
 }
 
 }  // namespace fras::sim

@@ -1,10 +1,10 @@
 #pragma once
 /// Reading and writing tetrahedral volume meshes: Gmsh MSH 4.1 (ASCII and binary), legacy VTK
 /// (.vtk, ASCII and BINARY) and VTK XML unstructured grids (.vtu: ascii, inline binary or appended
-/// data arrays, uncompressed or zlib-compressed; sim/vtu_reader.hpp). Coordinates are taken as mm
+/// data arrays, uncompressed or zlib-compressed; sim/mesh/vtu_reader.hpp). Coordinates are taken as mm
 /// in the tissue frame.
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include <filesystem>
 #include <ostream>

@@ -4,7 +4,7 @@
 /// (vtkZLibDataCompressor); UInt32 or UInt64 headers, little- or big-endian. Other compressors
 /// (LZ4, LZMA) are rejected with an error naming them.
 
-#include "sim/mesh.hpp"
+#include "sim/mesh/mesh.hpp"
 
 #include <filesystem>
 #include <string>
