@@ -298,7 +298,8 @@ std::string misshapen_field(const std::string& type, const nlohmann::json& j) {
     if (wrong.empty() && j.contains("tool_force_N")) {
       const nlohmann::json& force = j["tool_force_N"];
       if (force.size() != 2 || !force[0].is_number() || !force[1].is_number())
-        wrong = fmt::format("\"tool_force_N\" must be an array of two numbers, found {}", force.dump().substr(0, 40));
+        wrong = fmt::format("\"tool_force_N\" must be an array of two numbers, found {}",
+                            force.dump().substr(0, 40));
     }
     return wrong;
   }
@@ -359,14 +360,15 @@ std::vector<std::string> read_record(std::istream& in, const std::string& name) 
             "record it again with fras run --record",
             name, number, kRecordVersion));
       if (j["version"] != kRecordVersion)
-        throw InputError(fmt::format("{}:{}: record format version {}, this fras reads version {}", name, number,
-                                     j["version"].dump(), kRecordVersion));
+        throw InputError(fmt::format("{}:{}: record format version {}, this fras reads version {}", name,
+                                     number, j["version"].dump(), kRecordVersion));
     }
     if (const std::string wrong = misshapen_field(last_type, j); !wrong.empty())
       throw InputError(fmt::format("{}:{}: {} line: {}", name, number, last_type, wrong));
     lines.push_back(std::move(line));
   }
-  if (lines.empty()) throw InputError(fmt::format("{}: empty record, expected a fras run --record file", name));
+  if (lines.empty())
+    throw InputError(fmt::format("{}: empty record, expected a fras run --record file", name));
   if (last_type != "end")
     throw InputError(fmt::format("{}:{}: the record was cut short: its last line is \"{}\", expected \"end\"",
                                  name, last_number, last_type.substr(0, 40)));

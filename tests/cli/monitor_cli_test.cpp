@@ -42,8 +42,9 @@ TEST(CliMonitor, ReplayOfAnOlderOrCutShortRecordIsOneErrorLine) {
   expect_one_error_line(run_cli("monitor --replay '" + (dir / "missing.jsonl").string() + "'"),
                         "cannot open");
   // A field the console reads, of another type, ended fras in std::terminate (crashed fuzz_record).
-  std::ofstream(dir / "typed.jsonl") << "{\"type\":\"start\",\"version\":2}\n{\"type\":\"tick\",\"action\":1}\n"
-                                        "{\"type\":\"end\",\"result\":{}}\n";
+  std::ofstream(dir / "typed.jsonl")
+      << "{\"type\":\"start\",\"version\":2}\n{\"type\":\"tick\",\"action\":1}\n"
+         "{\"type\":\"end\",\"result\":{}}\n";
   expect_one_error_line(run_cli("monitor --replay '" + (dir / "typed.jsonl").string() + "'"),
                         "typed.jsonl:2: tick line: \"action\" must be a string, found number");
   std::filesystem::remove_all(dir);
