@@ -18,7 +18,7 @@ bash scripts/check-format.sh
 phase "release build"
 cmake --preset release >/dev/null
 cmake --build --preset release -j "$jobs"
-# clang-tidy costs about 4.5 CPU minutes (BENCHMARKS.md, "Build layering"); FRAS_TIDY=0 skips it.
+# clang-tidy costs about 2 CPU minutes on the unity files (BENCHMARKS.md, "CI time"); FRAS_TIDY=0 skips it.
 if [[ "${FRAS_TIDY:-1}" != 0 ]]; then
   phase "clang-tidy"
   bash scripts/tidy.sh build/release
