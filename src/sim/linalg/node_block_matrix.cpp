@@ -39,57 +39,72 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void block_multiply(
 
 void NodeBlockMatrix::build(const std::vector<std::array<int, 4>>& tets, const std::vector<int>& free_index,
                             int free_dofs) {
+  // By node: the free dofs of a node are consecutive and a pair of free nodes that share a tet couples
+  // all 9 of their dof pairs, so the scalar pattern follows from the node blocks.
   const int nf = free_dofs;
   size_ = nf;
-  std::vector<std::vector<int>> columns(static_cast<std::size_t>(nf));
-  for (int p = 0; p < nf; ++p) columns[static_cast<std::size_t>(p)].push_back(p);
-  const auto local_free = [&](const std::array<int, 4>& tet, int local) {
-    return free_index[static_cast<std::size_t>(3 * tet[static_cast<std::size_t>(local / 3)] + local % 3)];
+  const int nodes_free = nf / 3;
+  const auto free_node = [&](int node) {
+    const int p = free_index[static_cast<std::size_t>(3 * node)];
+    return p < 0 ? -1 : p / 3;
   };
-  for (const auto& tet : tets) {
-    for (int a = 0; a < 12; ++a) {
-      const int p = local_free(tet, a);
-      if (p < 0) continue;
-      for (int b = 0; b < 12; ++b) {
-        const int q = local_free(tet, b);
-        if (q >= p) columns[static_cast<std::size_t>(q)].push_back(p);
+  // Per free node J, the free nodes I ≤ J that share a tet with it (duplicates included), by
+  // counting then filling.
+  std::vector<int> start(static_cast<std::size_t>(nodes_free + 1), 0);
+  const auto for_each_pair = [&](const auto& visit) {
+    for (const auto& tet : tets) {
+      int f[4];
+      for (int a = 0; a < 4; ++a) f[a] = free_node(tet[static_cast<std::size_t>(a)]);
+      for (int a = 0; a < 4; ++a) {
+        if (f[a] < 0) continue;
+        for (int b = 0; b < 4; ++b) {
+          if (b != a && f[b] >= 0 && f[b] < f[a]) visit(f[a], f[b]);
+        }
       }
     }
-  }
-  col_ptr_.assign(static_cast<std::size_t>(nf + 1), 0);
-  row_index_.clear();
-  for (int q = 0; q < nf; ++q) {
-    auto& rows = columns[static_cast<std::size_t>(q)];
-    std::sort(rows.begin(), rows.end());
-    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-    row_index_.insert(row_index_.end(), rows.begin(), rows.end());
-    col_ptr_[static_cast<std::size_t>(q + 1)] = static_cast<int>(row_index_.size());
-  }
-  // Node blocks: block column J lists the free nodes I ≤ J that share a tet with it, sorted (so the
-  // diagonal block is last).
-  const int nodes_free = nf / 3;
-  std::vector<std::vector<int>> block_columns(static_cast<std::size_t>(nodes_free));
-  for (int q = 0; q < nf; q += 3) {
-    auto& blocks = block_columns[static_cast<std::size_t>(q / 3)];
-    for (int k = col_ptr_[static_cast<std::size_t>(q + 2)]; k < col_ptr_[static_cast<std::size_t>(q + 3)];
-         ++k)
-      blocks.push_back(row_index_[static_cast<std::size_t>(k)] / 3);
-    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
-  }
+  };
+  for_each_pair([&](int J, int) { ++start[static_cast<std::size_t>(J + 1)]; });
+  for (int J = 0; J < nodes_free; ++J)
+    start[static_cast<std::size_t>(J + 1)] += start[static_cast<std::size_t>(J)];
+  std::vector<int> neighbours(static_cast<std::size_t>(start.back()));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for_each_pair(
+      [&](int J, int I) { neighbours[static_cast<std::size_t>(fill[static_cast<std::size_t>(J)]++)] = I; });
+  // Block column J: its neighbours I < J sorted and unique, then J itself (the diagonal block last).
   block_ptr_.assign(static_cast<std::size_t>(nodes_free + 1), 0);
   block_row_.clear();
+  block_row_.reserve(neighbours.size() / 2 + static_cast<std::size_t>(nodes_free));
   for (int J = 0; J < nodes_free; ++J) {
-    const auto& blocks = block_columns[static_cast<std::size_t>(J)];
-    block_row_.insert(block_row_.end(), blocks.begin(), blocks.end());
+    const auto first = neighbours.begin() + start[static_cast<std::size_t>(J)];
+    const auto last = neighbours.begin() + start[static_cast<std::size_t>(J + 1)];
+    std::sort(first, last);
+    block_row_.insert(block_row_.end(), first, std::unique(first, last));
+    block_row_.push_back(J);
     block_ptr_[static_cast<std::size_t>(J + 1)] = static_cast<int>(block_row_.size());
   }
-  csc_slot_.resize(row_index_.size());
-  for (int q = 0; q < nf; ++q) {
-    for (int k = col_ptr_[static_cast<std::size_t>(q)]; k < col_ptr_[static_cast<std::size_t>(q + 1)]; ++k)
-      csc_slot_[static_cast<std::size_t>(k)] = slot(row_index_[static_cast<std::size_t>(k)], q);
-  }
+  // The upper CSC pattern: column 3J + c holds the 3 dofs of each block row I < J, then dofs 3J ..
+  // 3J + c; an entry's slot is its block's, at (row mod 3, c).
+  col_ptr_.assign(static_cast<std::size_t>(nf + 1), 0);
+  row_index_.clear();
+  csc_slot_.clear();
   diag_slot_.resize(static_cast<std::size_t>(nf));
-  for (int p = 0; p < nf; ++p) diag_slot_[static_cast<std::size_t>(p)] = slot(p, p);
+  for (int J = 0; J < nodes_free; ++J) {
+    const int diagonal = block_ptr_[static_cast<std::size_t>(J + 1)] - 1;
+    for (int c = 0; c < 3; ++c) {
+      for (int k = block_ptr_[static_cast<std::size_t>(J)]; k < diagonal; ++k) {
+        for (int i = 0; i < 3; ++i) {
+          row_index_.push_back(3 * block_row_[static_cast<std::size_t>(k)] + i);
+          csc_slot_.push_back(9 * k + i + 3 * c);
+        }
+      }
+      for (int i = 0; i <= c; ++i) {
+        row_index_.push_back(3 * J + i);
+        csc_slot_.push_back(9 * diagonal + i + 3 * c);
+      }
+      col_ptr_[static_cast<std::size_t>(3 * J + c + 1)] = static_cast<int>(row_index_.size());
+      diag_slot_[static_cast<std::size_t>(3 * J + c)] = 9 * diagonal + 4 * c;
+    }
+  }
 }
 
 int NodeBlockMatrix::slot(int p, int q) const {

@@ -16,7 +16,8 @@ namespace fras::sim {
 class NodeBlockMatrix {
  public:
   /// The pattern of `tets` (node indices) on the free dofs: free_index[3 node + k] is the dof's free
-  /// index or −1 (a Dirichlet dof); free dofs of a node are consecutive, nodes in ascending order.
+  /// index or −1 (a Dirichlet dof); a node's three dofs are free or Dirichlet together, its free dofs
+  /// consecutive, nodes in ascending order.
   void build(const std::vector<std::array<int, 4>>& tets, const std::vector<int>& free_index, int free_dofs);
 
   int size() const { return size_; }  ///< free dofs
