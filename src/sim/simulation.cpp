@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <thread>
 
 namespace fras::sim {
@@ -30,6 +31,43 @@ void validate(const TissueConfig& tissue, const SolverConfig& solver, const Gras
     throw InputError("attachments.spring_stiffness_n_m: expected > 0");
   if (grasp.model == GraspModel::spring && !(grasp.spring_stiffness_n_m > 0.0))
     throw InputError("grasp.spring_stiffness_n_m: expected > 0");
+}
+
+/// The fill-reducing ordering (new → old) of the Newton matrix of `mesh` with every node free, by
+/// `ordering`: computed once per mesh and linear solver in the process (a campaign's episodes share
+/// it) and restricted to each pattern's free dofs (build_pattern). Eliminating a subset of the
+/// nodes in the induced order fills no more than the whole ordering does there, and the held nodes
+/// (APs, grasps) are a few dozen of ~1 600, so the restricted ordering fills about as little as
+/// one computed for the pattern (BENCHMARKS.md), without an AMD and a METIS run per grasp and
+/// release.
+std::shared_ptr<const std::vector<int>> whole_mesh_ordering(const TetMesh& mesh, Ordering ordering,
+                                                            Factorization kind) {
+  struct Entry {
+    std::vector<std::array<int, 4>> tets;
+    int nodes = 0;
+    Ordering ordering;
+    Factorization kind;
+    std::shared_ptr<const std::vector<int>> permutation;
+  };
+  static std::mutex guard;
+  static std::vector<Entry> cache;  // the most recent last
+  constexpr std::size_t kCached = 4;
+  const std::lock_guard<std::mutex> lock(guard);
+  for (const Entry& e : cache) {
+    if (e.nodes == mesh.node_count() && e.ordering == ordering && e.kind == kind && e.tets == mesh.tets)
+      return e.permutation;
+  }
+  const int dofs = 3 * mesh.node_count();
+  std::vector<int> all(static_cast<std::size_t>(dofs));
+  for (int d = 0; d < dofs; ++d) all[static_cast<std::size_t>(d)] = d;
+  NodeBlockMatrix whole;
+  whole.build(mesh.tets, all, dofs);
+  SparseCholesky analysis(ordering, kind);
+  analysis.analyze(whole.size(), whole.col_ptr(), whole.row_index());
+  if (cache.size() == kCached) cache.erase(cache.begin());
+  cache.push_back({mesh.tets, mesh.node_count(), ordering, kind,
+                   std::make_shared<const std::vector<int>>(analysis.permutation())});
+  return cache.back().permutation;
 }
 
 /// Assembly threads: solver.threads, or all cores; at most one per 256 tets.
@@ -75,7 +113,9 @@ TissueSimulation::Impl::Impl(const TissueConfig& tissue_config, const SolverConf
   NewtonSettings settings;
   settings.tolerance = solver.tolerance;
   settings.max_iterations = solver.max_newton_iterations;
-  newton = std::make_unique<NewtonSolver>(settings, kDefaultOrdering, kDefaultFactorization);
+  ordering = kDefaultOrdering;
+  factorization = kDefaultFactorization;
+  newton = std::make_unique<NewtonSolver>(settings, ordering, factorization);
   attach_discs();
   set_blas_threads(solver.threads > 0 ? solver.threads : threads);
   last_dx = Eigen::VectorXd::Zero(3 * n);
@@ -133,7 +173,15 @@ void TissueSimulation::Impl::attach_discs() {
 
 void TissueSimulation::Impl::build_pattern() {
   potential->build_pattern(mesh.tets);
-  newton->analyze(potential->matrix());
+  if (!mesh_ordering) mesh_ordering = whole_mesh_ordering(mesh, ordering, factorization);
+  const std::vector<int>& free_index = potential->free_index();
+  std::vector<int> free_ordering;
+  free_ordering.reserve(static_cast<std::size_t>(potential->matrix().size()));
+  for (int dof : *mesh_ordering) {
+    if (free_index[static_cast<std::size_t>(dof)] >= 0)
+      free_ordering.push_back(free_index[static_cast<std::size_t>(dof)]);
+  }
+  newton->analyze(potential->matrix(), &free_ordering);
   pattern_dirty = false;
   ++pattern_version;
 }
@@ -456,6 +504,9 @@ PotentialProbe TissueSimulation::probe_potential(const std::vector<Vec3>& positi
 
 void TissueSimulation::set_linear_solver(Ordering ordering, Factorization kind) {
   impl_->newton->set_linear_solver(ordering, kind);
+  impl_->ordering = ordering;
+  impl_->factorization = kind;
+  impl_->mesh_ordering.reset();
   impl_->pattern_dirty = true;
 }
 

@@ -145,7 +145,9 @@ class TissueSimulation {
   PotentialProbe probe_potential(const std::vector<Vec3>& positions_mm, bool with_hessian = true);
 
   /// Chooses CHOLMOD's fill-reducing ordering and factorisation kind (defaults chosen by
-  /// measurement, BENCHMARKS.md); redoes the symbolic analysis at the next solve.
+  /// measurement, BENCHMARKS.md); redoes the symbolic analysis at the next solve. The ordering is
+  /// computed once for the whole mesh (every node free, shared in the process) and each pattern
+  /// takes its restriction to the free dofs.
   void set_linear_solver(Ordering ordering, Factorization kind);
   /// Nonzeros of the Cholesky factor of the last factorisation.
   double factor_nonzeros() const;

@@ -55,6 +55,9 @@ struct TissueSimulation::Impl {
 
   std::unique_ptr<IncrementalPotential> potential;
   std::unique_ptr<NewtonSolver> newton;
+  Ordering ordering;  // the linear solver's (set_linear_solver)
+  Factorization factorization;
+  std::shared_ptr<const std::vector<int>> mesh_ordering;  // of every dof (whole_mesh_ordering)
   bool pattern_dirty = true;
   bool need_solve = true;
   int pattern_version = 0;
@@ -65,6 +68,7 @@ struct TissueSimulation::Impl {
   int last_pattern_version = -1;
   Eigen::VectorXd previous_dx;  // change of x over the tick before, when it had the same increment
   bool previous_dx_valid = false;
+  bool settled = false;      // a tick has been solved (settle_guess() only before)
   Eigen::VectorXd velocity;  // m/s (dynamic)
 
   double state_energy = 0.0;    // J, of the state evaluate_state() last accepted
@@ -103,6 +107,7 @@ struct TissueSimulation::Impl {
   TickResult step(const std::array<Vec3, 2>& tip_mm);
   void solve_tick(Tick& t, double& residual);
   bool predict(const Eigen::Matrix<double, 6, 1>& increment);
+  bool settle_guess();
   bool relax(int& iterations, double& residual);
   bool relax_remaining(double fraction, const std::array<Eigen::Vector3d, 2>& tip_start,
                        const std::array<Eigen::Vector3d, 2>& target, bool moved, int& iterations,

@@ -135,7 +135,8 @@ SparseCholesky::~SparseCholesky() {
   cholmod_finish(&impl_->common);
 }
 
-void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index) {
+void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+                             const std::vector<int>* ordering) {
   auto& c = impl_->common;
   impl_->release_matrix();
   n_ = n;
@@ -146,7 +147,16 @@ void SparseCholesky::analyze(int n, const std::vector<int>& col_ptr, const std::
   std::memcpy(impl_->matrix->p, col_ptr.data(), col_ptr.size() * sizeof(int));
   std::memcpy(impl_->matrix->i, row_index.data(), nnz * sizeof(int));
   std::fill_n(static_cast<double*>(impl_->matrix->x), nnz, 0.0);
-  {
+  if (ordering) {
+    if (ordering->size() != static_cast<std::size_t>(n))
+      throw SimulationError("CHOLMOD: the given ordering does not match the matrix");
+    const int methods = c.nmethods, chosen = c.method[0].ordering;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    impl_->factor = cholmod_analyze_p(impl_->matrix, const_cast<int*>(ordering->data()), nullptr, 0, &c);
+    c.nmethods = methods;
+    c.method[0].ordering = chosen;
+  } else {
     // One analysis at a time in the process: METIS (through CHOLMOD) draws from a process-wide
     // random state that it seeds at each call, so concurrent orderings (the episodes of a
     // campaign) changed each other's permutations and the results in the last bits. Analyses are
@@ -353,6 +363,12 @@ void SparseCholesky::solve(const std::vector<double>& b, std::vector<double>& x)
   }
   x.resize(static_cast<std::size_t>(n_));
   std::memcpy(x.data(), impl_->solution->x, static_cast<std::size_t>(n_) * sizeof(double));
+}
+
+std::vector<int> SparseCholesky::permutation() const {
+  if (!impl_->factor) return {};
+  const int* perm = static_cast<const int*>(impl_->factor->Perm);
+  return std::vector<int>(perm, perm + impl_->factor->n);
 }
 
 double SparseCholesky::factor_nonzeros() const {

@@ -29,7 +29,12 @@ class SparseCholesky {
 
   /// Symbolic analysis of the n×n pattern (upper triangle, rows sorted within each column).
   /// `col_ptr` has n + 1 entries; the arrays are copied.
-  void analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index);
+  /// With `ordering` (a permutation of 0 .. n − 1, new → old) that fill-reducing ordering is used
+  /// instead of computing one (CHOLMOD_GIVEN, then postordered as CHOLMOD does its own).
+  void analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_index,
+               const std::vector<int>* ordering = nullptr);
+  /// The fill-reducing permutation of the last analysis (new → old; CHOLMOD's Perm).
+  std::vector<int> permutation() const;
   bool analyzed() const;
 
   /// Numeric factorisation with the values (same layout as row_index). For a supernodal factor

@@ -99,7 +99,8 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
       terms().inertia_target = x + dt * velocity;
       terms().inertia_weight = 1.0 / (dt * dt);
     }
-    const bool predicted = t.depth == 0 && next == 1.0 && predict(t.increment);
+    const bool predicted =
+        t.depth == 0 && next == 1.0 && (t.moved ? predict(t.increment) : !settled && settle_guess());
     // A retry after a solve that ran out of iterations resumes from where it stopped: a valid state
     // of lower energy (a released tissue falling back tens of mm, or a buckle growing, needs more
     // iterations, not a smaller increment).
@@ -160,6 +161,29 @@ bool TissueSimulation::Impl::predict(const Eigen::Matrix<double, 6, 1>& incremen
   return true;
 }
 
+/// The first settling tick's start: the tissue at rest touches the support at the barrier's
+/// singularity (d = ε), from where Newton needs ~10 iterations to float it up into the contact
+/// layer. Lifted rigidly to the gap d* at which the barrier carries the mean bottom-node weight,
+/// the free nodes start next to their equilibrium (AP nodes go back to their targets).
+bool TissueSimulation::Impl::settle_guess() {
+  const NodalTerms& nodal = terms();
+  if (!nodal.support || solver.dynamic || mesh.bottom_nodes.empty()) return false;
+  const SupportBarrier& barrier = nodal.barrier;
+  const double load = weight / static_cast<double>(mesh.bottom_nodes.size());
+  // −κ b'(d) falls from +∞ at d = 0 to 0 at d = d̂: bisection for −κ b'(d*) = load.
+  double low = 0.0, high = barrier.gap;
+  for (int k = 0; k < 60; ++k) {
+    const double mid = 0.5 * (low + high);
+    (-barrier.stiffness * barrier.d1(mid) > load ? low : high) = mid;
+  }
+  const double lift = 0.5 * (low + high) - barrier.offset;
+  if (!(lift > 0.0)) return false;
+  for (int i = 0; i < n; ++i) {
+    if (!dirichlet(i)) x(3 * i + 2) += lift;
+  }
+  return true;
+}
+
 /// The predictor's history, the reactions and the tick's figures.
 void TissueSimulation::Impl::finish_tick(const Tick& t, double residual) {
   terms().gravity_scale = 1.0;
@@ -172,6 +196,7 @@ void TissueSimulation::Impl::finish_tick(const Tick& t, double residual) {
   last_pattern_version = t.out.halvings == 0 ? pattern_version : -1;
   grasp_tip = t.target;
   need_solve = false;
+  settled = true;
   result = t.out;
   compute_reactions();
   result.residual = residual;

@@ -34,8 +34,8 @@ void NewtonSolver::set_linear_solver(Ordering ordering, Factorization kind) {
   state_.factor_valid = false;
 }
 
-void NewtonSolver::analyze(const NodeBlockMatrix& matrix) {
-  if (matrix.size() > 0) cholesky_->analyze(matrix.size(), matrix.col_ptr(), matrix.row_index());
+void NewtonSolver::analyze(const NodeBlockMatrix& matrix, const std::vector<int>* ordering) {
+  if (matrix.size() > 0) cholesky_->analyze(matrix.size(), matrix.col_ptr(), matrix.row_index(), ordering);
   state_.factor_valid = false;
 }
 

@@ -91,8 +91,9 @@ class NewtonSolver {
  public:
   NewtonSolver(NewtonSettings settings, Ordering ordering, Factorization kind);
 
-  /// A new pattern (the problem's matrix()): its symbolic analysis; the factor is invalid.
-  void analyze(const NodeBlockMatrix& matrix);
+  /// A new pattern (the problem's matrix()): its symbolic analysis, with the fill-reducing
+  /// `ordering` if given (SparseCholesky::analyze); the factor is invalid.
+  void analyze(const NodeBlockMatrix& matrix, const std::vector<int>* ordering = nullptr);
   /// Newton from x, whose energy and gradient the problem's last evaluate() left (start_energy).
   /// @returns whether it converged; x is then the solution (else a valid state of lower energy
   /// when state().stalled, or undefined).
