@@ -47,6 +47,52 @@ double median(std::vector<double> values) {
   return values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
 }
 
+/// What each tick of the lift reports, for --json.
+struct LiftSeries {
+  std::vector<double> heights_mm, tool_force_n, max_node_force_n, max_ap_force_n, tick_ms;
+  std::vector<int> newton_iterations;
+
+  nlohmann::json json() const {
+    nlohmann::json out;
+    out["heights_mm"] = heights_mm;
+    out["tool_force_N"] = tool_force_n;
+    out["max_node_force_N"] = max_node_force_n;
+    out["max_ap_force_N"] = max_ap_force_n;
+    out["newton_iters"] = newton_iterations;
+    out["tick_ms"] = tick_ms;
+    out["tick_ms_median"] = median(tick_ms);
+    return out;
+  }
+};
+
+/// The height of the top-surface node nearest to the grasp point (gx, gy): where the tip starts.
+/// @throws InputError when no top node lies within grasp.capture_radius_mm, naming the nearest.
+double grasp_height_mm(const sim::TetMesh& mesh, double gx, double gy, const std::string& grasp,
+                       double capture_radius_mm) {
+  double tip_z = 0.0, best = 1e300;
+  for (int v : mesh.top_nodes) {
+    const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+    const double d = std::hypot(p.x() - gx, p.y() - gy);
+    if (d < best) {
+      best = d;
+      tip_z = p.z();
+    }
+  }
+  // A grasp point off the tissue would lift nothing and report zero forces as if that were a result.
+  if (best > capture_radius_mm) {
+    const Vec3* nearest = nullptr;
+    for (int v : mesh.top_nodes) {
+      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
+      if (std::hypot(p.x() - gx, p.y() - gy) == best) nearest = &p;
+    }
+    throw InputError(fmt::format(
+        "--grasp {}: no tissue within grasp.capture_radius_mm = {:g} mm; the nearest top-surface node is at "
+        "({:.1f}, {:.1f}) mm, {:.1f} mm away",
+        grasp, capture_radius_mm, nearest ? nearest->x() : 0.0, nearest ? nearest->y() : 0.0, best));
+  }
+  return tip_z;
+}
+
 int run_sim(const SimOptions& options) {
   Config config = options.common.load();
   const auto [gx, gy] = parse_xy(options.grasp, "--grasp");
@@ -65,28 +111,7 @@ int run_sim(const SimOptions& options) {
   }
   const int nodes = mesh.node_count(), tets = mesh.tet_count();
   // The tip starts on the top surface: at (X, Y) and the height of the nearest top node.
-  double tip_z = 0.0, best = 1e300;
-  for (int v : mesh.top_nodes) {
-    const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
-    const double d = std::hypot(p.x() - gx, p.y() - gy);
-    if (d < best) {
-      best = d;
-      tip_z = p.z();
-    }
-  }
-  // A grasp point off the tissue would lift nothing and report zero forces as if that were a result.
-  if (best > config.grasp.capture_radius_mm) {
-    const Vec3* nearest = nullptr;
-    for (int v : mesh.top_nodes) {
-      const Vec3& p = mesh.rest_mm[static_cast<std::size_t>(v)];
-      if (std::hypot(p.x() - gx, p.y() - gy) == best) nearest = &p;
-    }
-    throw InputError(fmt::format(
-        "--grasp {}: no tissue within grasp.capture_radius_mm = {:g} mm; the nearest top-surface node is at "
-        "({:.1f}, {:.1f}) mm, {:.1f} mm away",
-        options.grasp, config.grasp.capture_radius_mm, nearest ? nearest->x() : 0.0,
-        nearest ? nearest->y() : 0.0, best));
-  }
+  const double tip_z = grasp_height_mm(mesh, gx, gy, options.grasp, config.grasp.capture_radius_mm);
   sim::TissueSimulation simulation(config, std::move(mesh), discs);
   std::optional<sim::VtkSeriesWriter> vtk;
   if (!options.vtk.empty()) vtk.emplace(options.vtk);
@@ -108,37 +133,30 @@ int run_sim(const SimOptions& options) {
       "fras sim: {} nodes, {} tets, {} APs; {} grasps ({:.1f}, {:.1f}, {:.1f}) mm: {} nodes captured\n",
       nodes, tets, simulation.attachment_nodes().size(), arm_name(arm), gx, gy, tip_z, captured);
   const int steps = static_cast<int>(std::ceil(options.lift_mm - 1e-9));
-  std::vector<double> heights, forces, tick_ms, max_node, max_ap;
-  std::vector<int> iterations;
+  LiftSeries series;
   fmt::print("{:>10} {:>14} {:>14} {:>12} {:>8} {:>9} {:>10}\n", "height_mm", "tool_force_N", "max_node_N",
              "max_ap_N", "newton", "halvings", "tick_ms");
   for (int k = 1; k <= steps; ++k) {
     const double h = std::min(static_cast<double>(k), options.lift_mm);
     tips[static_cast<std::size_t>(arm_index(arm))] = start + Vec3(0.0, 0.0, h);
     const sim::TickResult r = simulation.step(tips);
-    heights.push_back(h);
-    forces.push_back(r.tool_force_n[static_cast<std::size_t>(arm_index(arm))]);
-    max_node.push_back(r.max_node_force_n);
-    max_ap.push_back(r.max_ap_force_n);
-    iterations.push_back(r.newton_iterations);
-    tick_ms.push_back(r.wall_ms);
-    fmt::print("{:>10.1f} {:>14.5f} {:>14.5f} {:>12.5f} {:>8d} {:>9d} {:>10.2f}\n", h, forces.back(),
-               r.max_node_force_n, r.max_ap_force_n, r.newton_iterations, r.halvings, r.wall_ms);
+    series.heights_mm.push_back(h);
+    series.tool_force_n.push_back(r.tool_force_n[static_cast<std::size_t>(arm_index(arm))]);
+    series.max_node_force_n.push_back(r.max_node_force_n);
+    series.max_ap_force_n.push_back(r.max_ap_force_n);
+    series.newton_iterations.push_back(r.newton_iterations);
+    series.tick_ms.push_back(r.wall_ms);
+    fmt::print("{:>10.1f} {:>14.5f} {:>14.5f} {:>12.5f} {:>8d} {:>9d} {:>10.2f}\n", h,
+               series.tool_force_n.back(), r.max_node_force_n, r.max_ap_force_n, r.newton_iterations,
+               r.halvings, r.wall_ms);
     if (vtk) vtk->write(simulation, static_cast<double>(k) * config.motion.tick_s);
   }
   const double factor_ms = simulation.time_factorization_ms();
-  fmt::print("fras sim: median tick {:.2f} ms, one numeric factorisation {:.2f} ms\n", median(tick_ms),
+  fmt::print("fras sim: median tick {:.2f} ms, one numeric factorisation {:.2f} ms\n", median(series.tick_ms),
              factor_ms);
   if (vtk) fmt::print("fras sim: ParaView series in {}\n", vtk->pvd_path().string());
   if (options.common.json) {
-    nlohmann::json out;
-    out["heights_mm"] = heights;
-    out["tool_force_N"] = forces;
-    out["max_node_force_N"] = max_node;
-    out["max_ap_force_N"] = max_ap;
-    out["newton_iters"] = iterations;
-    out["tick_ms"] = tick_ms;
-    out["tick_ms_median"] = median(tick_ms);
+    nlohmann::json out = series.json();
     out["factor_ms"] = factor_ms;
     out["nodes"] = nodes;
     out["tets"] = tets;

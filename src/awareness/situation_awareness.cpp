@@ -157,6 +157,13 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
     facts.closed_gripper = robot.jaw_deg[arm_index(arm)] < config_.jaw_closed_deg;
   }
 
+  add_block_fluents(observation, context);
+  add_arm_fluents(context);
+  context.ignore_aps = ignore_aps_;
+  return context;
+}
+
+void SituationAwareness::add_block_fluents(const TissueObservation& observation, Context& context) const {
   // Line 13: blocks and their points; j indexes y, i indexes x, stored (j−1)·N + (i−1).
   const std::optional<BlockId> roi_block = grid_.locate(observation.roi_mm.x(), observation.roi_mm.y());
   std::vector<bool> fixed(static_cast<std::size_t>(grid_.n() * grid_.n()), false);
@@ -192,7 +199,9 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
       context.blocks.push_back(std::move(block));
     }
   }
+}
 
+void SituationAwareness::add_arm_fluents(Context& context) const {
   // Lines 24–30: arm location and tissue in hand.
   for (Arm arm : kArms) {
     ArmFacts& facts = context.arms[arm_index(arm)];
@@ -210,8 +219,6 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
     facts.max_height = max_height_[arm_index(arm)];
     facts.moved = moved_[arm_index(arm)];
   }
-  context.ignore_aps = ignore_aps_;
-  return context;
 }
 
 double SituationAwareness::measured_force_n(const TissueObservation& observation, Arm arm) const {

@@ -119,6 +119,13 @@ class SituationAwareness {
   const Vec3& roi_mm() const { return roi_mm_; }
 
  private:
+  /// Alg. 2 lines 13–23: the blocks with their points, the one above the ROI, who reaches each
+  /// (and why not), the fixed and the failed ones.
+  void add_block_fluents(const TissueObservation& observation, Context& context) const;
+  /// Alg. 2 lines 24–30: where each arm is, the tissue in its hand and its remembered fluents;
+  /// after add_block_fluents.
+  void add_arm_fluents(Context& context) const;
+
   AwarenessConfig config_;
   ForceConfig force_;
   BlockGrid grid_;

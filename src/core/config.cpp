@@ -152,27 +152,29 @@ Field enum_field(std::string key, Member member, std::vector<std::pair<std::stri
     return c.path;        \
   }
 
-std::vector<Field> make_fields() {
-  std::vector<Field> f;
-  f.push_back(integer_field("seed", FRAS_MEMBER(seed), 0, std::numeric_limits<long long>::max()));
-  {
-    Field size;
-    size.key = "tissue.size_mm";
-    size.expected = "a list of 3 numbers > 0 (x, y, z in mm)";
-    size.read = [expected = size.expected](Config& c, const YAML::Node& n, const std::string& where) {
-      if (!n.IsSequence() || n.size() != 3) fail(where, "tissue.size_mm", "expected " + expected);
-      for (std::size_t i = 0; i < 3; ++i) {
-        const double v = as_number(n[i], where, "tissue.size_mm", expected);
-        if (v <= 0) fail(where, "tissue.size_mm", fmt::format("expected {}, got {}", expected, v));
-        c.tissue.size_mm[i] = v;
-      }
-    };
-    size.write = [](const Config& c, YAML::Emitter& e) {
-      e << YAML::Flow << YAML::BeginSeq << shortest(c.tissue.size_mm[0]) << shortest(c.tissue.size_mm[1])
-        << shortest(c.tissue.size_mm[2]) << YAML::EndSeq;
-    };
-    f.push_back(size);
-  }
+/// tissue.size_mm: three lengths > 0.
+Field tissue_size_field() {
+  Field size;
+  size.key = "tissue.size_mm";
+  size.expected = "a list of 3 numbers > 0 (x, y, z in mm)";
+  size.read = [expected = size.expected](Config& c, const YAML::Node& n, const std::string& where) {
+    if (!n.IsSequence() || n.size() != 3) fail(where, "tissue.size_mm", "expected " + expected);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double v = as_number(n[i], where, "tissue.size_mm", expected);
+      if (v <= 0) fail(where, "tissue.size_mm", fmt::format("expected {}, got {}", expected, v));
+      c.tissue.size_mm[i] = v;
+    }
+  };
+  size.write = [](const Config& c, YAML::Emitter& e) {
+    e << YAML::Flow << YAML::BeginSeq << shortest(c.tissue.size_mm[0]) << shortest(c.tissue.size_mm[1])
+      << shortest(c.tissue.size_mm[2]) << YAML::EndSeq;
+  };
+  return size;
+}
+
+/// tissue.*, attachments.* and roi.*: the simulated tissue, its attachment points and the ROI.
+void add_tissue_fields(std::vector<Field>& f) {
+  f.push_back(tissue_size_field());
   f.push_back(number_field("tissue.element_mm", FRAS_MEMBER(tissue.element_mm), 0.1, kInf));
   f.push_back(integer_field("tissue.layers", FRAS_MEMBER(tissue.layers), 1, 64));
   f.push_back(string_field("tissue.mesh", FRAS_MEMBER(tissue.mesh)));
@@ -197,6 +199,11 @@ std::vector<Field> make_fields() {
                            0, kInf, true));
   f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
   f.push_back(number_field("roi.attachment_clearance_mm", FRAS_MEMBER(roi.attachment_clearance_mm), 0, kInf));
+}
+
+/// awareness.*, force.*, grasp.* and motion.*: situation awareness, the force limit, the grasp and the arms'
+/// motion.
+void add_task_fields(std::vector<Field>& f) {
   f.push_back(integer_field("awareness.grid", FRAS_MEMBER(awareness.grid), 2, 64));
   f.push_back(
       number_field("awareness.visibility_threshold", FRAS_MEMBER(awareness.visibility_threshold), 0, 1));
@@ -227,6 +234,10 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("motion.tick_s", FRAS_MEMBER(motion.tick_s), 0.01, 10));
   f.push_back(number_field("motion.jaw_time_s", FRAS_MEMBER(motion.jaw_time_s), 0, 60, true));
   f.push_back(bool_field("motion.stop_at_exposure", FRAS_MEMBER(motion.stop_at_exposure)));
+}
+
+/// reasoner.* and solver.*: the task planner and the FE solver.
+void add_reasoner_and_solver_fields(std::vector<Field>& f) {
   f.push_back(enum_field<Objective>("reasoner.objective", FRAS_MEMBER(reasoner.objective),
                                     {{"clearance", Objective::clearance}, {"paper", Objective::paper}}));
   f.push_back(
@@ -244,6 +255,10 @@ std::vector<Field> make_fields() {
   f.push_back(bool_field("solver.dynamic", FRAS_MEMBER(solver.dynamic)));
   f.push_back(number_field("solver.dt_s", FRAS_MEMBER(solver.dt_s), 0, 10, true));
   f.push_back(integer_field("solver.threads", FRAS_MEMBER(solver.threads), 0, 1024));
+}
+
+/// safety.* and faults.*: the safety monitor and the injected faults.
+void add_safety_fields(std::vector<Field>& f) {
   f.push_back(bool_field("safety.react", FRAS_MEMBER(safety.react)));
   f.push_back(integer_field("safety.force_ticks", FRAS_MEMBER(safety.force_ticks), 0, 100));
   f.push_back(number_field("safety.stale_s", FRAS_MEMBER(safety.stale_s), 0, 60, true));
@@ -266,6 +281,16 @@ std::vector<Field> make_fields() {
   f.push_back(number_field("faults.deadline_miss", FRAS_MEMBER(faults.deadline_miss), 0, 1));
   f.push_back(number_field("faults.fe_nonconvergence", FRAS_MEMBER(faults.fe_nonconvergence), 0, 1));
   f.push_back(number_field("faults.arm_fault", FRAS_MEMBER(faults.arm_fault), 0, 1));
+}
+
+/// Every key of the config, in the order of the YAML files and `fras config --dump`.
+std::vector<Field> make_fields() {
+  std::vector<Field> f;
+  f.push_back(integer_field("seed", FRAS_MEMBER(seed), 0, std::numeric_limits<long long>::max()));
+  add_tissue_fields(f);
+  add_task_fields(f);
+  add_reasoner_and_solver_fields(f);
+  add_safety_fields(f);
   return f;
 }
 

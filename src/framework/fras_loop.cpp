@@ -155,73 +155,11 @@ std::optional<std::string> Episode::execute(const Action& action) {
   std::optional<std::string> failure;
   std::string outcome = "done";
   while (!primitive->done()) {
-    if (!control_->before_tick(ticks_, t_s_)) {
-      aborted_ = true;
-      primitive->interrupt();
-      failure = kAborted;
-      break;
-    }
-    if (t_s_ > options_.max_episode_s) {
-      primitive->interrupt();
-      failure = "episode time limit reached";
-      break;
-    }
-    const motion::Setpoint setpoint = primitive->tick(config_.motion.tick_s);
-    // Injected faults of this tick, before the world steps (src/safety/fault_injector.hpp).
-    if (const std::optional<Arm> faulty = faults_.arm_faults())
-      world_.psm(*faulty).fault(fmt::format("injected arm fault at t = {:.2f} s", t_s_));
-    if (faults_.fe_fails()) world_.fail_next_solve();
-    std::optional<std::string> refused;
-    std::string solver_error;
-    try {
-      refused = world_.tick(action.arm, setpoint.tip_mm, setpoint.jaw_deg);
-    } catch (const SimulationError& e) {
-      solver_error = e.what();
-    }
-    if (refused) {
-      // Nothing moved; the monitor still looks (an arm in FAULT refuses every command).
-      primitive->interrupt();
-      if (const auto stop = after_tick(t_s_, "")) {
-        failure = "safe stop: " + *stop;
-      } else {
-        failure = fmt::format("{} refused by {}: {}", action_atom(action), arm_name(action.arm), *refused);
-      }
-      break;
-    }
-    // A failed solve always starts a safe stop (SafetyMonitor::check), in shadow mode too.
-    const std::optional<std::string> stop = after_tick(t_s_ + config_.motion.tick_s, solver_error);
-    if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // not reached
-    const TissueObservation observation = observed();
-    const double force = awareness_.measured_force_n(observation, action.arm);
-    result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
-    const double lift = observed_robot().tip_mm[arm].z() - start_z;
-    if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
-    const double visibility = report_tick(action, primitive->progress(), observation, lift);
-    if (stop) {
-      primitive->interrupt();
-      failure = "safe stop: " + *stop;
-      break;
-    }
-    if (slipped_) {
-      primitive->interrupt();
-      failure = fmt::format("the tissue slipped out of {}'s jaws", arm_name(*slipped_));
-      slipped_.reset();
-      break;
-    }
-    // The paper pulls on to h (unless the force limit stops it), which exposes the ROI widely;
-    // with motion.stop_at_exposure the pull or move ends as soon as it has its expected effect.
-    if (config_.motion.stop_at_exposure &&
-        (action.kind == ActionKind::pull || action.kind == ActionKind::move) &&
-        visibility > config_.awareness.visibility_threshold) {
-      primitive->interrupt();
-      outcome = fmt::format("done: ROI exposed ({:.0f}% > δ) at {:.1f} mm of lift, stopped there",
-                            100 * visibility, lift);
-      break;
-    }
-    if ((failure = awareness_.action_failure(observation, action, lift))) {
-      primitive->interrupt();
-      break;
-    }
+    ActionTick tick = action_tick(action, *primitive, start_z);
+    if (!tick.stopped) continue;
+    failure = std::move(tick.failure);
+    if (tick.outcome) outcome = std::move(*tick.outcome);
+    break;
   }
   if (action.kind == ActionKind::move) awareness_.note_moved(action.arm);
   if (!failure && action.kind == ActionKind::grasp) {
@@ -232,6 +170,75 @@ std::optional<std::string> Episode::execute(const Action& action) {
   if (!failure) failure = missing_effect(action, sense());
   observer_->on_action_end(t_s_, action, failure.value_or(outcome));
   return failure;
+}
+
+Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive& primitive, double start_z) {
+  const auto arm = static_cast<std::size_t>(arm_index(action.arm));
+  if (!control_->before_tick(ticks_, t_s_)) {
+    aborted_ = true;
+    primitive.interrupt();
+    return ActionTick::stop(kAborted);
+  }
+  if (t_s_ > options_.max_episode_s) {
+    primitive.interrupt();
+    return ActionTick::stop("episode time limit reached");
+  }
+  const motion::Setpoint setpoint = primitive.tick(config_.motion.tick_s);
+  // Injected faults of this tick, before the world steps (src/safety/fault_injector.hpp).
+  if (const std::optional<Arm> faulty = faults_.arm_faults())
+    world_.psm(*faulty).fault(fmt::format("injected arm fault at t = {:.2f} s", t_s_));
+  if (faults_.fe_fails()) world_.fail_next_solve();
+  std::optional<std::string> refused;
+  std::string solver_error;
+  try {
+    refused = world_.tick(action.arm, setpoint.tip_mm, setpoint.jaw_deg);
+  } catch (const SimulationError& e) {
+    solver_error = e.what();
+  }
+  if (refused) {
+    // Nothing moved; the monitor still looks (an arm in FAULT refuses every command).
+    primitive.interrupt();
+    if (const auto stop = after_tick(t_s_, "")) return ActionTick::stop("safe stop: " + *stop);
+    return ActionTick::stop(
+        fmt::format("{} refused by {}: {}", action_atom(action), arm_name(action.arm), *refused));
+  }
+  // A failed solve always starts a safe stop (SafetyMonitor::check), in shadow mode too.
+  const std::optional<std::string> stop = after_tick(t_s_ + config_.motion.tick_s, solver_error);
+  if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // not reached
+  const TissueObservation observation = observed();
+  const double force = awareness_.measured_force_n(observation, action.arm);
+  result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
+  const double lift = observed_robot().tip_mm[arm].z() - start_z;
+  if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
+  const double visibility = report_tick(action, primitive.progress(), observation, lift);
+  if (stop) {
+    primitive.interrupt();
+    return ActionTick::stop("safe stop: " + *stop);
+  }
+  if (slipped_) {
+    primitive.interrupt();
+    ActionTick end =
+        ActionTick::stop(fmt::format("the tissue slipped out of {}'s jaws", arm_name(*slipped_)));
+    slipped_.reset();
+    return end;
+  }
+  // The paper pulls on to h (unless the force limit stops it), which exposes the ROI widely;
+  // with motion.stop_at_exposure the pull or move ends as soon as it has its expected effect.
+  if (config_.motion.stop_at_exposure &&
+      (action.kind == ActionKind::pull || action.kind == ActionKind::move) &&
+      visibility > config_.awareness.visibility_threshold) {
+    primitive.interrupt();
+    ActionTick end;
+    end.stopped = true;
+    end.outcome = fmt::format("done: ROI exposed ({:.0f}% > δ) at {:.1f} mm of lift, stopped there",
+                              100 * visibility, lift);
+    return end;
+  }
+  if (std::optional<std::string> failure = awareness_.action_failure(observation, action, lift)) {
+    primitive.interrupt();
+    return ActionTick::stop(std::move(*failure));
+  }
+  return {};
 }
 
 std::optional<std::string> Episode::after_tick(double t_end_s, const std::string& solver_error) {

@@ -22,6 +22,9 @@
 namespace fras::sim {
 class VtkSeriesWriter;
 }
+namespace fras::motion {
+class Primitive;
+}
 
 namespace fras::framework {
 
@@ -104,6 +107,17 @@ class Episode {
   void safe_stop(const std::string& reason);
   double report_tick(const Action& action, double progress, const TissueObservation& observation,
                      double lift_mm);
+  /// How one tick of an action's motion ended: on (not stopped), or stopped with the primitive
+  /// interrupted and the action's failure, or without one and the outcome of an early end.
+  struct ActionTick {
+    bool stopped = false;
+    std::optional<std::string> failure;
+    std::optional<std::string> outcome;
+    static ActionTick stop(std::string why) { return {true, std::move(why), std::nullopt}; }
+  };
+  /// One tick of execute(): the supervisor's and the episode's limits, the injected faults, the
+  /// world's tick, the monitor, the readings, and the checks that end the motion early.
+  ActionTick action_tick(const Action& action, motion::Primitive& primitive, double start_z);
 
   Config config_;
   EpisodeOptions options_;
