@@ -74,6 +74,12 @@ class SafetyMonitor {
   const MonitorSetup& setup() const { return setup_; }
 
  private:
+  /// One arm's checks of check(): non-finite values, the force limit, a grasp in an attachment,
+  /// the arm's fault, joint limits, RCM, workspace and speeds (against the previous tick).
+  void check_arm(int arm, const TickInputs& in, std::vector<Finding>& found);
+  /// Counts a tick's findings in the summary and starts the safe stop they call for.
+  void count_findings(const std::vector<Finding>& found);
+
   MonitorSetup setup_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<char> grasped_mask_;  ///< per node: held by a grasp this tick (strain check skips it)
