@@ -63,7 +63,7 @@ solver:
   dt_s: 0.05
   threads: 0                 # 0 = all cores
 safety:                      # the independent safety monitor (README, Safety)
-  react: true                # false: shadow mode, hazards only counted (safety_violations)
+  react: true                # false: shadow mode, hazards only counted (safety_violations); a failed FE solve stops either way
   force_ticks: 1             # ticks the true tool force may stay above ε before it is a hazard
   stale_s: 0.2               # a force or kinematics reading older than this is stale
   tear_strain: 0            # largest edge strain off the jaws; 0 = off (liver capsule fails at 0.47 ± 0.29, Brunon et al. 2010; the paper's mesh reaches 0.48–0.89 nominally)

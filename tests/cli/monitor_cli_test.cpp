@@ -41,7 +41,7 @@ TEST(CliMonitor, ReplayOfAnOlderOrCutShortRecordIsOneErrorLine) {
                         "cut.jsonl:3: not a JSON line of a fras record (the record was cut short)");
   expect_one_error_line(run_cli("monitor --replay '" + (dir / "missing.jsonl").string() + "'"),
                         "cannot open");
-  // A field the console reads, of another type, ended fras in std::terminate (crashed fuzz_record).
+  // A field the console reads, of another type, was exit 1, "internal error" (crashed fuzz_record).
   std::ofstream(dir / "typed.jsonl")
       << "{\"type\":\"start\",\"version\":2}\n{\"type\":\"tick\",\"action\":1}\n"
          "{\"type\":\"end\",\"result\":{}}\n";
