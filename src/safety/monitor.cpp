@@ -88,10 +88,12 @@ void SafetyMonitor::count_findings(const std::vector<Finding>& found) {
   const SafetyConfig& s = setup_.safety;
   ++summary_.hazard_ticks;
   for (const Finding& f : found) ++summary_.per_hazard[static_cast<std::size_t>(f.hazard)];
-  // A failed solve leaves no equilibrium to go on from: it stops the episode in shadow mode too
-  // (safety.react = false, the nolimit scenario), and then it is the reason named.
-  const auto solver = std::find_if(found.begin(), found.end(),
-                                   [](const Finding& f) { return f.hazard == Hazard::solver_failure; });
+  // A failed solve leaves no equilibrium to go on from, and a NaN or infinite reading nothing the
+  // loop can reason on: either stops the episode in shadow mode too (safety.react = false, the
+  // nolimit scenario), and then it is the reason named.
+  const auto solver = std::find_if(found.begin(), found.end(), [](const Finding& f) {
+    return f.hazard == Hazard::solver_failure || f.hazard == Hazard::non_finite;
+  });
   if (summary_.safe_stop) {
     // Already stopping: the loop has halted motion; nothing more to count.
   } else if (s.react || solver != found.end()) {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace fras::safety {
 namespace {
 
@@ -145,6 +147,20 @@ TEST(SafetyMonitor, SolverFailureStopsInShadowModeToo) {
   EXPECT_TRUE(monitor.stop_requested());
   EXPECT_EQ(monitor.summary().safe_stop_reason, "solver_failure: no equilibrium (injected)");
   EXPECT_EQ(monitor.summary().violations, 1) << "the tick that starts the stop is not a violation";
+}
+
+TEST(SafetyMonitor, NonFiniteReadingStopsInShadowModeToo) {
+  // Situation awareness cannot reason on a NaN force: in shadow mode the monitor stops there too,
+  // instead of leaving the loop to end on awareness's error without a safe stop.
+  const Fixture fx;
+  SafetyMonitor monitor(fx.setup(/*react=*/false));
+  EXPECT_TRUE(monitor.check(fx.tick(0.05, 0.2, 0.2)).empty());
+  const auto found = monitor.check(fx.tick(0.10, 0.2, std::numeric_limits<double>::quiet_NaN()));
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found.front().hazard, Hazard::non_finite);
+  EXPECT_TRUE(monitor.stop_requested());
+  EXPECT_EQ(monitor.summary().safe_stop_reason.rfind("non_finite", 0), 0u)
+      << monitor.summary().safe_stop_reason;
 }
 
 TEST(SafetyMonitor, TipJumpIsASpeedHazard) {
