@@ -6,8 +6,41 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 
 namespace fras::framework {
+
+namespace {
+
+// An integer field of an episode line. nlohmann's get<int>() casts a float such as 1e300 to int,
+// which is undefined behaviour; here only an integer JSON number within [lo, hi] is read.
+std::int64_t integer_in(const nlohmann::json& value, const std::string& key, std::int64_t lo,
+                        std::int64_t hi) {
+  const bool fits =
+      value.is_number_unsigned()
+          ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+          : value.is_number_integer() && value.get<std::int64_t>() >= lo && value.get<std::int64_t>() <= hi;
+  if (!fits)
+    throw InputError(fmt::format("episode JSON: \"{}\" must be an integer in [{}, {}], found {}", key, lo, hi,
+                                 value.dump()));
+  return value.get<std::int64_t>();
+}
+
+int int_field(const nlohmann::json& j, const std::string& key, int fallback) {
+  if (!j.contains(key)) return fallback;
+  return static_cast<int>(integer_in(j.at(key), key, 0, std::numeric_limits<int>::max()));
+}
+
+std::uint64_t seed_field(const nlohmann::json& j) {
+  const nlohmann::json& value = j.at("seed");
+  if (!value.is_number_unsigned())
+    throw InputError(
+        fmt::format("episode JSON: \"seed\" must be an integer in [0, 2^64-1], found {}", value.dump()));
+  return value.get<std::uint64_t>();
+}
+
+}  // namespace
 
 const char* to_string(ScenarioKind kind) {
   switch (kind) {
@@ -76,7 +109,7 @@ EpisodeResult episode_from_json(const std::string& text) {
   EpisodeResult r;
   try {
     const nlohmann::json j = nlohmann::json::parse(text);
-    r.seed = j.at("seed").get<std::uint64_t>();
+    r.seed = seed_field(j);
     r.scenario = parse_scenario(j.at("scenario").get<std::string>());
     r.visible = j.at("visible").get<bool>();
     r.visibility = j.at("visibility").get<double>();
@@ -92,19 +125,25 @@ EpisodeResult episode_from_json(const std::string& text) {
     }
     r.max_tool_force_n = j.at("max_tool_force_N").get<double>();
     r.plan_ms = j.at("plan_ms").get<std::vector<double>>();
-    r.ticks = j.at("ticks").get<int>();
+    r.ticks = static_cast<int>(integer_in(j.at("ticks"), "ticks", 0, std::numeric_limits<int>::max()));
     r.sim_ms_per_tick = j.at("sim_ms_per_tick").get<double>();
     r.wall_s = j.at("wall_s").get<double>();
     r.episode_s = j.at("episode_s").get<double>();
     r.end_reason = j.at("end_reason").get<std::string>();
     r.faults = j.value("faults", std::string());
-    r.safety_violations = j.value("safety_violations", 0);
+    r.safety_violations = int_field(j, "safety_violations", 0);
     r.safe_stop = j.value("safe_stop", false);
     r.safety_hazard = j.value("safety_hazard", std::string());
     r.max_true_force_n = j.value("max_true_force_N", 0.0);
     r.max_strain = j.value("max_strain", 0.0);
     r.safety_ms_per_tick = j.value("safety_ms_per_tick", 0.0);
-    if (j.contains("hazard_ticks")) r.hazard_ticks = j.at("hazard_ticks").get<std::map<std::string, int>>();
+    if (j.contains("hazard_ticks")) {
+      const nlohmann::json& per_hazard = j.at("hazard_ticks");
+      if (!per_hazard.is_object()) throw InputError("episode JSON: \"hazard_ticks\" must be an object");
+      for (const auto& [hazard, ticks] : per_hazard.items())
+        r.hazard_ticks[hazard] =
+            static_cast<int>(integer_in(ticks, "hazard_ticks." + hazard, 0, std::numeric_limits<int>::max()));
+    }
     if (j.contains("force_curve"))
       r.force_curve = j.at("force_curve").get<std::vector<std::array<double, 2>>>();
   } catch (const nlohmann::json::exception& e) {

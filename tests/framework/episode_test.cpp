@@ -3,6 +3,11 @@
 #include "core/errors.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace fras::framework {
 namespace {
@@ -32,6 +37,40 @@ TEST(EpisodeResult, JsonRoundTrips) {
 TEST(EpisodeResult, MalformedJsonIsInputError) {
   EXPECT_THROW(episode_from_json("{\"seed\": 1}"), InputError);
   EXPECT_THROW(episode_from_json("not json"), InputError);
+}
+
+// The fuzz target found that a float where an integer belongs (ticks 1e300) reached nlohmann's
+// get<int>(), a float-to-int cast out of range (undefined behaviour). Every integer field is now
+// checked to be an integer JSON number in range, and anything else is one InputError.
+TEST(EpisodeResult, IntegerFieldsRejectFloatsNegativesAndOverflow) {
+  EpisodeResult r;
+  r.hazard_ticks = {{"force", 2}};
+  const nlohmann::json good = nlohmann::json::parse(to_json(r, true));
+  const auto with = [&](const std::string& key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    j[key] = value;
+    return j.dump();
+  };
+  EXPECT_NO_THROW(episode_from_json(good.dump()));
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, nlohmann::json>>{{"ticks", 1e300},
+                                                           {"ticks", 2.5},
+                                                           {"ticks", -1},
+                                                           {"ticks", 4294967296LL},
+                                                           {"safety_violations", 1e300},
+                                                           {"seed", -1},
+                                                           {"seed", 1e30},
+                                                           {"hazard_ticks", nlohmann::json{{"force", 1e300}}},
+                                                           {"hazard_ticks", nlohmann::json::array({1, 2})}}) {
+    SCOPED_TRACE(key + " = " + value.dump());
+    EXPECT_THROW(episode_from_json(with(key, value)), InputError);
+  }
+  try {
+    episode_from_json(with("ticks", 1e300));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "episode JSON: \"ticks\" must be an integer in [0, 2147483647], found 1e+300");
+  }
 }
 
 TEST(Scenario, ParseAndConfig) {
