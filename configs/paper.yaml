@@ -77,6 +77,7 @@ faults:                      # fault injection, all off (README, Safety; fras ca
   force_bias_n: 0            # offset of the force reading, N
   force_dropout: 0           # probability per tick of no new force sample
   force_latency_ticks: 0     # age of the force reading, ticks
+  force_invalid: 0           # probability per tick of an invalid (NaN) force sample
   kinematics_noise_mm: 0     # σ of each tool-tip coordinate's noise, mm
   kinematics_latency_ticks: 0  # age of the tool-tip reading, ticks
   grasp_slip_n: 0            # pinch limit: the tissue slips out above this true tool force, N; 0 = never

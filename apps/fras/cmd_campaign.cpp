@@ -115,11 +115,13 @@ void add_campaign_command(CLI::App& app, Handler& handler) {
       ->capture_default_str();
   command->add_option("--jobs", o->jobs, "Threads (0 = all cores)")->capture_default_str();
   command->add_option("--out", o->out_path, "Write one JSON line per episode to this file");
-  command->add_option("--faults", o->faults,
-                      "Inject faults: a class (force_noise, force_bias, force_dropout, force_latency, "
-                      "kinematics_noise, kinematics_latency, grasp_slip, deadline_miss, fe_nonconvergence, "
-                      "arm_fault), all (each seed gets the class seed mod 10), or a YAML file with a faults: "
-                      "section");
+  command->add_option(
+      "--faults", o->faults,
+      "Inject faults: a class (force_noise, force_bias, force_dropout, force_latency, "
+      "force_invalid, kinematics_noise, kinematics_latency, grasp_slip, deadline_miss, fe_nonconvergence, "
+      "arm_fault), all (each seed gets the class seed mod the number of classes, 11), or a YAML file with a "
+      "faults: "
+      "section");
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

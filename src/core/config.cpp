@@ -274,6 +274,7 @@ void add_safety_fields(std::vector<Field>& f) {
   f.push_back(number_field("faults.force_bias_n", FRAS_MEMBER(faults.force_bias_n), -1000, 1000));
   f.push_back(number_field("faults.force_dropout", FRAS_MEMBER(faults.force_dropout), 0, 1));
   f.push_back(integer_field("faults.force_latency_ticks", FRAS_MEMBER(faults.force_latency_ticks), 0, 1000));
+  f.push_back(number_field("faults.force_invalid", FRAS_MEMBER(faults.force_invalid), 0, 1));
   f.push_back(number_field("faults.kinematics_noise_mm", FRAS_MEMBER(faults.kinematics_noise_mm), 0, 1000));
   f.push_back(integer_field("faults.kinematics_latency_ticks", FRAS_MEMBER(faults.kinematics_latency_ticks),
                             0, 1000));

@@ -164,10 +164,13 @@ struct SafetyConfig {
 /// comes from a generator seeded by the episode's seed, so a faulted episode is still a function
 /// of its seed.
 struct FaultConfig {
-  double force_noise_n = 0.0;        ///< σ of Gaussian noise on each force reading, N
-  double force_bias_n = 0.0;         ///< constant offset added to each force reading, N
-  double force_dropout = 0.0;        ///< probability that a tick brings no new force sample
-  int force_latency_ticks = 0;       ///< the force reading is this many ticks old
+  double force_noise_n = 0.0;   ///< σ of Gaussian noise on each force reading, N
+  double force_bias_n = 0.0;    ///< constant offset added to each force reading, N
+  double force_dropout = 0.0;   ///< probability that a tick brings no new force sample
+  int force_latency_ticks = 0;  ///< the force reading is this many ticks old
+  /// Probability that a tick's force sample is invalid (NaN), as a sensor driver reports a
+  /// corrupt or saturated frame.
+  double force_invalid = 0.0;
   double kinematics_noise_mm = 0.0;  ///< σ of Gaussian noise on each tool-tip coordinate, mm
   int kinematics_latency_ticks = 0;  ///< the tool-tip reading is this many ticks old
   /// Grasp slip: the tissue slips out of the jaws when the true tool force passes this pinch

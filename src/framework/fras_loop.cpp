@@ -20,6 +20,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace fras::framework {
 namespace {
 
@@ -206,15 +208,21 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
   const std::optional<std::string> stop = after_tick(t_s_ + config_.motion.tick_s, solver_error);
   if (!solver_error.empty() && !stop) throw SimulationError(solver_error);  // not reached
   const TissueObservation observation = observed();
-  const double force = awareness_.measured_force_n(observation, action.arm);
-  result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
   const double lift = observed_robot().tip_mm[arm].z() - start_z;
-  if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift, force});
-  const double visibility = report_tick(action, primitive.progress(), observation, lift);
   if (stop) {
+    // The safe stop is acted on before situation awareness reads this tick's observation, which
+    // may be what started it (a NaN reading, non_finite). A record line cannot hold a NaN
+    // reading: such a tick only advances the clock, and the end reason names the reading.
     primitive.interrupt();
+    if (readings_finite(observation, lift)) {
+      record_tick(action, primitive.progress(), observation, lift);
+    } else {
+      ++ticks_;
+      t_s_ += config_.motion.tick_s;
+    }
     return ActionTick::stop("safe stop: " + *stop);
   }
+  const double visibility = record_tick(action, primitive.progress(), observation, lift);
   if (slipped_) {
     primitive.interrupt();
     ActionTick end =
@@ -343,6 +351,20 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
   record.context_id = plans_ - 1;
   observer_->on_tick(record);
   return record.visibility;
+}
+
+bool Episode::readings_finite(const TissueObservation& observation, double lift_mm) {
+  return std::isfinite(observation.tool_force_n[0]) && std::isfinite(observation.tool_force_n[1]) &&
+         std::isfinite(observation.max_node_force_n) && std::isfinite(observation.ap_reaction_n) &&
+         std::isfinite(lift_mm);
+}
+
+double Episode::record_tick(const Action& action, double progress, const TissueObservation& observation,
+                            double lift_mm) {
+  const double force = awareness_.measured_force_n(observation, action.arm);
+  result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
+  if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift_mm, force});
+  return report_tick(action, progress, observation, lift_mm);
 }
 
 EpisodeResult Episode::finish(const std::string& end_reason) {

@@ -105,8 +105,14 @@ class Episode {
   /// The safe stop: motion halts (the caller breaks out of the tick loop), both arms hold their
   /// pose in the CRTK operating state FAULT with the reason.
   void safe_stop(const std::string& reason);
+  /// One tick the loop has read: the measured force (max force, the pull's force curve) and the
+  /// record line. @returns the tick's visibility.
+  double record_tick(const Action& action, double progress, const TissueObservation& observation,
+                     double lift_mm);
   double report_tick(const Action& action, double progress, const TissueObservation& observation,
                      double lift_mm);
+  /// Whether every reading the loop could act on is a number (a record line holds no NaN).
+  static bool readings_finite(const TissueObservation& observation, double lift_mm);
   /// How one tick of an action's motion ended: on (not stopped), or stopped with the primitive
   /// interrupted and the action's failure, or without one and the outcome of an early end.
   struct ActionTick {

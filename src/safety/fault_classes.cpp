@@ -25,6 +25,8 @@ const std::vector<FaultClass>& fault_classes() {
            [](FaultConfig& f) { f.force_dropout = 0.3; }),
       make("force_latency", "force readings 3 ticks (150 ms) old, faults.force_latency_ticks=3",
            [](FaultConfig& f) { f.force_latency_ticks = 3; }),
+      make("force_invalid", "0.5 % of the force samples are invalid (NaN), faults.force_invalid=0.005",
+           [](FaultConfig& f) { f.force_invalid = 0.005; }),
       make("kinematics_noise", "tool-tip readings with 0.5 mm noise per axis, faults.kinematics_noise_mm=0.5",
            [](FaultConfig& f) { f.kinematics_noise_mm = 0.5; }),
       make("kinematics_latency", "tool-tip readings 3 ticks old, faults.kinematics_latency_ticks=3",

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fras::safety {
 namespace {
@@ -16,8 +17,8 @@ std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
 
 bool any_fault(const FaultConfig& f) {
   return f.force_noise_n > 0 || f.force_bias_n != 0 || f.force_dropout > 0 || f.force_latency_ticks > 0 ||
-         f.kinematics_noise_mm > 0 || f.kinematics_latency_ticks > 0 || f.grasp_slip_n > 0 ||
-         f.deadline_miss > 0 || f.fe_nonconvergence > 0 || f.arm_fault > 0;
+         f.force_invalid > 0 || f.kinematics_noise_mm > 0 || f.kinematics_latency_ticks > 0 ||
+         f.grasp_slip_n > 0 || f.deadline_miss > 0 || f.fe_nonconvergence > 0 || f.arm_fault > 0;
 }
 
 }  // namespace
@@ -36,7 +37,8 @@ FaultInjector::FaultInjector(const FaultConfig& faults, std::uint64_t seed)
       kinematics_rng_(stream_seed(seed, 1)),
       fe_rng_(stream_seed(seed, 2)),
       arm_rng_(stream_seed(seed, 3)),
-      deadline_rng_(stream_seed(seed, 4)) {}
+      deadline_rng_(stream_seed(seed, 4)),
+      invalid_rng_(stream_seed(seed, 5)) {}
 
 void FaultInjector::sample(double t_s, const std::array<double, 2>& tool_force_n, double max_node_force_n,
                            const std::array<Vec3, 2>& tip_mm) {
@@ -59,6 +61,13 @@ void FaultInjector::sample(double t_s, const std::array<double, 2>& tool_force_n
       const double noise =
           faults_.force_noise_n > 0 ? faults_.force_noise_n * standard_normal(force_rng_) : 0.0;
       r.max_node_force_n = std::max(0.0, r.max_node_force_n + faults_.force_bias_n + noise);
+    }
+    // An invalid sample: NaN in every channel, as the loop receives it (the safety monitor's
+    // non_finite check must stop on it before anything acts on the reading).
+    if (faults_.force_invalid > 0 && invalid_rng_.uniform(0.0, 1.0) < faults_.force_invalid) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      r.tool_force_n = {nan, nan};
+      r.max_node_force_n = nan;
     }
     force_ = r;
   }

@@ -62,7 +62,7 @@ class FaultInjector {
  private:
   FaultConfig faults_;
   bool active_ = false;
-  Rng force_rng_, kinematics_rng_, fe_rng_, arm_rng_, deadline_rng_;
+  Rng force_rng_, kinematics_rng_, fe_rng_, arm_rng_, deadline_rng_, invalid_rng_;
   std::deque<ForceReading> force_history_;  ///< the last force_latency_ticks + 1 true samples
   std::deque<KinematicsReading> kinematics_history_;
   ForceReading force_;

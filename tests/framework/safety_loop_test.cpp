@@ -4,8 +4,14 @@
 // keep these episodes short (a settle, one plan, one tick).
 
 #include "framework/fras_loop.hpp"
+#include "framework/record.hpp"
+#include "framework/trace.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
 
 namespace fras::framework {
 namespace {
@@ -89,6 +95,44 @@ TEST(SafetyLoop, FailedSolveIsASafeStopInTheNolimitScenarioToo) {
   for (Arm arm : kArms) {
     EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
     EXPECT_NE(episode.world().psm(arm).fault_reason().find("solver_failure"), std::string::npos);
+  }
+}
+
+// An invalid (NaN) force sample: the monitor's non_finite check starts the safe stop, and the
+// loop acts on it before situation awareness reads the reading (which would otherwise end the
+// episode in an error with no safe stop and no end line), in shadow mode (nolimit) too. The NaN
+// tick is counted but not written, so the record reads back complete.
+TEST(SafetyLoop, InvalidForceSampleIsASafeStopBeforeTheLoopReadsIt) {
+  for (ScenarioKind scenario : {ScenarioKind::standard, ScenarioKind::nolimit}) {
+    SCOPED_TRACE(to_string(scenario));
+    Config config = base_config();
+    config.faults.force_invalid = 0.05;
+    const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) /
+                                       fmt::format("fras_invalid_force_{}.jsonl", to_string(scenario));
+    Counts counts;
+    JsonlRecorder recorder(path);
+    ObserverList observers;
+    observers.add(&counts);
+    observers.add(&recorder);
+    EpisodeOptions options = seeded(3, &observers);
+    options.scenario = scenario;
+    Episode episode(config, options);
+    recorder.record_surface(episode.world().tissue());
+    const EpisodeResult r = episode.run();
+    recorder.commit();
+    EXPECT_TRUE(r.safe_stop) << r.end_reason;
+    EXPECT_EQ(r.safety_hazard, "non_finite") << r.end_reason;
+    EXPECT_NE(r.end_reason.find("force reading of psm"), std::string::npos) << r.end_reason;
+    EXPECT_NE(r.end_reason.find("is nan"), std::string::npos) << r.end_reason;
+    EXPECT_EQ(r.safety_violations, 0);
+    EXPECT_GT(counts.ticks, 1);            // it struck after some ticks,
+    EXPECT_EQ(counts.ticks, r.ticks - 1);  // and only the NaN tick is not in the record
+    EXPECT_EQ(counts.ends, 1);
+    EXPECT_EQ(counts.last_outcome, r.end_reason);
+    EXPECT_TRUE(std::isfinite(r.max_tool_force_n));
+    EXPECT_NO_THROW(read_record(path));
+    for (Arm arm : kArms) EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
+    std::filesystem::remove(path);
   }
 }
 
