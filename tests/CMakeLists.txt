@@ -11,6 +11,7 @@ function(fras_add_test name)
   add_dependencies(fras_unit_tests ${name})
   target_link_libraries(${name} PRIVATE fras::fras fras_allocator fras_warnings GTest::gtest_main GTest::gmock fmt::fmt
                                         nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FRAS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60

@@ -1,4 +1,5 @@
 #include "cli_helpers.hpp"
+#include "test_temp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,7 @@ TEST(Cli, ConfigDumpPrintsEffectiveYamlWithOverrides) {
 TEST(Cli, DumpedConfigLoadsBack) {
   const CliResult dumped = run_cli("config --dump --set awareness.grid=8");
   ASSERT_EQ(dumped.exit_code, 0);
-  const auto path = std::filesystem::temp_directory_path() / "fras_cli_dumped.yaml";
+  const auto path = fras::test::temp_path("fras_cli_dumped.yaml");
   std::ofstream(path) << dumped.out;
   const CliResult again = run_cli("config --dump --config '" + path.string() + "'");
   EXPECT_EQ(again.exit_code, 0) << again.err;
@@ -62,7 +63,7 @@ TEST(Cli, BadSetValueIsOneErrorLineAndExitTwo) {
 }
 
 TEST(Cli, BadConfigFileNamesFileAndKey) {
-  const auto path = std::filesystem::temp_directory_path() / "fras_cli_bad.yaml";
+  const auto path = fras::test::temp_path("fras_cli_bad.yaml");
   std::ofstream(path) << "tissue:\n  layers: -2\n";
   const CliResult r = run_cli("config --config '" + path.string() + "'");
   EXPECT_EQ(r.exit_code, 2);

@@ -1,6 +1,7 @@
 // The console's command line: bad input is one error line and exit 2, before anything runs or is served.
 
 #include "cli_helpers.hpp"
+#include "test_temp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,7 +31,7 @@ TEST(CliMonitor, BadAddressOrPaceIsBadInput) {
 }
 
 TEST(CliMonitor, ReplayOfAnOlderOrCutShortRecordIsOneErrorLine) {
-  const auto dir = std::filesystem::temp_directory_path() / "fras_cli_monitor";
+  const auto dir = fras::test::temp_path("fras_cli_monitor");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "old.jsonl") << "{\"type\":\"start\",\"seed\":1}\n{\"type\":\"end\",\"result\":{}}\n";
   expect_one_error_line(run_cli("monitor --replay '" + (dir / "old.jsonl").string() + "'"),

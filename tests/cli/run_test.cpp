@@ -2,6 +2,7 @@
 // --out, and their error paths.
 
 #include "cli_helpers.hpp"
+#include "test_temp.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -37,8 +38,8 @@ TEST(CliRun, TraceShowsContextPlanAndActionsThenJson) {
 }
 
 TEST(CliRun, RecordWritesEveryTickAsJsonLinesAndVtkSeries) {
-  const auto path = std::filesystem::temp_directory_path() / "fras_cli_run.jsonl";
-  const auto vtk = std::filesystem::temp_directory_path() / "fras_cli_run_vtk";
+  const auto path = fras::test::temp_path("fras_cli_run.jsonl");
+  const auto vtk = fras::test::temp_path("fras_cli_run_vtk");
   std::filesystem::remove(path);
   std::filesystem::remove_all(vtk);
   const CliResult r =
@@ -124,7 +125,7 @@ TEST(CliSim, NothingHoldingTheTissueIsBadInput) {
 }
 
 TEST(CliCampaign, SummaryJsonAndOneLinePerEpisode) {
-  const auto path = std::filesystem::temp_directory_path() / "fras_cli_campaign.jsonl";
+  const auto path = fras::test::temp_path("fras_cli_campaign.jsonl");
   std::filesystem::remove(path);
   const CliResult r = run_cli("campaign --scenario standard --episodes 2 --seed0 5 --jobs 2 --json --out '" +
                               path.string() + "'");

@@ -1,5 +1,6 @@
 #include "core/config.hpp"
 #include "core/errors.hpp"
+#include "test_temp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,7 @@ namespace fras {
 namespace {
 
 std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("fras_config_test_" + name + ".yaml");
+  const auto path = fras::test::temp_path(("fras_config_test_" + name + ".yaml"));
   std::ofstream(path) << text;
   return path;
 }

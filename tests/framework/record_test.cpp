@@ -1,4 +1,5 @@
 #include "framework/record.hpp"
+#include "test_temp.hpp"
 
 #include "core/errors.hpp"
 #include "framework/scenario.hpp"
@@ -90,9 +91,8 @@ TEST(TopSurface, EncodedPositionsDecodeWithinHalfAQuantum) {
 class RecordFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ =
-        std::filesystem::temp_directory_path() /
-        ("fras-record-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fras::test::temp_path(
+        "fras-record-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }

@@ -6,6 +6,7 @@
 #include "framework/fras_loop.hpp"
 #include "framework/record.hpp"
 #include "framework/trace.hpp"
+#include "test_temp.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -107,8 +108,8 @@ TEST(SafetyLoop, InvalidForceSampleIsASafeStopBeforeTheLoopReadsIt) {
     SCOPED_TRACE(to_string(scenario));
     Config config = base_config();
     config.faults.force_invalid = 0.05;
-    const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) /
-                                       fmt::format("fras_invalid_force_{}.jsonl", to_string(scenario));
+    const std::filesystem::path path =
+        fras::test::temp_path(fmt::format("fras_invalid_force_{}.jsonl", to_string(scenario)));
     Counts counts;
     JsonlRecorder recorder(path);
     ObserverList observers;

@@ -5,6 +5,7 @@
 #include "experiments/plan_bench.hpp"
 #include "reasoner/reasoner.hpp"
 #include "test_support.hpp"
+#include "test_temp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +19,7 @@ using testing::action_atoms;
 using testing::asp_dir;
 
 TEST(ReasonerAgreement, ClingoCliPlansExportedRandomContextsAlike) {
-  const auto path = std::filesystem::temp_directory_path() / "fras_agreement_ctx.lp";
+  const auto path = fras::test::temp_path("fras_agreement_ctx.lp");
   Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Rng rng(seed);

@@ -5,6 +5,7 @@
 #include "core/rng.hpp"
 #include "experiments/plan_bench.hpp"
 #include "test_support.hpp"
+#include "test_temp.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -348,7 +349,7 @@ TEST(Reasoner, ReplanKindAndAdmissibleBlocksAreTheSolvers) {
 
 TEST(Reasoner, ExportedContextPlansLikeTheContext) {
   const Context c = random_context(7, 0.3, 10);
-  const auto path = std::filesystem::temp_directory_path() / "fras_reasoner_test_ctx.lp";
+  const auto path = fras::test::temp_path("fras_reasoner_test_ctx.lp");
   write_context_file(path, c, testing::test_config());
   Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   EXPECT_EQ(action_atoms(reasoner.plan_asp(testing::read_file(path))), action_atoms(reasoner.plan(c)));
@@ -380,7 +381,7 @@ TEST(Reasoner, BadInputThrowsInputError) {
 
 TEST(Reasoner, KnowledgeBaseThatDoesNotParseIsInputError) {
   // A copy of asp/ with one rule broken: the error names the file and line, and clingo's message.
-  const auto dir = std::filesystem::temp_directory_path() / "fras_reasoner_test_bad_kb";
+  const auto dir = fras::test::temp_path("fras_reasoner_test_bad_kb");
   std::filesystem::remove_all(dir);
   std::filesystem::copy(asp_dir(), dir, std::filesystem::copy_options::recursive);
   {

@@ -4,6 +4,7 @@
 #include "sim/mesh/mesh.hpp"
 #include "core/errors.hpp"
 #include "sim/mesh/mesh_io.hpp"
+#include "test_temp.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "fras_sim_mesh_test";
+  const fs::path dir = fras::test::temp_path("fras_sim_mesh_test");
   fs::create_directories(dir);
   return dir / name;
 }

@@ -8,6 +8,7 @@
 #include "sim/mesh/mesh_io.hpp"
 #include "sim/vtk_series.hpp"
 #include "sim_test_support.hpp"
+#include "test_temp.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -341,7 +342,7 @@ TEST(Step, LargeIncrementIsHalvedOrFailsNamingTheTick) {
 TEST(Step, MshAndVtuMeshesGiveTheSameResult) {
   const Config c = small_config();
   const TetMesh box = make_box_mesh(c.tissue);
-  const fs::path dir = fs::temp_directory_path() / "fras_sim_test";
+  const fs::path dir = fras::test::temp_path("fras_sim_test");
   fs::create_directories(dir);
   write_msh(box, dir / "tissue.msh", true);
   write_vtu(box, dir / "tissue.vtu");
@@ -397,7 +398,7 @@ TEST(Observe, FillsTheTissueObservation) {
 TEST(VtkSeries, WritesOneVtuPerTickAndAPvdListingThem) {
   const Config c = small_config(20.0, 20.0);
   TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-5, -5, 0), 5.0}});
-  const fs::path dir = fs::temp_directory_path() / "fras_sim_vtk_test";
+  const fs::path dir = fras::test::temp_path("fras_sim_vtk_test");
   fs::remove_all(dir);
   VtkSeriesWriter writer(dir);
   s.step({Vec3::Zero(), Vec3::Zero()});

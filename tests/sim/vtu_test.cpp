@@ -3,6 +3,7 @@
 // mesh, and bad input is one InputError naming the file and what is wrong, never a crash.
 
 #include "sim/mesh/vtu_reader.hpp"
+#include "test_temp.hpp"
 
 #include "core/errors.hpp"
 #include "sim/mesh/mesh.hpp"
@@ -183,7 +184,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(VtuRead, TheWritersAsciiFileReadsBack) {
   const TetMesh mesh = small_mesh();
-  const auto path = std::filesystem::temp_directory_path() / "fras_vtu_test_ascii.vtu";
+  const auto path = fras::test::temp_path("fras_vtu_test_ascii.vtu");
   write_vtu(mesh, path);
   EXPECT_EQ(read_vtu(path).tets, mesh.tets);
   std::filesystem::remove(path);
