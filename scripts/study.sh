@@ -2,7 +2,7 @@
 # The modelling study of EXPERIMENTS.md ("What the paper leaves open"): each row changes the
 # paper profile (configs/paper.yaml) in one modelling choice the paper does not state and runs the
 # three §IV-A scenarios on the calibration seeds (1001 onwards, never the report seeds 1–100);
-# then the mesh-convergence check (the tool force 15 mm up next to an AP on three meshes) and the
+# then the mesh-convergence check (the tool force 15 mm up next to an AP, four meshes, five AP places) and the
 # table. Rows marked "stvk" start from the paper profile with St Venant–Kirchhoff, the material
 # the paper names, so that every other choice is seen on the material it states.
 # Usage: bash scripts/study.sh [OUT_DIR] [ROW...]   (default out/study, every row; with the AP-spring
@@ -48,12 +48,16 @@ for row in "${rows[@]}"; do
   done
 done
 
-# Mesh convergence: the tool force 15 mm up, grasping 15 mm from an AP disc's centre.
+# Mesh convergence: the tool force 15 mm up, grasping 15–17 mm from an AP disc's centre, with the
+# disc at five places relative to the mesh's nodes (on one offset alone the disc's discretisation
+# decides the answer).
 if (( ! ${#wanted[@]} )) || [[ " ${wanted[*]} " == *" mesh "* ]]; then
-  for element_mm in 5 3.33 2.5; do
-    "$fras" sim --config configs/paper.yaml --grasp 0,0 --lift 15 --ap 0,-15 --set tissue.element_mm=$element_mm \
-      --json | tail -n1 >"$out/mesh-$element_mm.json"
-    echo "== mesh $element_mm mm"
+  for ap in 0,-15 2,-15 0,-17 -3,-14 1.5,-16; do
+    for element_mm in 5 4 3.33 2.5; do
+      "$fras" sim --config configs/paper.yaml --grasp 0,0 --lift 15 --ap "$ap" --set tissue.element_mm=$element_mm \
+        --set solver.threads=1 --json | tail -n1 >"$out/mesh-$element_mm-ap$ap.json"
+      echo "== mesh $element_mm mm, AP at $ap"
+    done
   done
 fi
 python3 scripts/figures/study.py "$out"

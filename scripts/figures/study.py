@@ -2,7 +2,7 @@
 """Summarises the modelling study of scripts/study.sh against the paper's §IV-A figures.
 
 Reads OUT/<row>-<scenario>.jsonl (one JSON object per episode, `fras campaign --out`) and
-OUT/mesh-<element_mm>.json (`fras sim --json`); prints one Markdown table (a row per study row)
+OUT/mesh-<element_mm>-ap<x>,<y>.json (`fras sim --json`); prints one Markdown table (a row per study row)
 and the mesh-convergence table, and writes OUT/ap_stiffness.dat (AP spring stiffness N/m, lateral
 re-plans %, re-grasps %, nolimit force mean N) for scripts/figures/tradeoff.gp.
 Standard library only.
@@ -67,16 +67,29 @@ def main(out: pathlib.Path) -> None:
     with open(out / "ap_stiffness.dat", "w") as dat:
         for k, b, c, f in sorted(stiffness):
             dat.write(f"{k} {b:.1f} {c:.1f} {f:.4f}\n")
-    meshes = sorted(out.glob("mesh-*.json"), key=lambda p: -float(p.stem[5:]))
-    if meshes:
-        print("\n| element mm | nodes | tool force at 15 mm N | relative to the finest |")
-        print("|---|---|---|---|")
-        runs = [(float(p.stem[5:]), json.loads(p.read_text())) for p in meshes]
-        finest = runs[-1][1]["tool_force_N"][-1]
-        for element_mm, run in runs:
-            force = run["tool_force_N"][-1]
-            print(f"| {element_mm:g} | {run['nodes']} | {force:.4f} | {100 * (force / finest - 1):+.1f}% |")
+    mesh_table(out)
 
+
+def mesh_table(out: pathlib.Path) -> None:
+    """Tool force 15 mm up per element size (rows) and AP place (columns), relative to the finest."""
+    runs = {}
+    for p in out.glob("mesh-*-ap*.json"):
+        m = re.fullmatch(r"mesh-([0-9.]+)-ap(.+)", p.stem)
+        runs.setdefault(float(m.group(1)), {})[m.group(2)] = json.loads(p.read_text())
+    if not runs:
+        return
+    sizes = sorted(runs, reverse=True)
+    places = sorted(runs[sizes[-1]])
+    finest = {ap: runs[sizes[-1]][ap]["tool_force_N"][-1] for ap in places}
+    print("\n| element mm | nodes | " + " | ".join(f"AP at ({ap})" for ap in places) + " | largest deviation |")
+    print("|---|---|" + "---|" * (len(places) + 1))
+    for size in sizes:
+        forces = [runs[size][ap]["tool_force_N"][-1] for ap in places]
+        deviations = [100 * (f / finest[ap] - 1) for f, ap in zip(forces, places)]
+        cells = " | ".join(f"{f:.4f} N ({d:+.1f} %)" if size != sizes[-1] else f"{f:.4f} N"
+                           for f, d in zip(forces, deviations))
+        largest = "–" if size == sizes[-1] else f"{max(abs(d) for d in deviations):.1f} %"
+        print(f"| {size:g} | {runs[size][places[0]]['nodes']} | {cells} | {largest} |")
 
 if __name__ == "__main__":
     main(pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "out/study"))
