@@ -113,6 +113,7 @@ struct TissueSimulation::Impl {
                        const std::array<Eigen::Vector3d, 2>& target, bool moved, int& iterations,
                        double& residual);
   void finish_tick(const Tick& t, double residual);
+  bool follow_dirichlet(const Eigen::VectorXd& from);
 };
 
 template <typename Predicate>

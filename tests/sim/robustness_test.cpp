@@ -118,5 +118,57 @@ TEST(Hanging, DynamicRelaxationSettlesWhereNewtonStalls) {
   EXPECT_NEAR(relaxed, newton, 0.01 * std::abs(newton)) << "the same equilibrium";
 }
 
+/// The smallest volume ratio det F over the tets of the deformed tissue.
+double smallest_volume_ratio(const TissueSimulation& s) {
+  const std::vector<Vec3> x = s.positions_mm();
+  const std::vector<Vec3>& rest = s.rest_positions_mm();
+  double smallest = 1e300;
+  for (const auto& t : s.mesh().tets) {
+    const double ratio = signed_volume(x[t[0]], x[t[1]], x[t[2]], x[t[3]]) /
+                         signed_volume(rest[t[0]], rest[t[1]], rest[t[2]], rest[t[3]]);
+    smallest = std::min(smallest, ratio);
+  }
+  return smallest;
+}
+
+TEST(Slivers, ALateralMoveAtALargeStretchSolvesItsWholeIncrement) {
+  // The nolimit episodes on the 3.33 mm mesh (issue 23): the tool, far above its APs, moves
+  // sideways. The corotated law contracts an element stretched beyond ~3 until the collapse barrier
+  // holds it, so the elements at the grasp are slivers (det F ~ 1e-3); with the free nodes left
+  // where they were, moving the grasped nodes by a few µm turned one over, the tick halved its
+  // increment six times and failed ("no equilibrium after 6 halvings"). The free nodes now follow
+  // the grasp by the linearised response, and the tick solves its whole 0.5 mm.
+  Config c;
+  c.tissue.size_mm = {40.0, 40.0, 5.0};
+  c.tissue.element_mm = 3.33;
+  c.tissue.material = MaterialModel::corotated;
+  c.solver.threads = 1;
+  TissueSimulation s(
+      c, make_box_mesh(c.tissue),
+      {{Vec3(-12, -12, 0), 5.0}, {Vec3(12, -12, 0), 5.0}, {Vec3(-12, 12, 0), 5.0}, {Vec3(12, 12, 0), 5.0}});
+  ASSERT_TRUE(s.step({Vec3::Zero(), Vec3::Zero()}).solved);
+  Vec3 tip(0, 0, 5);
+  ASSERT_GT(s.grasp(Arm::psm1, tip), 0);
+  for (int k = 0; k < 66; ++k) {
+    tip.z() += 1.0;
+    ASSERT_TRUE(s.step({tip, Vec3::Zero()}).solved) << "lift " << k + 1 << " mm";
+  }
+  ASSERT_LT(smallest_volume_ratio(s), 0.01) << "slivers at the grasp";
+  for (int k = 0; k < 4; ++k) {
+    tip.y() += 0.5;
+    const TickResult r = s.step({tip, Vec3::Zero()});  // threw SimulationError at the third
+    ASSERT_TRUE(r.solved);
+    EXPECT_LE(r.halvings, 1) << "lateral " << 0.5 * (k + 1) << " mm";
+    // An equilibrium: the tool, the APs and the support carry the weight.
+    Vec3 carried = r.tool_force_vec_n[0];
+    for (const Vec3& f : r.ap_reaction_vec_n) carried += f;
+    for (const Vec3& f : s.support_forces_n()) carried += f;
+    EXPECT_NEAR(carried.z(), s.weight_n(), 0.01 * s.weight_n());
+    EXPECT_NEAR(carried.head<2>().norm(), 0.0, 0.01 * s.weight_n());
+    EXPECT_LE(r.residual, 100.0 * c.solver.tolerance);
+  }
+  EXPECT_GT(smallest_volume_ratio(s), 0.0);
+}
+
 }  // namespace
 }  // namespace fras::sim

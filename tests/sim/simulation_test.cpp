@@ -314,16 +314,17 @@ TEST(Step, MidLiftTicksConvergeInAFewNewtonIterations) {
 }
 
 TEST(Step, LargeIncrementIsHalvedOrFailsNamingTheTick) {
-  // A 12 mm sideways jump of the grasp in one tick (elements are 5 mm) inverts the elements
-  // next to the grasped nodes unless the increment is split.
+  // A 35 mm sideways jump of the grasp in one tick (elements are 5 mm) inverts elements next to
+  // the grasped nodes, even with the free nodes following the grasp by the linearised response (a
+  // jump of up to ~28 mm solves whole), unless the increment is split.
   Config c = small_config();
   c.solver.max_halvings = 0;
   TissueSimulation strict(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
   strict.step({Vec3::Zero(), Vec3::Zero()});
   strict.grasp(Arm::psm1, Vec3(5, 5, 5));
   try {
-    strict.step({Vec3(17, 5, 5), Vec3::Zero()});
-    FAIL() << "a 12 mm jump without halving should fail";
+    strict.step({Vec3(40, 5, 5), Vec3::Zero()});
+    FAIL() << "a 35 mm jump without halving should fail";
   } catch (const SimulationError& e) {
     EXPECT_NE(std::string(e.what()).find("tick 2"), std::string::npos) << e.what();
   }
@@ -332,7 +333,7 @@ TEST(Step, LargeIncrementIsHalvedOrFailsNamingTheTick) {
   TissueSimulation halving(c, make_box_mesh(c.tissue), {{Vec3(-15, -15, 0), 5.0}});
   halving.step({Vec3::Zero(), Vec3::Zero()});
   halving.grasp(Arm::psm1, Vec3(5, 5, 5));
-  const TickResult r = halving.step({Vec3(17, 5, 5), Vec3::Zero()});
+  const TickResult r = halving.step({Vec3(40, 5, 5), Vec3::Zero()});
   EXPECT_TRUE(r.solved);
   EXPECT_GT(r.halvings, 0);
   EXPECT_TRUE(std::isfinite(r.tool_force_n[0]));

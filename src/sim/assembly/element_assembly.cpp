@@ -137,6 +137,30 @@ bool ElementAssembly::evaluate(const Eigen::VectorXd& at, bool want_gradient, bo
   return true;
 }
 
+void ElementAssembly::add_dirichlet_coupling(const Eigen::VectorXd& at, const Eigen::VectorXd& d,
+                                             const std::vector<int>& free_index,
+                                             std::vector<double>& out) const {
+  const auto& tets = mesh_->tets;
+  for (std::size_t e = 0; e < tets.size(); ++e) {
+    const auto& tet = tets[e];
+    Vec12 local = Vec12::Zero();
+    TetPositions p;
+    for (std::size_t a = 0; a < 4; ++a) {
+      local.segment<3>(3 * static_cast<int>(a)) = d.segment<3>(3 * tet[a]);
+      p.col(static_cast<int>(a)) = at.segment<3>(3 * tet[a]);
+    }
+    if (local.isZero(0.0)) continue;
+    Mat12 hessian;
+    material_->element(lane_geometry_[e / kLanes].tet(static_cast<int>(e % kLanes)), p, nullptr, nullptr,
+                       &hessian, false);
+    const Vec12 y = hessian * local;
+    for (int k = 0; k < 12; ++k) {
+      const int f = free_index[static_cast<std::size_t>(3 * tet[static_cast<std::size_t>(k / 3)] + k % 3)];
+      if (f >= 0) out[static_cast<std::size_t>(f)] += y(k);
+    }
+  }
+}
+
 /// The threads' sums into the caller's gradient and the matrix values.
 void ElementAssembly::reduce(const Pass& pass, Eigen::VectorXd& gradient) {
   if (pass.want_hessian) elastic_ = pass.lazy && threads_ == 1 ? &hessian_sum_[0] : &values_;

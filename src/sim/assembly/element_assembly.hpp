@@ -58,6 +58,12 @@ class ElementAssembly {
   /// or the exact one, lazily (see above). @returns false (and stops early) at an inverted element.
   bool evaluate(const Eigen::VectorXd& at, bool want_gradient, bool want_hessian, bool project,
                 bool lag_elements, double& energy, Eigen::VectorXd& gradient);
+  /// Adds to `out` (per free dof, free_index) the free rows of K d, K the exact element Hessians
+  /// at `at` and d a displacement of the Dirichlet dofs (all dofs, zero at the free ones): the
+  /// coupling K_fd d of the free dofs to a Dirichlet move. Only elements with a node where d ≠ 0
+  /// are evaluated; `at` must be a valid state.
+  void add_dirichlet_coupling(const Eigen::VectorXd& at, const Eigen::VectorXd& d,
+                              const std::vector<int>& free_index, std::vector<double>& out) const;
   /// The block values of the last Hessian assembly.
   const std::vector<double>& elastic() const { return *elastic_; }
 

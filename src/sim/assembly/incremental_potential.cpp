@@ -27,6 +27,13 @@ void IncrementalPotential::build_pattern(const std::vector<std::array<int, 4>>& 
   nodal_.assign(free_dofs_.size(), 0.0);
 }
 
+void IncrementalPotential::dirichlet_load(const Eigen::VectorXd& at, const Eigen::VectorXd& d,
+                                          std::vector<double>& load) const {
+  load.assign(free_dofs_.size(), 0.0);
+  elements_.add_dirichlet_coupling(at, d, free_index_, load);
+  for (double& v : load) v = -v;
+}
+
 double IncrementalPotential::free_residual() const {
   double sum = 0.0;
   for (int dof : free_dofs_) sum += gradient_(dof) * gradient_(dof);

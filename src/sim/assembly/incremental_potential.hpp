@@ -68,6 +68,9 @@ class IncrementalPotential final : public NewtonProblem {
   void multiply(const std::vector<double>& v, double shift, std::vector<double>& y) const {
     matrix_.multiply(elements_.elastic(), nodal_, v, shift, y);
   }
+  /// −K_fd d at `at` (valid), per free dof: the load that a move d of the Dirichlet dofs (all dofs,
+  /// zero at the free ones) puts on the free dofs to first order. Only the elements couple nodes.
+  void dirichlet_load(const Eigen::VectorXd& at, const Eigen::VectorXd& d, std::vector<double>& load) const;
   /// |∂E/∂x| over the free dofs / the force scale.
   double free_residual() const;
 

@@ -1,6 +1,7 @@
 // TissueSimulation's tick: the tools' increment (or, for a settling tick, gravity) applied by load
-// continuation, a predictor from the previous ticks, and dynamic relaxation where quasi-static
-// Newton stalls even at the smallest increment.
+// continuation, a predictor from the previous ticks, the free nodes following the tools where
+// leaving them inverts an element, and dynamic relaxation where quasi-static Newton stalls even at
+// the smallest increment.
 
 #include "core/errors.hpp"
 #include "sim/simulation_impl.hpp"
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <vector>
 
 namespace fras::sim {
 namespace {
@@ -118,7 +120,7 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
         x = x_before;
         set_dirichlet_targets(tips);
       }
-      ok = evaluate_state(x);
+      ok = evaluate_state(x) || follow_dirichlet(x_before);
     }
     const bool solved_from_valid = ok;
     if (ok) ok = solve_newton(t.out.newton_iterations, residual);
@@ -144,6 +146,24 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
         "(last residual {:.3g} of the weight, tolerance {:.3g})",
         tick, solver.max_halvings, t.increment.norm() / kMm, residual, solver.tolerance));
   }
+}
+
+/// A valid start for the new Dirichlet targets, which x holds, where the free nodes left as in
+/// `from` (the state solved at the previous targets) invert an element. Beyond a stretch of ~3 the
+/// corotated law (like StVK beyond 1.8) contracts an element's cross-section until the collapse
+/// barrier holds it (det F ~ 1e-3): such a sliver next to the grasp turns over when the tool moves
+/// by a few µm. The free nodes then move by the linearised response to the Dirichlet move d,
+/// K_ff Δx_f = −K_fd d at `from` (the tangent predictor of load stepping), which keeps the
+/// sliver's det F to first order. @returns whether x is then valid (its energy and gradient in
+/// the potential).
+bool TissueSimulation::Impl::follow_dirichlet(const Eigen::VectorXd& from) {
+  const Eigen::VectorXd move = x - from;  // nonzero at the Dirichlet dofs only
+  std::vector<double> load, response;
+  potential->dirichlet_load(from, move, load);
+  if (!newton->linear_solve(*potential, from, load, response)) return false;
+  const std::vector<int>& free = potential->free_dofs();
+  for (std::size_t p = 0; p < free.size(); ++p) x(free[p]) = from(free[p]) + response[p];
+  return evaluate_state(x);
 }
 
 /// Linear predictor along the previous tick's solution change, scaled by the increments (same
@@ -268,7 +288,7 @@ bool TissueSimulation::Impl::relax_remaining(double fraction, const std::array<E
     const Eigen::VectorXd before = x;
     set_dirichlet_targets(tips);
     terms().gravity_scale = moved ? 1.0 : next;
-    if (evaluate_state(x) && relax(iterations, residual)) {
+    if ((evaluate_state(x) || follow_dirichlet(before)) && relax(iterations, residual)) {
       fraction = next;
       continue;
     }

@@ -160,6 +160,16 @@ bool NewtonSolver::refactorize(NewtonProblem& problem, const Eigen::VectorXd& x,
   return true;
 }
 
+bool NewtonSolver::linear_solve(NewtonProblem& problem, const Eigen::VectorXd& x,
+                                const std::vector<double>& rhs, std::vector<double>& solution) {
+  Iteration it;
+  it.rhs = rhs;
+  it.step.assign(rhs.size(), 0.0);
+  if (!refactorize(problem, x, it)) return false;
+  solution.swap(it.step);
+  return std::all_of(solution.begin(), solution.end(), [](double v) { return std::isfinite(v); });
+}
+
 /// The step's descent g · step, its largest entry and the longest admissible fraction of it.
 /// @returns false for a step that is not finite.
 bool NewtonSolver::measure_step(const NewtonProblem& problem, const Eigen::VectorXd& x, Iteration& it) const {

@@ -99,6 +99,12 @@ class NewtonSolver {
   /// when state().stalled, or undefined).
   bool solve(NewtonProblem& problem, Eigen::VectorXd& x, double start_energy, int& iterations,
              double& residual);
+  /// The solution of the Newton matrix at x for `rhs` (free dofs): a fresh factorisation of the
+  /// exact Hessian, else of the shifted or projected one as a solve's refactorisation falls back;
+  /// the next solve starts from that factor. @returns false at an invalid x or where no factor or
+  /// no finite solution was found.
+  bool linear_solve(NewtonProblem& problem, const Eigen::VectorXd& x, const std::vector<double>& rhs,
+                    std::vector<double>& solution);
   /// Numeric factorisation of the problem's matrix + shift I (single precision, or by
   /// cholmod_factorize itself with `with_cholmod`). @returns false if it is not definite.
   bool factorize(const NewtonProblem& problem, double shift = 0.0, bool with_cholmod = false);
