@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace fras::sim {
@@ -113,6 +114,7 @@ struct TissueSimulation::Impl {
                        const std::array<Eigen::Vector3d, 2>& target, bool moved, int& iterations,
                        double& residual);
   void finish_tick(const Tick& t, double residual);
+  std::string failure(double residual) const;
   bool follow_dirichlet(const Eigen::VectorXd& from);
 };
 

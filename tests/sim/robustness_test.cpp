@@ -170,5 +170,45 @@ TEST(Slivers, ALateralMoveAtALargeStretchSolvesItsWholeIncrement) {
   EXPECT_GT(smallest_volume_ratio(s), 0.0);
 }
 
+TEST(NoEquilibrium, AFailedTickReportsItsOwnFailureNotAnEarlierResidual) {
+  // The tool pushed 300 mm down through the support in one tick: even its smallest part (2⁻⁶)
+  // turns the elements under the grasp over, or, with the free nodes following, puts them through
+  // the support. The error says so; it used to print the residual of an earlier solve ("last
+  // residual 0 of the weight": the tick's initial value), below the tolerance it claimed to miss.
+  Config c = test_support::small_config(20.0, 20.0);
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-5, 0, 0), 5.0}});
+  ASSERT_TRUE(s.step({Vec3::Zero(), Vec3::Zero()}).solved);
+  ASSERT_GT(s.grasp(Arm::psm1, Vec3(5, 0, 5)), 0);
+  try {
+    s.step({Vec3(5, 0, -300), Vec3::Zero()});
+    FAIL() << "the tool cannot push the tissue through the rigid support";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no equilibrium after 6 halvings"), std::string::npos) << what;
+    EXPECT_NE(what.find("no valid start even at the smallest increment"), std::string::npos) << what;
+    EXPECT_EQ(what.find("residual"), std::string::npos) << what;
+  }
+}
+
+TEST(NoEquilibrium, AFailedTickReportsTheResidualItsLastPartReached) {
+  // One Newton iteration per solve: the first tick (settling under gravity) fails at every ramp of
+  // gravity and in relaxation too (its steps stall, so its pseudo-time step halves away); the error
+  // gives the residual the smallest part's relaxation reached, above the tolerance.
+  Config c = test_support::small_config(20.0, 20.0);
+  c.solver.max_newton_iterations = 1;
+  TissueSimulation s(c, make_box_mesh(c.tissue), {{Vec3(-5, 0, 0), 5.0}});
+  try {
+    s.step({Vec3::Zero(), Vec3::Zero()});
+    FAIL() << "one Newton iteration finds no equilibrium";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no equilibrium after 6 halvings of the gravity ramp"), std::string::npos) << what;
+    const std::string prefix = "the smallest increment reached a residual of ";
+    const std::size_t at = what.find(prefix);
+    ASSERT_NE(at, std::string::npos) << what;
+    EXPECT_GT(std::stod(what.substr(at + prefix.size())), c.solver.tolerance) << what;
+  }
+}
+
 }  // namespace
 }  // namespace fras::sim

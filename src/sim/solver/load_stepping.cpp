@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace fras::sim {
@@ -123,7 +125,9 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
       ok = evaluate_state(x) || follow_dirichlet(x_before);
     }
     const bool solved_from_valid = ok;
-    if (ok) ok = solve_newton(t.out.newton_iterations, residual);
+    double reached = std::numeric_limits<double>::quiet_NaN();  // this try's residual
+    if (ok) ok = solve_newton(t.out.newton_iterations, reached);
+    residual = reached;
     if (ok) {
       if (solver.dynamic) velocity = (x - x_before) / (solver.dt_s * (next - fraction));
       fraction = next;
@@ -141,11 +145,25 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
     x = t.x_start;
     set_dirichlet_targets(t.tip_start);
     terms().gravity_scale = 1.0;
-    throw SimulationError(fmt::format(
-        "tick {}: no equilibrium after {} halvings of the tool increment ({:.3g} mm) and dynamic relaxation "
-        "(last residual {:.3g} of the weight, tolerance {:.3g})",
-        tick, solver.max_halvings, t.increment.norm() / kMm, residual, solver.tolerance));
+    const std::string load = t.moved ? fmt::format("the tool increment ({:.3g} mm)", t.increment.norm() / kMm)
+                                     : "the gravity ramp";
+    throw SimulationError(fmt::format("tick {}: no equilibrium after {} halvings of {}{}", tick,
+                                      solver.max_halvings, load, failure(residual)));
   }
+}
+
+/// How the last try failed, for solve_tick's error: the residual it reached (`residual`, relative
+/// to the weight), or NaN where it had no valid start.
+std::string TissueSimulation::Impl::failure(double residual) const {
+  const std::string what = solver.dynamic ? "" : " and dynamic relaxation";
+  if (std::isnan(residual))
+    return fmt::format(
+        "{} (no valid start even at the smallest increment: an element would invert or a node "
+        "cross the support)",
+        what);
+  return fmt::format(
+      "{} (the smallest increment reached a residual of {:.3g} of the weight, tolerance {:.3g})", what,
+      residual, solver.tolerance);
 }
 
 /// A valid start for the new Dirichlet targets, which x holds, where the free nodes left as in
@@ -235,13 +253,15 @@ void TissueSimulation::Impl::finish_tick(const Tick& t, double residual) {
 /// iteration walks into a stable equilibrium where Newton on E alone stalls (a tissue falling or
 /// swinging far, a buckle). Δt as kRelaxFirstDt says. Ends when E's own free-node residual is within
 /// the tolerance, or within NewtonSettings::floor_factor of it with a step that moved no node by
-/// more than its step_tolerance_m (Newton's floor test).
+/// more than its step_tolerance_m (Newton's floor test). `residual` is then E's residual there, else
+/// the lowest one it reached.
 bool TissueSimulation::Impl::relax(int& iterations, double& residual) {
   const NewtonSettings& settings = newton->settings();
   NodalTerms& t = terms();
   double dt = kRelaxFirstDt;
   Eigen::VectorXd start;
   bool done = false;
+  double best = potential->free_residual();  // x's: the caller evaluated it
   for (int k = 0; k < kRelaxMaxSteps && dt >= kRelaxMinDt && !done; ++k) {
     start = x;
     t.inertia = true;
@@ -258,13 +278,16 @@ bool TissueSimulation::Impl::relax(int& iterations, double& residual) {
       dt *= 0.5;
       continue;
     }
-    residual = potential->free_residual();
+    const double reached = potential->free_residual();
+    best = std::fmin(best, reached);
     const double moved = (x - start).lpNorm<Eigen::Infinity>();
-    done = residual <= settings.tolerance ||
-           (residual <= settings.floor_factor * settings.tolerance && moved <= settings.step_tolerance_m);
+    done = reached <= settings.tolerance ||
+           (reached <= settings.floor_factor * settings.tolerance && moved <= settings.step_tolerance_m);
+    if (done) best = reached;
     dt = converged ? std::min(2.0 * dt, kRelaxMaxDt) : 0.5 * dt;
   }
   t.inertia = solver.dynamic;
+  residual = best;
   if (!done) return false;
   return evaluate_state(x);  // the potential's gradient is E's own again (compute_reactions)
 }
@@ -273,7 +296,7 @@ bool TissueSimulation::Impl::relax(int& iterations, double& residual) {
 /// rest of it by dynamic relaxation (relax), in kRelaxSubsteps parts of a tool increment, or in one
 /// for gravity alone (a settling tick ramps gravity, not the tools). A part that fails is halved,
 /// down to 2^−max_halvings of the tick. Leaves x at the tick's equilibrium, or as it was if that
-/// fails.
+/// fails; `residual` is the last part's (relax), NaN where that part had no valid start.
 bool TissueSimulation::Impl::relax_remaining(double fraction, const std::array<Eigen::Vector3d, 2>& tip_start,
                                              const std::array<Eigen::Vector3d, 2>& target, bool moved,
                                              int& iterations, double& residual) {
@@ -288,6 +311,7 @@ bool TissueSimulation::Impl::relax_remaining(double fraction, const std::array<E
     const Eigen::VectorXd before = x;
     set_dirichlet_targets(tips);
     terms().gravity_scale = moved ? 1.0 : next;
+    residual = std::numeric_limits<double>::quiet_NaN();
     if ((evaluate_state(x) || follow_dirichlet(before)) && relax(iterations, residual)) {
       fraction = next;
       continue;
