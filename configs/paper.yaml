@@ -7,11 +7,11 @@
 seed: 1
 tissue:
   size_mm: [100, 120, 5]     # x × y × z (§IV)
-  element_mm: 5              # in-plane element size of the structured box mesh
+  element_mm: 3.33           # mesh-converged: the force next to an AP within 9 % of the 2.5 mm mesh wherever the disc falls on the nodes (5 mm: up to 25 %; EXPERIMENTS.md, mesh)
   layers: 2                  # element layers through the thickness
   mesh: ""                   # patient-specific tetrahedral mesh (.msh, .vtk, .vtu); "" = box
   max_nodes: 50000           # larger meshes are refused (element_mm 1 gives 36 663 nodes)
-  material: corotated        # calibrated: §IV names StVK, whose stiffening at large stretch gives 55 N without a force limit (paper: 1.25 N); corotated is SOFA's usual tissue element (TetrahedronFEMForceField, method "large")
+  material: corotated        # calibrated: §IV names StVK, whose stiffening at large stretch gives 63 N without a force limit (paper: 1.25 N); corotated is SOFA's usual tissue element (TetrahedronFEMForceField, method "large")
   young_modulus_kpa: 3.0     # §IV
   poisson_ratio: 0.45        # §IV
   density_kg_m3: 1000

@@ -33,6 +33,7 @@ TEST(Config, RobustFileEqualsBuiltInDefaults) {
 /// The paper profile as overrides of the built-in defaults.
 const std::vector<std::string> kPaperProfileKeys{
     "roi.attachment_clearance_mm=0",
+    "tissue.element_mm=3.33",
     "tissue.material=corotated",
 };
 

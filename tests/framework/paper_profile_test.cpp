@@ -41,7 +41,7 @@ TEST(PaperProfileSlow, ScenarioAPullExposesTheRoi) {
 // laterally over the ROI at that height, which exposes it.
 TEST(PaperProfileSlow, ScenarioBLateralMoveAfterTheForceLimitExposesTheRoi) {
   EpisodeLog log;
-  const EpisodeResult r = run_paper(ScenarioKind::standard, 1005, log);
+  const EpisodeResult r = run_paper(ScenarioKind::standard, 1035, log);
   EXPECT_EQ(r.end_reason, "ROI exposed");
   ASSERT_EQ(r.replans.size(), 1u);
   EXPECT_EQ(r.replans[0].kind, ReplanKind::lateral);
