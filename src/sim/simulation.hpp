@@ -99,10 +99,13 @@ class TissueSimulation {
 
   /// One control tick: grasped nodes move with the tips (tissue frame, mm), then the
   /// equilibrium is solved from the previous state (warm start, linear predictor along the
-  /// previous increment). A failed solve is retried with the tool increment halved, up to
-  /// solver.max_halvings times. Quasi-static ticks in which nothing moved and no grasp changed
-  /// return at once with the previous solution (solved = false).
-  /// @throws SimulationError naming the tick when no equilibrium is found.
+  /// previous increment; where moving the grasped nodes alone would invert an element, the free
+  /// nodes follow them by the linearised response). A failed solve is retried with the tool
+  /// increment halved, up to solver.max_halvings times, then by dynamic relaxation. Quasi-static
+  /// ticks in which nothing moved and no grasp changed return at once with the previous solution
+  /// (solved = false).
+  /// @throws SimulationError naming the tick and how its last try failed (the residual it reached,
+  /// or no valid start) when no equilibrium is found.
   TickResult step(const std::array<Vec3, 2>& tip_mm);
 
   const TickResult& last_result() const;
