@@ -3,14 +3,16 @@ fras_module(sim DEPENDS core)
 # One folder per unit: mesh/ (tetrahedral meshes; MSH, legacy VTK and VTU read and written),
 # material/ (hyperelastic laws), contact/ (the support barrier), linalg/ (the node-block Newton
 # matrix, PCG, sparse Cholesky on CHOLMOD), assembly/ (the incremental potential), solver/ (Newton,
-# the tick's load stepping); simulation.cpp is the tissue they simulate, vtk_series.cpp writes its
+# the tick's load stepping); simulation.cpp is the tissue they simulate (simulation_probes.cpp what
+# benches and tests read inside it), vtk_series.cpp writes its
 # state as a ParaView time series.
 target_sources(fras_sim PRIVATE mesh/mesh.cpp mesh/mesh_io.cpp mesh/msh_reader.cpp mesh/vtk_legacy_reader.cpp
                                 mesh/vtu_reader.cpp mesh/mesh_writers.cpp vtk_series.cpp
                                 material/material.cpp material/neo_hookean_corotated.cpp
                                 linalg/sparse_cholesky.cpp linalg/approximate_solve.cpp linalg/node_block_matrix.cpp
                                 assembly/element_assembly.cpp assembly/incremental_potential.cpp
-                                solver/newton.cpp solver/load_stepping.cpp simulation.cpp)
+                                solver/newton.cpp solver/load_stepping.cpp simulation.cpp
+                                simulation_probes.cpp)
 # CHOLMOD's supernodal factorisation calls BLAS; link OpenBLAS explicitly (ahead of CHOLMOD) so
 # that Debian's reference BLAS is never picked, whatever the alternatives system points to.
 find_library(FRAS_OPENBLAS_LIBRARY NAMES openblas REQUIRED)
