@@ -13,23 +13,18 @@ namespace fras::framework {
 
 namespace {
 
-// An integer field of an episode line. nlohmann's get<int>() casts a float such as 1e300 to int,
-// which is undefined behaviour; here only an integer JSON number within [lo, hi] is read.
-std::int64_t integer_in(const nlohmann::json& value, const std::string& key, std::int64_t lo,
-                        std::int64_t hi) {
+// A count of an episode line (ticks, violations). nlohmann's get<int>() casts a float such as
+// 1e300 to int, which is undefined behaviour; here only an integer JSON number in [0, INT_MAX] is read.
+int episode_count(const nlohmann::json& value, const std::string& key) {
+  constexpr int kMax = std::numeric_limits<int>::max();
   const bool fits =
       value.is_number_unsigned()
-          ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
-          : value.is_number_integer() && value.get<std::int64_t>() >= lo && value.get<std::int64_t>() <= hi;
+          ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(kMax)
+          : value.is_number_integer() && value.get<std::int64_t>() >= 0 && value.get<std::int64_t>() <= kMax;
   if (!fits)
-    throw InputError(fmt::format("episode JSON: \"{}\" must be an integer in [{}, {}], found {}", key, lo, hi,
-                                 value.dump()));
-  return value.get<std::int64_t>();
-}
-
-int int_field(const nlohmann::json& j, const std::string& key, int fallback) {
-  if (!j.contains(key)) return fallback;
-  return static_cast<int>(integer_in(j.at(key), key, 0, std::numeric_limits<int>::max()));
+    throw InputError(
+        fmt::format("episode JSON: \"{}\" must be an integer in [0, {}], found {}", key, kMax, value.dump()));
+  return static_cast<int>(value.get<std::int64_t>());
 }
 
 std::uint64_t seed_field(const nlohmann::json& j) {
@@ -125,13 +120,14 @@ EpisodeResult episode_from_json(const std::string& text) {
     }
     r.max_tool_force_n = j.at("max_tool_force_N").get<double>();
     r.plan_ms = j.at("plan_ms").get<std::vector<double>>();
-    r.ticks = static_cast<int>(integer_in(j.at("ticks"), "ticks", 0, std::numeric_limits<int>::max()));
+    r.ticks = episode_count(j.at("ticks"), "ticks");
     r.sim_ms_per_tick = j.at("sim_ms_per_tick").get<double>();
     r.wall_s = j.at("wall_s").get<double>();
     r.episode_s = j.at("episode_s").get<double>();
     r.end_reason = j.at("end_reason").get<std::string>();
     r.faults = j.value("faults", std::string());
-    r.safety_violations = int_field(j, "safety_violations", 0);
+    if (j.contains("safety_violations"))
+      r.safety_violations = episode_count(j.at("safety_violations"), "safety_violations");
     r.safe_stop = j.value("safe_stop", false);
     r.safety_hazard = j.value("safety_hazard", std::string());
     r.max_true_force_n = j.value("max_true_force_N", 0.0);
@@ -141,8 +137,7 @@ EpisodeResult episode_from_json(const std::string& text) {
       const nlohmann::json& per_hazard = j.at("hazard_ticks");
       if (!per_hazard.is_object()) throw InputError("episode JSON: \"hazard_ticks\" must be an object");
       for (const auto& [hazard, ticks] : per_hazard.items())
-        r.hazard_ticks[hazard] =
-            static_cast<int>(integer_in(ticks, "hazard_ticks." + hazard, 0, std::numeric_limits<int>::max()));
+        r.hazard_ticks[hazard] = episode_count(ticks, "hazard_ticks." + hazard);
     }
     if (j.contains("force_curve"))
       r.force_curve = j.at("force_curve").get<std::vector<std::array<double, 2>>>();

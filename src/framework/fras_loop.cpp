@@ -217,8 +217,7 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
     if (readings_finite(observation, lift)) {
       record_tick(action, primitive.progress(), observation, lift);
     } else {
-      ++ticks_;
-      t_s_ += config_.motion.tick_s;
+      count_tick();
     }
     return ActionTick::stop("safe stop: " + *stop);
   }
@@ -236,11 +235,8 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
       (action.kind == ActionKind::pull || action.kind == ActionKind::move) &&
       visibility > config_.awareness.visibility_threshold) {
     primitive.interrupt();
-    ActionTick end;
-    end.stopped = true;
-    end.outcome = fmt::format("done: ROI exposed ({:.0f}% > δ) at {:.1f} mm of lift, stopped there",
-                              100 * visibility, lift);
-    return end;
+    return ActionTick::done_early(fmt::format(
+        "done: ROI exposed ({:.0f}% > δ) at {:.1f} mm of lift, stopped there", 100 * visibility, lift));
   }
   if (std::optional<std::string> failure = awareness_.action_failure(observation, action, lift)) {
     primitive.interrupt();
@@ -323,10 +319,14 @@ std::optional<std::string> Episode::missing_effect(const Action& action, const C
 }
 
 /// Records one tick for the observers. @returns the ROI visibility (Alg. 2 lines 4–6).
-double Episode::report_tick(const Action& action, double progress, const TissueObservation& observation,
-                            double lift_mm) {
+void Episode::count_tick() {
   ++ticks_;
   t_s_ += config_.motion.tick_s;
+}
+
+double Episode::report_tick(const Action& action, double progress, const TissueObservation& observation,
+                            double lift_mm) {
+  count_tick();
   const sim::TickResult& tick = world_.last_tick();
   if (tick.solved) {
     ++solved_ticks_;

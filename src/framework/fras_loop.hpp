@@ -111,6 +111,8 @@ class Episode {
                      double lift_mm);
   double report_tick(const Action& action, double progress, const TissueObservation& observation,
                      double lift_mm);
+  /// The episode's clock: one control tick more (every world tick, written to the record or not).
+  void count_tick();
   /// Whether every reading the loop could act on is a number (a record line holds no NaN).
   static bool readings_finite(const TissueObservation& observation, double lift_mm);
   /// How one tick of an action's motion ended: on (not stopped), or stopped with the primitive
@@ -120,6 +122,7 @@ class Episode {
     std::optional<std::string> failure;
     std::optional<std::string> outcome;
     static ActionTick stop(std::string why) { return {true, std::move(why), std::nullopt}; }
+    static ActionTick done_early(std::string outcome) { return {true, std::nullopt, std::move(outcome)}; }
   };
   /// One tick of execute(): the supervisor's and the episode's limits, the injected faults, the
   /// world's tick, the monitor, the readings, and the checks that end the motion early.
