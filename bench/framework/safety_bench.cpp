@@ -47,7 +47,7 @@ struct Field {
     // Bring PSM1's tip to the top of the tissue's centre at the loop's speed, grasp, lift.
     const Vec3 grasp_mm(0.0, 0.0, world->tissue_top_z_mm());
     const double step_mm = config.motion.speed_mm_s * config.motion.tick_s;
-    tip_mm = world->psm(Arm::psm1).tip_mm();
+    tip_mm = world->arms().tip_mm(Arm::psm1);
     for (int k = 0; k < 10000 && (tip_mm - grasp_mm).norm() > 1e-9; ++k) {
       const Vec3 to = grasp_mm - tip_mm;
       tip_mm += to.norm() > step_mm ? to.normalized() * step_mm : to;

@@ -284,6 +284,47 @@ void add_safety_fields(std::vector<Field>& f) {
   f.push_back(number_field("faults.arm_fault", FRAS_MEMBER(faults.arm_fault), 0, 1));
 }
 
+/// A list of three numbers (a tissue-frame vector).
+template <typename Member>
+Field vec3_field(std::string key, Member member, const char* what) {
+  Field f;
+  f.key = key;
+  f.expected = fmt::format("a list of 3 numbers ({})", what);
+  f.read = [key, member, expected = f.expected](Config& c, const YAML::Node& n, const std::string& where) {
+    if (!n.IsSequence() || n.size() != 3) fail(where, key, "expected " + expected);
+    for (std::size_t i = 0; i < 3; ++i) member(c)[i] = as_number(n[i], where, key, expected);
+  };
+  f.write = [member](const Config& c, YAML::Emitter& e) {
+    e << YAML::Flow << YAML::BeginSeq << shortest(member(c)[0]) << shortest(member(c)[1])
+      << shortest(member(c)[2]) << YAML::EndSeq;
+  };
+  return f;
+}
+
+/// robot.*: where the arms are and, over ROS, each arm's namespace, registration and link checks.
+void add_robot_fields(std::vector<Field>& f) {
+  f.push_back(enum_field<RobotBackend>("robot.backend", FRAS_MEMBER(robot.backend),
+                                       {{"simulated", RobotBackend::simulated}, {"ros", RobotBackend::ros}}));
+  const std::array<const char*, 2> names{"psm1", "psm2"};
+  for (std::size_t a = 0; a < names.size(); ++a) {
+    const std::string arm = fmt::format("robot.arms.{}.", names[a]);
+    f.push_back(string_field(
+        arm + "namespace", [a](auto& c) -> auto& { return c.robot.arms[a].ros_namespace; }));
+    f.push_back(vec3_field(
+        arm + "base_in_tissue.translation_mm",
+        [a](auto& c) -> auto& { return c.robot.arms[a].base_translation_mm; }, "x, y, z in mm"));
+    f.push_back(vec3_field(
+        arm + "base_in_tissue.rotation_rpy_deg",
+        [a](auto& c) -> auto& { return c.robot.arms[a].base_rotation_rpy_deg; },
+        "roll, pitch, yaw in degrees"));
+  }
+  f.push_back(number_field("robot.connect_timeout_s", FRAS_MEMBER(robot.connect_timeout_s), 0, 60, true));
+  f.push_back(number_field("robot.ready_timeout_s", FRAS_MEMBER(robot.ready_timeout_s), 0, 600, true));
+  f.push_back(number_field("robot.reading_timeout_s", FRAS_MEMBER(robot.reading_timeout_s), 0, 60, true));
+  f.push_back(number_field("robot.stale_s", FRAS_MEMBER(robot.stale_s), 0, 60, true));
+  f.push_back(number_field("robot.tracking_mm", FRAS_MEMBER(robot.tracking_mm), 0, kInf, true));
+}
+
 /// Every key of the config, in the order of the YAML files and `fras config --dump`.
 std::vector<Field> make_fields() {
   std::vector<Field> f;
@@ -292,6 +333,7 @@ std::vector<Field> make_fields() {
   add_task_fields(f);
   add_reasoner_and_solver_fields(f);
   add_safety_fields(f);
+  add_robot_fields(f);
   return f;
 }
 
@@ -462,6 +504,10 @@ const char* to_string(ClosePoints points) {
 }
 const char* to_string(MoveTarget target) {
   return target == MoveTarget::roi ? "roi" : "block_point";
+}
+
+const char* to_string(RobotBackend backend) {
+  return backend == RobotBackend::ros ? "ros" : "simulated";
 }
 
 const char* to_string(Objective objective) {

@@ -181,6 +181,32 @@ struct FaultConfig {
   double arm_fault = 0.0;          ///< probability per tick that a PSM goes to CRTK FAULT
 };
 
+/// Where the arms are: fras's own simulated PSMs in process, or arms behind ROS 1 (src/ros).
+enum class RobotBackend { simulated, ros };
+
+/// One arm's link and registration (robot.arms.psm1 / robot.arms.psm2). CRTK reports an arm's
+/// poses in its base frame (the RCM frame of a PSM, metres); fras works in the tissue frame (mm).
+struct ArmLinkConfig {
+  std::string ros_namespace;  ///< the dVRK 2.x arm namespace, e.g. /PSM1 (ros backend)
+  /// The arm's base frame in the tissue frame: origin, mm...
+  std::array<double, 3> base_translation_mm{};
+  /// ...and rotation as roll, pitch, yaw about the tissue's x, y, z axes (R = Rz(y)·Ry(p)·Rx(r)), degrees.
+  std::array<double, 3> base_rotation_rpy_deg{};
+};
+
+/// The robot link (robot.*). The default registration is the simulated PSMs' placement (robot/psm_setup.hpp):
+/// PSM1's RCM at (0, 40, 140) mm, PSM2's at (0, −40, 140) mm, both aligned with the tissue frame.
+struct RobotConfig {
+  RobotBackend backend = RobotBackend::simulated;
+  std::array<ArmLinkConfig, 2> arms{
+      {{"/PSM1", {0.0, 40.0, 140.0}, {0.0, 0.0, 0.0}}, {"/PSM2", {0.0, -40.0, 140.0}, {0.0, 0.0, 0.0}}}};
+  double connect_timeout_s = 3.0;  ///< the ROS master must answer within this
+  double ready_timeout_s = 10.0;   ///< each arm ENABLED, homed and at its start pose within this
+  double reading_timeout_s = 0.5;  ///< per tick, the wait for the arm's reading of the tick's command
+  double stale_s = 0.1;            ///< a measured_cp older than this is a hazard (link_stale)
+  double tracking_mm = 5.0;        ///< measured tip this far from the commanded tip is a hazard
+};
+
 struct Config {
   std::uint64_t seed = 1;
   TissueConfig tissue;
@@ -194,6 +220,7 @@ struct Config {
   SolverConfig solver;
   SafetyConfig safety;
   FaultConfig faults;
+  RobotConfig robot;
 };
 
 /// Loads a YAML config, applies `key=value` overrides (dotted keys), validates everything.
@@ -212,5 +239,6 @@ const char* to_string(Objective objective);
 const char* to_string(AttachmentModel model);
 const char* to_string(GraspModel model);
 const char* to_string(MoveTarget target);
+const char* to_string(RobotBackend backend);
 
 }  // namespace fras

@@ -188,7 +188,7 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
   const motion::Setpoint setpoint = primitive.tick(config_.motion.tick_s);
   // Injected faults of this tick, before the world steps (src/safety/fault_injector.hpp).
   if (const std::optional<Arm> faulty = faults_.arm_faults())
-    world_.psm(*faulty).fault(fmt::format("injected arm fault at t = {:.2f} s", t_s_));
+    world_.arms().fault(*faulty, fmt::format("injected arm fault at t = {:.2f} s", t_s_));
   if (faults_.fe_fails()) world_.fail_next_solve();
   std::optional<std::string> refused;
   std::string solver_error;
@@ -286,7 +286,7 @@ std::optional<std::string> Episode::after_tick(double t_end_s, const std::string
 
 void Episode::safe_stop(const std::string& reason) {
   safe_stop_ = reason;
-  for (Arm arm : kArms) world_.psm(arm).fault("safe stop: " + reason);
+  for (Arm arm : kArms) world_.arms().fault(arm, "safe stop: " + reason);
 }
 
 /// The causal laws of asp/ the plan relied on, checked on the real outcome.

@@ -2,24 +2,33 @@
 
 namespace fras::framework {
 
-safety::ArmTruth arm_truth(const robot::SimulatedPsm& psm) {
+safety::ArmTruth arm_truth(const robot::ArmPair& arms, Arm arm) {
   safety::ArmTruth truth;
-  const robot::JointVector& q = psm.measured_joints();
-  const auto& links = psm.kinematics().links();
+  const robot::ArmModel& model = arms.model(arm);
+  const robot::JointVector q = arms.measured_joints(arm);
+  const auto& links = model.kinematics.links();
   for (std::size_t i = 0; i < truth.joints.size(); ++i) {
     truth.joints[i] = q(static_cast<int>(i));
     truth.joint_min[i] = links[i].q_min;
     truth.joint_max[i] = links[i].q_max;
     truth.joint_speed_max[i] = links[i].speed_max;
   }
-  const Eigen::Isometry3d& base = psm.rcm_in_tissue();
-  const auto frames = psm.kinematics().link_frames(q);
-  truth.tip_mm = psm.tip_mm();
+  const Eigen::Isometry3d& base = model.base_in_tissue;
+  const auto frames = model.kinematics.link_frames(q);
+  truth.tip_mm = arms.tip_mm(arm);
   truth.port_mm = base.translation();
   truth.shaft_a_mm = base * frames[3].translation();
   truth.shaft_b_mm = base * frames[4].translation();
-  truth.fault = psm.operating_state() == robot::OperatingState::fault;
-  truth.fault_reason = psm.fault_reason();
+  truth.fault = arms.arm(arm).operating_state() == robot::OperatingState::fault;
+  truth.fault_reason = arms.fault_reason(arm);
+  if (const std::optional<robot::LinkHealth> link = arms.link_health(arm)) {
+    truth.remote = true;
+    truth.reading_age_s = link->reading_age_s;
+    truth.state = link->state;
+    truth.homed = link->homed;
+    truth.tracking_mm = link->tracking_mm;
+    truth.invalid = link->invalid;
+  }
   return truth;
 }
 
@@ -45,6 +54,8 @@ safety::MonitorSetup monitor_setup(const Config& config, const World& world, con
                      config.safety.workspace_floor_mm,
                      config.safety.workspace_ceiling_mm};
   setup.first_grasp_exempt = config.reasoner.ignore_aps_first_grasp;
+  setup.link_stale_s = config.robot.stale_s;
+  setup.tracking_mm = config.robot.tracking_mm;
   return setup;
 }
 
@@ -58,7 +69,7 @@ safety::TickInputs tick_truth(const World& world, double t_s, bool solver_failed
   for (Arm arm : kArms) {
     const auto a = static_cast<std::size_t>(arm_index(arm));
     in.tool_force_n[a] = tick.tool_force_n[a];
-    in.arms[a] = arm_truth(world.psm(arm));
+    in.arms[a] = arm_truth(world.arms(), arm);
     std::vector<Vec3>& grasped = buffers.grasped_rest_mm[a];
     grasped.clear();
     for (int node : tissue.grasped_nodes(arm)) grasped.push_back(rest[static_cast<std::size_t>(node)]);

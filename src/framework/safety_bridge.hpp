@@ -6,7 +6,7 @@
 
 #include "framework/scenario.hpp"
 #include "framework/world.hpp"
-#include "robot/simulated_psm.hpp"
+#include "robot/arm_pair.hpp"
 #include "safety/monitor.hpp"
 
 #include <array>
@@ -14,9 +14,10 @@
 
 namespace fras::framework {
 
-/// One PSM as it measures itself: joints, limits, tool tip, port (its RCM) and two points of the
-/// shaft axis (DH frames 3 and 4, which lie on the shaft), tissue frame; CRTK FAULT state.
-safety::ArmTruth arm_truth(const robot::SimulatedPsm& psm);
+/// One PSM as it measures itself (CRTK measured_js, measured_cp): joints, limits, tool tip, port
+/// (its RCM) and two points of the shaft axis (DH frames 3 and 4 of the arm's model at the measured
+/// joints, which lie on the shaft), tissue frame; CRTK FAULT state; for a remote arm, its link.
+safety::ArmTruth arm_truth(const robot::ArmPair& arms, Arm arm);
 
 /// The monitor's fixed facts for this world: ε, tick, rest mesh, AP discs, the workspace box
 /// around the tissue's rest x–y extent, Scenario C's exemption.

@@ -24,18 +24,18 @@ sim::TetMesh tissue_mesh(const TissueConfig& tissue) {
 
 }  // namespace
 
-World::World(const Config& config, const Environment& environment)
+World::World(const Config& config, const Environment& environment, std::unique_ptr<robot::ArmPair> arms)
     : tick_s_(config.motion.tick_s),
       roi_mm_(environment.roi_mm),
-      psms_(robot::make_psm_pair(config.tissue.size_mm)),
+      arms_(arms ? std::move(arms)
+                 : std::make_unique<robot::SimulatedArmPair>(config.robot, config.tissue.size_mm)),
       tissue_(config, tissue_mesh(config.tissue), discs_of(environment)) {}
 
 std::optional<std::string> World::tick(Arm arm, const Vec3& tip_mm, double jaw_deg) {
-  robot::SimulatedPsm& active = psm(arm);
-  const robot::CommandResult moved = active.servo_tip(tip_mm);
+  const robot::CommandResult moved = arms_->servo_tip(arm, tip_mm);
   if (!moved) return moved.reason;
   constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-  const robot::CommandResult jaw = active.jaw().servo_jp(jaw_deg * kDegToRad);
+  const robot::CommandResult jaw = arms_->arm(arm).jaw().servo_jp(jaw_deg * kDegToRad);
   if (!jaw) return jaw.reason;
   advance();
   return std::nullopt;
@@ -46,13 +46,22 @@ void World::idle_tick() {
 }
 
 void World::advance() {
-  for (auto& p : psms_) p->update(tick_s_);
+  arms_->advance(tick_s_);
   if (fail_next_solve_) {
     fail_next_solve_ = false;
     throw SimulationError(
         fmt::format("tick {}: no equilibrium found (injected FE non-convergence)", tissue_.tick() + 1));
   }
-  tissue_.step({psms_[0]->tip_mm(), psms_[1]->tip_mm()});
+  const std::array<Vec3, 2> tips{arms_->tip_mm(Arm::psm1), arms_->tip_mm(Arm::psm2)};
+  for (Arm arm : kArms) {
+    // A remote arm's reading may be invalid (NaN): the tissue does not follow it, and the safety
+    // monitor names the reading (non_finite).
+    if (!tips[static_cast<std::size_t>(arm_index(arm))].allFinite())
+      throw SimulationError(
+          fmt::format("tick {}: {}'s measured tool tip is not finite: the tissue was not moved",
+                      tissue_.tick() + 1, arm_name(arm)));
+  }
+  tissue_.step({tips[0], tips[1]});
 }
 
 double World::tissue_top_z_mm() const {

@@ -32,6 +32,11 @@ const std::array<HazardInfo, kHazardCount>& hazard_table() {
       {Hazard::solver_failure, "solver_failure", "the FE solve found no equilibrium for the tick"},
       {Hazard::tissue_strain, "tissue_strain", "largest mesh-edge engineering strain > safety.tear_strain"},
       {Hazard::arm_fault, "arm_fault", "a PSM reports the CRTK operating state FAULT"},
+      {Hazard::link_stale, "link_stale",
+       "a remote arm's last measured_cp arrived more than robot.stale_s ago"},
+      {Hazard::arm_state, "arm_state", "a remote arm reports a state other than ENABLED, or not homed"},
+      {Hazard::tracking_error, "tracking_error",
+       "a remote arm's measured tool tip farther than robot.tracking_mm from the tip last commanded"},
   }};
   return kTable;
 }
@@ -167,6 +172,33 @@ std::optional<Finding> check_arm_fault(int arm, const ArmTruth& truth) {
   return Finding{Hazard::arm_fault, arm,
                  truth.fault_reason.empty() ? std::string("operating state FAULT")
                                             : "operating state FAULT: " + truth.fault_reason};
+}
+
+std::optional<Finding> check_invalid_message(int arm, const ArmTruth& truth) {
+  if (!truth.remote || truth.invalid.empty()) return std::nullopt;
+  return Finding{Hazard::non_finite, arm, "invalid message from the arm: " + truth.invalid};
+}
+
+std::optional<Finding> check_link_stale(int arm, const ArmTruth& truth, double stale_s) {
+  if (!truth.remote || !(truth.reading_age_s > stale_s)) return std::nullopt;
+  return Finding{Hazard::link_stale, arm,
+                 fmt::format("measured_cp{} is {:.3f} s old (robot.stale_s = {:g} s)", owner(arm),
+                             truth.reading_age_s, stale_s)};
+}
+
+std::optional<Finding> check_arm_state(int arm, const ArmTruth& truth) {
+  if (!truth.remote || (truth.state == "ENABLED" && truth.homed)) return std::nullopt;
+  return Finding{
+      Hazard::arm_state, arm,
+      fmt::format("the arm{} reports {}{}", owner(arm), truth.state.empty() ? "no state" : truth.state,
+                  truth.homed ? "" : ", not homed")};
+}
+
+std::optional<Finding> check_tracking(int arm, const ArmTruth& truth, double tracking_mm) {
+  if (!truth.remote || !(truth.tracking_mm > tracking_mm)) return std::nullopt;
+  return Finding{Hazard::tracking_error, arm,
+                 fmt::format("measured tip{} {:.2f} mm from its command (robot.tracking_mm = {:g} mm)",
+                             owner(arm), truth.tracking_mm, tracking_mm)};
 }
 
 std::vector<std::array<int, 2>> mesh_edges(std::span<const std::array<int, 4>> tets) {

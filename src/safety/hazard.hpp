@@ -28,8 +28,11 @@ enum class Hazard {
   solver_failure,       ///< the FE solve failed (no equilibrium)
   tissue_strain,        ///< some mesh edge stretched beyond safety.tear_strain
   arm_fault,            ///< a PSM reports the CRTK operating state FAULT
+  link_stale,           ///< a remote arm's measured_cp older than robot.stale_s
+  arm_state,            ///< a remote arm left ENABLED and homed (DISABLED, PAUSED, not homed)
+  tracking_error,       ///< a remote arm's measured tip farther than robot.tracking_mm from its command
 };
-inline constexpr int kHazardCount = 12;
+inline constexpr int kHazardCount = 15;
 
 /// One row of the hazard table: what the hazard is, how it is checked, how the monitor reacts.
 struct HazardInfo {
@@ -66,6 +69,13 @@ struct ArmTruth {
   Vec3 shaft_b_mm = Vec3::Zero();
   bool fault = false;  ///< CRTK operating state FAULT
   std::string fault_reason;
+  /// An arm behind a link (ROS): what the link reports. An in-process arm has no link (remote false).
+  bool remote = false;
+  double reading_age_s = 0.0;  ///< wall time since its last measured_cp arrived
+  std::string state;           ///< its operating state as it reported it ("ENABLED", …)
+  bool homed = true;
+  double tracking_mm = 0.0;  ///< |measured tip − commanded tip|, mm
+  std::string invalid;       ///< why its last message was rejected ("" = none): a non_finite finding
 };
 
 // ---- the checks: each returns the finding, or nothing when the hazard does not hold ----
@@ -99,6 +109,13 @@ std::optional<Finding> check_finite(std::span<const Vec3> points, const char* wh
 std::optional<Finding> check_fresh(double age_s, double stale_s, const char* what);
 std::optional<Finding> check_solver(bool failed, const std::string& reason);
 std::optional<Finding> check_arm_fault(int arm, const ArmTruth& truth);
+/// The link checks of a remote arm (nothing for an in-process one): an invalid message
+/// (non_finite), a stale reading, an arm that left ENABLED and homed, a tracking error.
+/// @param stale_s, tracking_mm robot.stale_s and robot.tracking_mm.
+std::optional<Finding> check_invalid_message(int arm, const ArmTruth& truth);
+std::optional<Finding> check_link_stale(int arm, const ArmTruth& truth, double stale_s);
+std::optional<Finding> check_arm_state(int arm, const ArmTruth& truth);
+std::optional<Finding> check_tracking(int arm, const ArmTruth& truth, double tracking_mm);
 
 /// The mesh edges (unique node pairs of the tets), for the strain check.
 std::vector<std::array<int, 2>> mesh_edges(std::span<const std::array<int, 4>> tets);

@@ -51,6 +51,7 @@ void SafetyMonitor::check_arm(int arm, const TickInputs& in, std::vector<Finding
   const auto a = static_cast<std::size_t>(arm);
   const ArmTruth& truth = in.arms[a];
   // Non-finite values first: the other checks would compare NaNs.
+  add(check_invalid_message(arm, truth));
   add(check_finite(std::span<const double>(&in.tool_force_n[a], 1), "true tool force", arm));
   add(check_finite(std::span<const double>(truth.joints), "measured joints", arm));
   add(check_finite(std::span<const Vec3>(&truth.tip_mm, 1), "measured tool tip", arm));
@@ -74,6 +75,9 @@ void SafetyMonitor::check_arm(int arm, const TickInputs& in, std::vector<Finding
     add(check_grasp_in_attachment(arm, grasped, setup_.attachments));
 
   add(check_arm_fault(arm, truth));
+  if (!truth.fault) add(check_arm_state(arm, truth));  // a faulted arm's state is not a second hazard
+  add(check_link_stale(arm, truth, setup_.link_stale_s));
+  add(check_tracking(arm, truth, setup_.tracking_mm));
   add(check_joint_limits(arm, truth));
   add(check_rcm(arm, truth, s.rcm_tolerance_mm));
   add(check_workspace(arm, truth.tip_mm, setup_.workspace));

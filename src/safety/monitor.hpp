@@ -46,6 +46,8 @@ struct MonitorSetup {
   std::vector<Disc> attachments;             ///< AP discs
   Workspace workspace;
   bool first_grasp_exempt = false;  ///< Scenario C: the first grasp may lie on an AP
+  double link_stale_s = 0.1;        ///< robot.stale_s: a remote arm's reading older than this
+  double tracking_mm = 5.0;         ///< robot.tracking_mm
 };
 
 /// Counters of one episode.

@@ -54,7 +54,7 @@ TEST(SafetyLoop, InjectedArmFaultEndsInASafeStop) {
   EXPECT_EQ(counts.last_outcome.rfind("safe stop: ", 0), 0u) << counts.last_outcome;
   for (Arm arm : kArms) {
     EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
-    EXPECT_NE(episode.world().psm(arm).fault_reason().find("arm_fault"), std::string::npos);
+    EXPECT_NE(episode.world().arms().fault_reason(arm).find("arm_fault"), std::string::npos);
   }
 }
 
@@ -95,7 +95,7 @@ TEST(SafetyLoop, FailedSolveIsASafeStopInTheNolimitScenarioToo) {
   EXPECT_EQ(counts.last_outcome, r.end_reason);
   for (Arm arm : kArms) {
     EXPECT_EQ(episode.world().psm(arm).operating_state(), robot::OperatingState::fault);
-    EXPECT_NE(episode.world().psm(arm).fault_reason().find("solver_failure"), std::string::npos);
+    EXPECT_NE(episode.world().arms().fault_reason(arm).find("solver_failure"), std::string::npos);
   }
 }
 
