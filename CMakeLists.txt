@@ -14,6 +14,7 @@ option(FRAS_BUILD_BENCH "Build the benchmarks" ON)
 option(FRAS_WITH_MPI "Distribute campaigns with MPI" OFF)
 option(FRAS_WERROR "Treat warnings as errors in project code" ON)
 option(FRAS_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang++, the fuzz preset)" OFF)
+option(FRAS_WITH_ROS "Build the ROS 1 transport (src/ros, `fras psm`, `--robot ros`) when Debian's ROS 1 is found" ON)
 option(FRAS_WITH_TCMALLOC "Link the executables with tcmalloc instead of glibc malloc (faster planning)" ON)
 set(FRAS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
@@ -21,6 +22,7 @@ include(GNUInstallDirs)
 # Installed executables find libfras relative to themselves.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 include(FrasDependencies)
+include(FrasRos)
 include(FrasPython)
 
 # Every project target gets the same warnings; third-party headers are included as SYSTEM.
@@ -46,7 +48,7 @@ target_link_libraries(fras PUBLIC Eigen3::Eigen PRIVATE fras_warnings)
 
 # Modules in DESIGN.md's dependency order; each src/<module>/CMakeLists.txt declares its target
 # with fras_module(<module> DEPENDS ...). Folders not (yet) in the tree are skipped.
-foreach(module core sim robot awareness reasoner motion safety framework experiments monitor)
+foreach(module core sim robot awareness reasoner motion safety ros framework experiments monitor)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

@@ -26,6 +26,10 @@ packages=(
   clang libclang-rt-14-dev
   chromium nodejs libjs-three
   jq curl
+  # ROS 1 (Debian's ros_comm): roscpp and the message headers for the ros module, genmsg/gencpp to
+  # generate crtk_msgs, roscore (roslaunch, rosmaster, rosout) and rostopic for its tests.
+  libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev python3-genmsg python3-gencpp
+  python3-roslaunch python3-rosmaster rosout python3-rostopic
 )
 
 sudo_cmd=()

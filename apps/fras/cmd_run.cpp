@@ -7,6 +7,10 @@
 #include "monitor/monitor.hpp"
 #include "monitor/server.hpp"
 #include "signals.hpp"
+#ifdef FRAS_HAVE_ROS
+#include "ros/ros_arm_pair.hpp"
+#include "ros/ros_link.hpp"
+#endif
 
 #include <fmt/format.h>
 
@@ -30,10 +34,36 @@ struct RunOptions {
   bool approve = false;
   double pace = 1.0;
   bool pace_given = false;
+  std::string robot;  ///< --robot simulated | ros ("" = robot.backend of the config)
+};
+
+/// The arms of robot.backend: null for the simulated PSMs, a factory of the ROS link for ros.
+std::function<std::unique_ptr<robot::ArmPair>(const Config&)> arm_factory(const Config& config) {
+  if (config.robot.backend == RobotBackend::simulated) return {};
+#ifdef FRAS_HAVE_ROS
+  return [](const Config& c) { return ros::connect_arms(c); };
+#else
+  throw InputError(
+      "robot.backend ros: this fras was built without ROS 1 (scripts/setup.sh installs it; rebuild)");
+#endif
+}
+
+/// Ends this process's ROS node, if it has one, after the episode (and its arms) are gone.
+struct RosNodeGuard {
+  RosNodeGuard() = default;
+  RosNodeGuard(const RosNodeGuard&) = delete;
+  RosNodeGuard& operator=(const RosNodeGuard&) = delete;
+  ~RosNodeGuard() {
+#ifdef FRAS_HAVE_ROS
+    ros::shutdown_node();
+#endif
+  }
 };
 
 int run(const RunOptions& o) {
-  Config config = o.common.load();
+  std::vector<std::string> overrides = o.common.overrides;
+  if (!o.robot.empty()) overrides.push_back("robot.backend=" + o.robot);
+  Config config = load_config(o.common.config_path, overrides);
   const framework::ScenarioKind scenario = framework::parse_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : config.seed;
   if (o.monitor_address.empty()) {
@@ -70,6 +100,8 @@ int run(const RunOptions& o) {
     options.control = console.get();
   }
   options.observer = &observers;
+  options.make_arms = arm_factory(config);
+  const RosNodeGuard ros_node;
   framework::Episode episode(config, options);
   if (recorder) recorder->record_surface(episode.world().tissue());
   std::unique_ptr<monitor::MonitorServer> server;
@@ -117,6 +149,10 @@ void add_run_command(CLI::App& app, Handler& handler) {
   command->add_option("--pace", o->pace, "With --monitor: run at X × real time (0 = as fast as possible)")
       ->capture_default_str()
       ->each([o](const std::string&) { o->pace_given = true; });
+  command->add_option(
+      "--robot", o->robot,
+      "simulated | ros: fras's simulated PSMs, or each PSM behind ROS 1 (robot.arms.*.namespace, "
+      "dVRK 2.x CRTK topics); sets robot.backend");
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   add_plan_bench_command(app, handler);
   add_sim_command(app, handler);
   add_config_command(app, handler);
+  add_psm_command(app, handler);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -43,7 +43,7 @@ Episode::Episode(const Config& config, const EpisodeOptions& options)
     : config_(scenario_config(config, options.scenario)),
       options_(options),
       environment_(make_environment(config_, options.seed)),
-      world_(config_, environment_),
+      world_(config_, environment_, options.make_arms ? options.make_arms(config_) : nullptr),
       awareness_(config_.awareness, config_.force, world_.observe(), world_.arm_base_y_mm(),
                  world_.reach_check()),
       reasoner_(config_.reasoner),

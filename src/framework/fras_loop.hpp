@@ -15,6 +15,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,8 @@ struct EpisodeOptions {
   EpisodeObserver* observer = nullptr;  ///< trace, recorder; may be null
   EpisodeControl* control = nullptr;    ///< supervisor; may be null
   double max_episode_s = 600.0;         ///< simulated-time safety stop
+  /// The arms (e.g. ros::connect_arms: arms behind ROS); null = fras's simulated PSMs in process.
+  std::function<std::unique_ptr<robot::ArmPair>(const Config&)> make_arms;
 };
 
 /// One episode as an object. run() is the Fig. 2 loop; sense(), plan() and execute() are its
