@@ -35,6 +35,8 @@ awareness:
 force:
   limit_n: 0.5               # ε (§IV-A); 0 = no limit
   measure: tool              # tool | max_node (the paper's literal max over nodes) | ap_reaction (most loaded AP disc)
+  guard_move: true           # also guard the lateral move (fras's guard; the paper checks the force during pull only)
+  move_guard_fraction: 0.1   # the move stops when the force rises this · ε above max(ε, its start force)
 grasp:
   capture_radius_mm: 5       # §III-B.4
   model: rigid               # rigid (captured nodes follow the tip) | spring (pulled to it by springs)
@@ -64,7 +66,8 @@ solver:
   threads: 0                 # 0 = all cores
 safety:                      # the independent safety monitor (README, Safety)
   react: true                # false: shadow mode, hazards only counted (safety_violations); a failed FE solve stops either way
-  force_ticks: 1             # ticks the true tool force may stay above ε before it is a hazard
+  force_limit_factor: 1.2    # the force hazard: true tool force above this · ε (above 1 + force.move_guard_fraction, the loop's own allowance)
+  force_ticks: 1             # ticks the true tool force may stay above force_limit_factor · ε before it is a hazard
   stale_s: 0.2               # a force or kinematics reading older than this is stale
   tear_strain: 0            # largest edge strain off the jaws; 0 = off (liver capsule fails at 0.47 ± 0.29, Brunon et al. 2010; the paper's mesh reaches 0.48–0.89 nominally)
   tip_speed_max_mm_s: 50     # Cartesian tool-tip speed limit (our choice, 5× motion.speed_mm_s)

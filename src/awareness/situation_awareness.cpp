@@ -250,10 +250,10 @@ std::optional<std::string> SituationAwareness::action_failure(const TissueObserv
   if (action.kind != ActionKind::move || force_.limit_n == 0.0 || !force_.guard_move) return std::nullopt;
   if (move_start_force_n_ < 0.0) move_start_force_n_ = force;
   const double start = std::max(force_.limit_n, move_start_force_n_);
-  if (force < start + 0.1 * force_.limit_n) return std::nullopt;
+  if (force < start + force_.move_guard_fraction * force_.limit_n) return std::nullopt;
   max_height_[arm] = true;
-  return fmt::format("force limit during the lateral move: {:.3f} N, 10% of ε above its start at {:.3f} N",
-                     force, start);
+  return fmt::format("force limit during the lateral move: {:.3f} N, {:g}% of ε above its start at {:.3f} N",
+                     force, 100.0 * force_.move_guard_fraction, start);
 }
 
 void SituationAwareness::note_action_start() {

@@ -3,7 +3,7 @@
 /// S_E = {P_t, P_f, p_ROI, Σ} and the robot state S_R = {j_1,2, p_1,2} into the context fluents
 /// the task reasoner reads, checks the force limit during a pull, and computes motion targets.
 ///
-/// Choices where the paper leaves room (DESIGN.md "Domain model"):
+/// Choices where the paper leaves room (docs/architecture.md, "Modelling choices"):
 /// - P_close holds the points of P_t, the top-surface point cloud that also gives the blocks
 ///   (TissueObservation::top_points_mm; with awareness.close_points = all, every FE node), strictly
 ///   within close_radius of p_ROI at task start (Alg. 1 line 3), tracked by index.
@@ -77,9 +77,9 @@ class SituationAwareness {
 
   /// The failure flag of Alg. 1 for the running action, checked every tick: during pull the force
   /// limit (check_failure); during move (fras's guard: the lateral move drags the lifted tissue and
-  /// can load the APs more than the pull did) the force rising 10% of ε above the larger of ε and
-  /// the force at the move's start, which is at the limit since that is why the move was planned.
-  /// Other actions are not guarded. Records max_height(A) when it trips.
+  /// can load the APs more than the pull did) the force rising force.move_guard_fraction · ε
+  /// (0.1 by default) above the larger of ε and the force at the move's start, which is at the limit since
+  /// that is why the move was planned. Other actions are not guarded. Records max_height(A) when it trips.
   /// @returns why the action must stop, or nullopt.
   std::optional<std::string> action_failure(const TissueObservation& observation, const Action& action,
                                             double lift_mm);

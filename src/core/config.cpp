@@ -217,6 +217,7 @@ void add_task_fields(std::vector<Field>& f) {
                                      {{"block_point", MoveTarget::block_point}, {"roi", MoveTarget::roi}}));
   f.push_back(number_field("force.limit_n", FRAS_MEMBER(force.limit_n), 0, kInf));
   f.push_back(bool_field("force.guard_move", FRAS_MEMBER(force.guard_move)));
+  f.push_back(number_field("force.move_guard_fraction", FRAS_MEMBER(force.move_guard_fraction), 0, 10));
   f.push_back(enum_field<ForceMeasure>("force.measure", FRAS_MEMBER(force.measure),
                                        {{"tool", ForceMeasure::tool},
                                         {"max_node", ForceMeasure::max_node},
@@ -260,6 +261,8 @@ void add_reasoner_and_solver_fields(std::vector<Field>& f) {
 /// safety.* and faults.*: the safety monitor and the injected faults.
 void add_safety_fields(std::vector<Field>& f) {
   f.push_back(bool_field("safety.react", FRAS_MEMBER(safety.react)));
+  f.push_back(
+      number_field("safety.force_limit_factor", FRAS_MEMBER(safety.force_limit_factor), 0, 100, true));
   f.push_back(integer_field("safety.force_ticks", FRAS_MEMBER(safety.force_ticks), 0, 100));
   f.push_back(number_field("safety.stale_s", FRAS_MEMBER(safety.stale_s), 0, 60, true));
   f.push_back(number_field("safety.tear_strain", FRAS_MEMBER(safety.tear_strain), 0, 100));

@@ -1,6 +1,6 @@
 #pragma once
 /// Every setting of fras, grouped as in configs/robust.yaml. Defaults are fras's own strategy: the
-/// paper's values where it states one (DESIGN.md, domain table), fras's choices elsewhere;
+/// paper's values where it states one (docs/architecture.md, "Modelling choices"), fras's choices elsewhere;
 /// configs/paper.yaml is the paper-reproduction profile. Units are in the names. Loaded and
 /// validated by load_config().
 
@@ -32,8 +32,8 @@ struct TissueConfig {
   double element_mm = 5.0;                           ///< in-plane element size of the box mesh
   int layers = 2;                                    ///< element layers through the thickness
   std::string mesh;                                  ///< patient-specific mesh file; "" = box
-  /// Meshes with more nodes are refused (exit 2) instead of running for minutes or hours: the
-  /// default tissue at element_mm 1 has 36 663 nodes (issue 22; BENCHMARKS.md, inputs that hang).
+  /// Meshes with more nodes are refused (exit 2) instead of running for minutes or hours per
+  /// tick (BENCHMARKS.md, "inputs that hang": what element sizes give how many nodes).
   int max_nodes = 50000;
   MaterialModel material = MaterialModel::stvk;
   double young_modulus_kpa = 3.0;
@@ -79,9 +79,15 @@ struct ForceConfig {
   /// tool force, the paper's max nodal force, or the AP reaction (the largest |Σ reaction| of one
   /// AP disc)
   ForceMeasure measure = ForceMeasure::tool;
-  /// Also stop a lateral move that loads the tissue 10% of ε beyond its start (fras's guard; the
-  /// paper checks the force during pull only, Alg. 1 line 7).
+  /// Also stop a lateral move that loads the tissue beyond its start (fras's guard; the paper
+  /// checks the force during pull only, Alg. 1 line 7).
   bool guard_move = true;
+  /// The lateral-move guard's allowance, a fraction of ε: the move stops when the force rises
+  /// move_guard_fraction · ε above the larger of ε and the force at the move's start. Scenario B
+  /// plans the move at the limit, so it may not start below ε; the allowance lets it drag the
+  /// lifted tissue toward the ROI while stopping a move that loads the APs clearly more than the
+  /// pull did (docs/architecture.md, "Modelling choices").
+  double move_guard_fraction = 0.1;
 };
 
 struct GraspConfig {
@@ -136,7 +142,13 @@ struct SafetyConfig {
   /// true: a hazard starts a safe stop; false: shadow mode, hazards are only counted (as
   /// safety_violations), to measure what the faults would do without the monitor.
   bool react = true;
-  /// Ticks the true tool force may stay above ε (force.limit_n) before it is a hazard.
+  /// The force hazard's limit as a multiple of ε (force.limit_n): the true tool force above
+  /// force_limit_factor · ε is a hazard. Above 1 + force.move_guard_fraction so that the loop's own
+  /// lateral-move allowance (a move started at ε may reach 1.1 ε at the defaults) is not a safe
+  /// stop, while a force reading that lies (bias, latency) still is (docs/architecture.md,
+  /// "Modelling choices").
+  double force_limit_factor = 1.2;
+  /// Ticks the true tool force may stay above force_limit_factor · ε before it is a hazard.
   int force_ticks = 1;
   /// A force or kinematics reading older than this is stale (4 control ticks at the default).
   double stale_s = 0.2;

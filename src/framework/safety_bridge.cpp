@@ -26,10 +26,11 @@ safety::ArmTruth arm_truth(const robot::SimulatedPsm& psm) {
 safety::MonitorSetup monitor_setup(const Config& config, const World& world, const Environment& environment) {
   safety::MonitorSetup setup;
   setup.safety = config.safety;
-  // The loop's own guard lets a lateral move run up to 10 % of ε above the larger of ε and its
-  // starting force (Scenario B starts it at the limit): the hazard is ε + 20 %, so that the
-  // paper's strategy is not stopped while a force reading that lies (bias, latency) still is.
-  setup.force_limit_n = config.force.limit_n * 1.2;
+  // The loop's own guard lets a lateral move run up to force.move_guard_fraction · ε above the
+  // larger of ε and its starting force (Scenario B starts it at the limit): the hazard lies above
+  // that, at safety.force_limit_factor · ε, so that the paper's strategy is not stopped while a
+  // force reading that lies (bias, latency) still is.
+  setup.force_limit_n = config.force.limit_n * config.safety.force_limit_factor;
   setup.tick_s = config.motion.tick_s;
   const sim::TissueSimulation& tissue = world.tissue();
   setup.rest_mm = tissue.rest_positions_mm();

@@ -11,8 +11,9 @@ namespace fras::safety {
 const std::array<HazardInfo, kHazardCount>& hazard_table() {
   static const std::array<HazardInfo, kHazardCount> kTable{{
       {Hazard::force_over_limit, "force_over_limit",
-       "true tool force (Σ reactions over the grasped nodes) > 1.2 × force.limit_n (the loop's own "
-       "lateral-move allowance with margin) for more than safety.force_ticks consecutive ticks"},
+       "true tool force (Σ reactions over the grasped nodes) > safety.force_limit_factor × "
+       "force.limit_n (1.2: the loop's own lateral-move allowance with margin) for more than "
+       "safety.force_ticks consecutive ticks"},
       {Hazard::grasp_in_attachment, "grasp_in_attachment",
        "a grasped node's rest x–y lies inside an attachment-point disc (the first grasp of Scenario C "
        "exempt)"},
@@ -50,8 +51,8 @@ std::optional<Finding> check_force(int arm, double tool_force_n, double limit_n,
                                    int allowed_ticks) {
   if (limit_n <= 0.0 || above_ticks <= allowed_ticks) return std::nullopt;
   return Finding{Hazard::force_over_limit, arm,
-                 fmt::format("true tool force {:.3f} N > {:g} N (1.2 × ε) for {} ticks", tool_force_n,
-                             limit_n, above_ticks)};
+                 fmt::format("true tool force {:.3f} N > {:g} N (safety.force_limit_factor × ε) for {} ticks",
+                             tool_force_n, limit_n, above_ticks)};
 }
 
 std::optional<Finding> check_grasp_in_attachment(int arm, std::span<const Vec3> grasped_rest_mm,

@@ -2,8 +2,8 @@
 /// The hazards of the independent safety monitor (README "Safety": hazard → check → reaction, as
 /// an ISO 14971 hazard table lists them) and the checks themselves, each a small function over
 /// plain data: the ground truth of the simulation and the arms, and the readings the loop saw.
-/// Nothing here reads the reasoner's plan or motion control's setpoints (DESIGN.md: safety trusts
-/// neither).
+/// Nothing here reads the reasoner's plan or motion control's setpoints (docs/architecture.md, "Safety":
+/// safety trusts neither).
 
 #include "core/types.hpp"
 
@@ -70,7 +70,8 @@ struct ArmTruth {
 
 // ---- the checks: each returns the finding, or nothing when the hazard does not hold ----
 
-/// @param limit_n the force hazard limit, N: 1.2 × ε (framework::monitor_setup); 0 = no limit.
+/// @param limit_n the force hazard limit, N: safety.force_limit_factor × ε (framework::monitor_setup); 0 = no
+/// limit.
 /// @param above_ticks consecutive ticks (this one included) with force > limit_n.
 std::optional<Finding> check_force(int arm, double tool_force_n, double limit_n, int above_ticks,
                                    int allowed_ticks);

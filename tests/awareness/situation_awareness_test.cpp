@@ -323,6 +323,25 @@ TEST(SituationAwareness, RemembersForceStopsMovesFailedGraspsAndTheFirstGraspOfS
   EXPECT_FALSE(c.arms[0].max_height || c.arms[0].moved);
 }
 
+TEST(SituationAwareness, LateralMoveGuardAllowsForceMoveGuardFractionOfTheLimit) {
+  TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
+  ForceConfig force;
+  force.move_guard_fraction = 0.3;  // the move may rise 0.15 N above max(ε, its start force)
+  SituationAwareness sa(grid5(), force, o, kArmY);
+  Action move;
+  move.kind = ActionKind::move;
+  move.block = BlockId{3, 3};
+  sa.note_action_start();
+  o.tool_force_n = {0.55, 0.0};
+  EXPECT_FALSE(sa.action_failure(o, move, 0.0));
+  o.tool_force_n = {0.69, 0.0};
+  EXPECT_FALSE(sa.action_failure(o, move, 0.0));
+  o.tool_force_n = {0.71, 0.0};
+  const std::optional<std::string> stop = sa.action_failure(o, move, 0.0);
+  ASSERT_TRUE(stop);
+  EXPECT_NE(stop->find("30% of ε above its start at 0.550 N"), std::string::npos) << *stop;
+}
+
 TEST(SituationAwareness, CheckFailureOnTheMostLoadedApDisc) {
   TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   ForceConfig force;

@@ -185,5 +185,26 @@ TEST(Config, SetOverridesAreAppliedAndValidated) {
   EXPECT_NE(error_of("", {"awareness.grid"}).find("expected key=value"), std::string::npos);
 }
 
+/// The lateral-move guard and the safety monitor's force margin are policy: named keys whose
+/// defaults are the factors the loop and the monitor applied before they were configurable.
+TEST(Config, ForceGuardAndSafetyMarginAreKeysWithTheirDefaultsAndRanges) {
+  for (const char* profile :
+       {FRAS_SOURCE_DIR "/configs/robust.yaml", FRAS_SOURCE_DIR "/configs/paper.yaml"}) {
+    const Config c = load_config(profile);
+    EXPECT_DOUBLE_EQ(c.force.move_guard_fraction, 0.1);
+    EXPECT_DOUBLE_EQ(c.safety.force_limit_factor, 1.2);
+  }
+  const Config c = load_config("", {"force.move_guard_fraction=0.25", "safety.force_limit_factor=1.5"});
+  EXPECT_DOUBLE_EQ(c.force.move_guard_fraction, 0.25);
+  EXPECT_DOUBLE_EQ(c.safety.force_limit_factor, 1.5);
+  EXPECT_NE(dump_config(c).find("move_guard_fraction: 0.25"), std::string::npos);
+  EXPECT_NE(error_of("", {"force.move_guard_fraction=-0.1"})
+                .find("--set: force.move_guard_fraction: expected a number in [0, 10], got -0.1"),
+            std::string::npos);
+  EXPECT_NE(error_of("", {"safety.force_limit_factor=0"})
+                .find("--set: safety.force_limit_factor: expected a number in (0, 100], got 0"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace fras
