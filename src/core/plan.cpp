@@ -31,6 +31,45 @@ const char* to_string(ReplanKind kind) {
   return "?";
 }
 
+const char* to_string(PullTrajectory trajectory) {
+  switch (trajectory) {
+    case PullTrajectory::vertical: return "vertical";
+    case PullTrajectory::tilt20: return "tilt20";
+    case PullTrajectory::tilt40: return "tilt40";
+    case PullTrajectory::pull_move: return "pull_move";
+  }
+  return "?";
+}
+
+PullTrajectory pull_trajectory_from_string(const std::string& name) {
+  for (PullTrajectory trajectory : kPullTrajectories) {
+    if (name == to_string(trajectory)) return trajectory;
+  }
+  throw InputError(
+      fmt::format("pull trajectory: expected one of vertical, tilt20, tilt40, pull_move, got '{}'", name));
+}
+
+double tilt_deg(PullTrajectory trajectory) {
+  switch (trajectory) {
+    case PullTrajectory::tilt20: return 20.0;
+    case PullTrajectory::tilt40: return 40.0;
+    case PullTrajectory::vertical:
+    case PullTrajectory::pull_move: return 0.0;
+  }
+  return 0.0;
+}
+
+std::string describe(PullTrajectory trajectory) {
+  switch (trajectory) {
+    case PullTrajectory::vertical: return "vertical pull";
+    case PullTrajectory::tilt20:
+    case PullTrajectory::tilt40:
+      return fmt::format("pull tilted {:.0f}° away from the AP", tilt_deg(trajectory));
+    case PullTrajectory::pull_move: return "pull then lateral move toward the ROI";
+  }
+  return "?";
+}
+
 std::string action_atom(const Action& action) {
   if (action.block) {
     return fmt::format("{}({},{},{})", to_string(action.kind), arm_name(action.arm),

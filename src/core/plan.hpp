@@ -11,12 +11,30 @@ namespace fras {
 
 enum class ActionKind { reach, grasp, release, pull, move };
 
+/// How a pull moves the grasped tissue: the paper's vertical pull to h (§III-B.3), or a variant
+/// of the predictive strategy's candidate family, each the same path length h: tilted by 20° or
+/// 40° from the vertical, leaning away from the nearest attachment point (the tissue between the
+/// grasp and that AP is stretched less), or the vertical pull followed by the lateral move at h
+/// toward the block above the ROI (Scenario B's recovery planned in advance).
+enum class PullTrajectory { vertical, tilt20, tilt40, pull_move };
+inline constexpr PullTrajectory kPullTrajectories[] = {PullTrajectory::vertical, PullTrajectory::tilt20,
+                                                       PullTrajectory::tilt40, PullTrajectory::pull_move};
+/// "vertical", "tilt20", "tilt40", "pull_move" (the ASP constants of asp/predictive.lp).
+const char* to_string(PullTrajectory trajectory);
+/// @throws InputError for another name.
+PullTrajectory pull_trajectory_from_string(const std::string& name);
+/// Tilt from the vertical, deg (0 for vertical and pull_move).
+double tilt_deg(PullTrajectory trajectory);
+/// In words: "vertical pull", "pull tilted 20° away from the AP", "pull then lateral move toward the ROI".
+std::string describe(PullTrajectory trajectory);
+
 struct Action {
   ActionKind kind = ActionKind::reach;
   Arm arm = Arm::psm1;
   std::optional<BlockId> block;  ///< reach, grasp, pull and move name a block; release none
   int step = 0;                  ///< time step t in the plan
   std::string reason;            ///< why, in surgical terms
+  PullTrajectory trajectory = PullTrajectory::vertical;  ///< pull only: its shape
 
   friend bool operator==(const Action& a, const Action& b) {
     return a.kind == b.kind && a.arm == b.arm && a.block == b.block && a.step == b.step;

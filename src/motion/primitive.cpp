@@ -49,7 +49,42 @@ std::vector<Segment> path_through(const std::vector<Vec3>& waypoints, const Moti
   return segments;
 }
 
+std::vector<Vec3> pull_waypoints(const Action& action, const Vec3& start, const Vec3& target,
+                                 const MotionConfig& config) {
+  const Vec3 top = pull_end_mm(action.trajectory, start, target, config.pull_height_mm);
+  if (action.trajectory == PullTrajectory::pull_move)
+    return {start, top, Vec3(target.x(), target.y(), top.z())};
+  return {start, top};
+}
+
 }  // namespace
+
+Vec3 pull_end_mm(PullTrajectory trajectory, const Vec3& start_mm, const Vec3& away_mm,
+                 double pull_height_mm) {
+  const double tilt = tilt_deg(trajectory) * 3.14159265358979323846 / 180.0;
+  Eigen::Vector2d away = (start_mm - away_mm).head<2>();
+  if (tilt <= 0.0 || away.norm() < kMinSegmentMm) return start_mm + Vec3(0.0, 0.0, pull_height_mm);
+  away.normalize();
+  return start_mm +
+         pull_height_mm * Vec3(std::sin(tilt) * away.x(), std::sin(tilt) * away.y(), std::cos(tilt));
+}
+
+Vec3 pull_reference_mm(PullTrajectory trajectory, const Vec3& tip_mm, const std::vector<Vec3>& ap_centres_mm,
+                       const Vec3& roi_block_point_mm) {
+  switch (trajectory) {
+    case PullTrajectory::vertical: return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+    case PullTrajectory::pull_move: return roi_block_point_mm;
+    case PullTrajectory::tilt20:
+    case PullTrajectory::tilt40: break;
+  }
+  Vec3 nearest = tip_mm;
+  double best = std::numeric_limits<double>::infinity();
+  for (const Vec3& c : ap_centres_mm) {
+    const double d = (c - tip_mm).head<2>().norm();
+    if (d < best) best = d, nearest = c;
+  }
+  return nearest;
+}
 
 Primitive::Primitive(ActionKind kind, Arm arm, const Vec3& start_mm, std::vector<Segment> segments,
                      double jaw_from_deg, double jaw_to_deg, double jaw_time_s)
@@ -129,7 +164,9 @@ std::unique_ptr<Primitive> make_primitive(const Action& action, const Vec3& star
   if (!start_tip_mm.allFinite() || !std::isfinite(start_jaw_deg)) {
     throw InputError(fmt::format("motion: {} starts from a non-finite tip or jaw", action_atom(action)));
   }
-  const bool needs_target = action.kind == ActionKind::reach || action.kind == ActionKind::move;
+  const bool needs_target =
+      action.kind == ActionKind::reach || action.kind == ActionKind::move ||
+      (action.kind == ActionKind::pull && action.trajectory != PullTrajectory::vertical);
   if (needs_target && !target_mm.allFinite()) {
     throw InputError(fmt::format("motion: {} needs a finite target, got ({}, {}, {})", action_atom(action),
                                  target_mm.x(), target_mm.y(), target_mm.z()));
@@ -145,7 +182,7 @@ std::unique_ptr<Primitive> make_primitive(const Action& action, const Vec3& star
                                          path_through(waypoints, config), start_jaw_deg, start_jaw_deg, 0.0);
     }
     case ActionKind::pull: {
-      const std::vector<Vec3> waypoints{start_tip_mm, start_tip_mm + Vec3(0.0, 0.0, config.pull_height_mm)};
+      const std::vector<Vec3> waypoints = pull_waypoints(action, start_tip_mm, target_mm, config);
       return std::make_unique<Primitive>(action.kind, action.arm, start_tip_mm,
                                          path_through(waypoints, config), start_jaw_deg, start_jaw_deg, 0.0);
     }

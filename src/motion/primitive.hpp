@@ -10,7 +10,12 @@
 ///    z_top the highest tissue point the caller knows of (default: the target's height).
 ///  - grasp(A, B) / release(A): close the jaw to kJawClosedDeg / open it to kJawOpenDeg, linearly
 ///    over motion.jaw_time_s, the tip held still ("direct joint closing and opening commands").
-///  - pull(A, B): vertically up to (x_i, y_i, z_i + h), h = motion.pull_height_mm.
+///  - pull(A, B): vertically up to (x_i, y_i, z_i + h), h = motion.pull_height_mm. The predictive
+///    strategy's variants (Action::trajectory, core/plan.hpp) keep the path length h: tilted by θ
+///    (20° or 40°) from the vertical, leaning away from a point p_away (the nearest AP centre) in
+///    x–y, to p_i + h (sin θ û, cos θ) with û the unit x–y vector from p_away to p_i (vertical
+///    when p_i is over p_away); or pull_move, the vertical pull to h, then laterally at that height
+///    to (x_R, y_R) of a point p_R (the block above the ROI), as Scenario B's lateral move.
 ///  - move(A, B): laterally to (x_B, y_B, z_i) at the current height; the target comes from
 ///    situation awareness' compute_target.
 /// A primitive can be interrupted at any tick (the force limit during a pull, Alg. 1 line 8): it
@@ -94,9 +99,22 @@ class Primitive {
   Setpoint current_;
 };
 
+/// Where a pull of `trajectory` from `start_mm` ends before any lateral part: the tilted pull's
+/// end p_i + h (sin θ û, cos θ) (see the file comment), p_i + (0, 0, h) otherwise.
+/// @param away_mm p_away for a tilted pull (x–y used), ignored otherwise.
+Vec3 pull_end_mm(PullTrajectory trajectory, const Vec3& start_mm, const Vec3& away_mm, double pull_height_mm);
+
+/// The target_mm make_primitive takes for a pull of `trajectory` from `tip_mm`: for a tilted pull
+/// the AP centre nearest the tip in x–y (the tip itself when there is none: the pull is then
+/// vertical), for pull_move `roi_block_point_mm`, for the vertical pull nothing (NaN).
+Vec3 pull_reference_mm(PullTrajectory trajectory, const Vec3& tip_mm, const std::vector<Vec3>& ap_centres_mm,
+                       const Vec3& roi_block_point_mm);
+
 /// The primitive for `action`, starting from the arm's current tip and jaw.
 /// @param target_mm for reach: the block point; for move: (x_B, y_B, z_i) (its z is ignored, the
-///        move stays at the start height); ignored by grasp, release and pull.
+///        move stays at the start height); for a tilted pull: p_away, the point it leans away from;
+///        for pull_move: p_R, where its lateral part ends (z ignored); ignored by grasp, release
+///        and the vertical pull.
 /// @param tissue_top_z_mm highest tissue point for the reach's safe height (default: target z).
 /// @throws InputError for non-finite inputs or an invalid MotionConfig.
 std::unique_ptr<Primitive> make_primitive(const Action& action, const Vec3& start_tip_mm,

@@ -121,6 +121,80 @@ TEST(Pull, InterruptedMidwayHoldsWhereItStopped) {
   EXPECT_LT(pull->current().tip_mm.z(), pull->final_tip_mm().z());
 }
 
+Action pull_of(PullTrajectory trajectory) {
+  Action pull = action(ActionKind::pull);
+  pull.trajectory = trajectory;
+  return pull;
+}
+
+TEST(TiltedPull, LeansAwayFromTheApByItsAngleOverTheSameLength) {
+  const MotionConfig config = paper_motion();
+  const Vec3 start(10.0, 20.0, 5.0);
+  const Vec3 ap(10.0 - 6.0, 20.0 - 8.0, 0.0);  // û = (0.6, 0.8) from the AP to the grasp
+  for (PullTrajectory trajectory : {PullTrajectory::tilt20, PullTrajectory::tilt40}) {
+    auto pull = make_primitive(pull_of(trajectory), start, ap, 0.0, config);
+    const double theta = tilt_deg(trajectory) * M_PI / 180.0;
+    const Vec3 expected = start + 50.0 * Vec3(0.6 * std::sin(theta), 0.8 * std::sin(theta), std::cos(theta));
+    EXPECT_TRUE(pull->final_tip_mm().isApprox(expected, 1e-12)) << to_string(trajectory);
+    EXPECT_NEAR((pull->final_tip_mm() - start).norm(), 50.0, 1e-9);  // the vertical pull's length h
+    EXPECT_NEAR(pull->duration_s(), 5.2, 1e-12);
+    const double dt = config.tick_s;
+    const Trace trace = run(*pull, dt);
+    expect_within_limits(trace, dt, config);
+    for (const Setpoint& s : trace.points) {
+      // On the straight line from the start, moving away from the AP.
+      const Vec3 d = s.tip_mm - start;
+      EXPECT_NEAR(d.cross(expected - start).norm(), 0.0, 1e-9);
+      EXPECT_GE((s.tip_mm - ap).head<2>().norm(), (start - ap).head<2>().norm() - 1e-12);
+    }
+  }
+}
+
+TEST(TiltedPull, OverTheApItselfPullsVertically) {
+  const MotionConfig config = paper_motion();
+  const Vec3 start(0.0, 0.0, 5.0);
+  auto pull = make_primitive(pull_of(PullTrajectory::tilt40), start, Vec3(0.0, 0.0, 0.0), 0.0, config);
+  EXPECT_TRUE(pull->final_tip_mm().isApprox(start + Vec3(0.0, 0.0, 50.0), 1e-12));
+}
+
+TEST(TiltedPull, NeedsAFinitePointToLeanAwayFrom) {
+  const MotionConfig config = paper_motion();
+  EXPECT_THROW(make_primitive(pull_of(PullTrajectory::tilt20), Vec3(0.0, 0.0, 5.0),
+                              Vec3::Constant(std::nan("")), 0.0, config),
+               InputError);
+}
+
+TEST(PullMove, PullsToTheHeightThenMovesOverTheRoiAtIt) {
+  const MotionConfig config = paper_motion();
+  const Vec3 start(10.0, 20.0, 5.0);
+  const Vec3 roi_block(-20.0, 30.0, 3.0);
+  auto pull = make_primitive(pull_of(PullTrajectory::pull_move), start, roi_block, 0.0, config);
+  ASSERT_EQ(pull->segments().size(), 2u);
+  EXPECT_TRUE(pull->segments()[0].to_mm.isApprox(Vec3(10.0, 20.0, 55.0)));
+  EXPECT_TRUE(pull->final_tip_mm().isApprox(Vec3(-20.0, 30.0, 55.0)));
+  const double dt = config.tick_s;
+  const Trace trace = run(*pull, dt);
+  expect_within_limits(trace, dt, config);
+  EXPECT_TRUE(trace.points.back().tip_mm.isApprox(Vec3(-20.0, 30.0, 55.0), 1e-12));
+}
+
+TEST(TiltedPull, LeansAwayFromTheNearestApCentre) {
+  const Vec3 tip(10.0, 0.0, 5.0);
+  const std::vector<Vec3> aps{Vec3(40.0, 0.0, 0.0), Vec3(0.0, 0.0, 0.0), Vec3(10.0, 30.0, 0.0)};
+  EXPECT_TRUE(pull_reference_mm(PullTrajectory::tilt20, tip, aps, Vec3::Zero()).isApprox(Vec3::Zero()));
+  EXPECT_TRUE(
+      pull_reference_mm(PullTrajectory::tilt40, tip, {}, Vec3::Zero()).isApprox(tip));  // no AP: vertical
+  EXPECT_TRUE(pull_reference_mm(PullTrajectory::pull_move, tip, aps, Vec3(1.0, 2.0, 3.0))
+                  .isApprox(Vec3(1.0, 2.0, 3.0)));
+  EXPECT_FALSE(pull_reference_mm(PullTrajectory::vertical, tip, aps, Vec3::Zero()).allFinite());
+}
+
+TEST(PullTrajectory, NamesRoundTrip) {
+  for (PullTrajectory trajectory : kPullTrajectories)
+    EXPECT_EQ(pull_trajectory_from_string(to_string(trajectory)), trajectory);
+  EXPECT_THROW(pull_trajectory_from_string("sideways"), InputError);
+}
+
 TEST(Move, StaysAtTheCurrentHeight) {
   const MotionConfig config = paper_motion();
   const Vec3 start(0.0, 20.0, 33.0);
