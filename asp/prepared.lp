@@ -22,3 +22,4 @@
 #external held_over_roi(A) : arm(A).        % the observed grasp point is over the ROI
 #external visible_roi(0).
 #external no_plan(no_admissible_grasp).     % recovery.lp: nothing admissible is left
+#external prediction_succeeds.              % predictive.lp: a new grasp is predicted to expose the ROI

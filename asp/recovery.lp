@@ -17,8 +17,10 @@ pull_held_ok(A,t) :- in_hand_held(A,t), not max_height(A,t), not visible_roi(t).
 % still hidden: move laterally at the current height over the block above the ROI - unless the
 % tool is already there (the move was done, or the grasp itself is over the ROI). One lateral move
 % per grasp: after a move that ended (or that the force limit stopped) with the ROI still hidden,
-% the arm re-grasps instead.
-lateral_grasp(A,t) :- in_hand_held(A,t), max_height(A,t), not held_near_ap(A), not visible_roi(t), not moved(A,t).
+% the arm re-grasps instead. The predictive strategy re-grasps where a new grasp is predicted to
+% expose the ROI (prediction_succeeds, asp/predictive.lp).
+lateral_grasp(A,t) :- in_hand_held(A,t), max_height(A,t), not held_near_ap(A), not visible_roi(t), not moved(A,t),
+                      not prediction_succeeds.
 lateral(A,t) :- lateral_grasp(A,t), not held_over_roi(A), not at_roi(A,t).
 
 % --- Recovery (C) and the other cases: release and grasp elsewhere -------------------------------

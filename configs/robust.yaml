@@ -52,6 +52,10 @@ reasoner:
   ignore_aps_first_grasp: false   # Scenario C
   max_horizon: 12
   prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
+  strategy: paper            # paper (the rules alone) | predictive (the look-ahead's predictions as facts, asp/predictive.lp)
+  lookahead_k: 8             # predictive: the objective's k best grasp points simulated before the grasp
+  lookahead_element_mm: 0    # predictive: the look-ahead mesh's element size, mm (0 = tissue.element_mm)
+  lookahead_tick_s: 0        # predictive: the look-ahead's control tick, s (0 = motion.tick_s)
 solver:
   tolerance: 1.0e-6          # free-node residual relative to the tissue weight
   max_newton_iterations: 30

@@ -42,6 +42,7 @@ void add_plan_bench_command(CLI::App& app, Handler& handler);
 void add_run_command(CLI::App& app, Handler& handler);
 void add_campaign_command(CLI::App& app, Handler& handler);
 void add_monitor_command(CLI::App& app, Handler& handler);
+void add_oracle_command(CLI::App& app, Handler& handler);
 
 /// A CLI11 check for a seed: a decimal integer in [0, 2^64 − 1]. CLI11 itself would read "-1"
 /// into a std::uint64_t as 2^64 − 1 (issue 22).

@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   Handler handler;
   add_run_command(app, handler);
   add_campaign_command(app, handler);
+  add_oracle_command(app, handler);
   add_monitor_command(app, handler);
   add_plan_command(app, handler);
   add_plan_bench_command(app, handler);

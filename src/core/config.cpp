@@ -248,6 +248,12 @@ void add_reasoner_and_solver_fields(std::vector<Field>& f) {
   f.push_back(bool_field("reasoner.ignore_aps_first_grasp", FRAS_MEMBER(reasoner.ignore_aps_first_grasp)));
   f.push_back(integer_field("reasoner.max_horizon", FRAS_MEMBER(reasoner.max_horizon), 1, 100));
   f.push_back(bool_field("reasoner.prepare_ahead", FRAS_MEMBER(reasoner.prepare_ahead)));
+  f.push_back(enum_field<Strategy>("reasoner.strategy", FRAS_MEMBER(reasoner.strategy),
+                                   {{"paper", Strategy::paper}, {"predictive", Strategy::predictive}}));
+  f.push_back(integer_field("reasoner.lookahead_k", FRAS_MEMBER(reasoner.lookahead_k), 1, 64));
+  f.push_back(
+      number_field("reasoner.lookahead_element_mm", FRAS_MEMBER(reasoner.lookahead_element_mm), 0, kInf));
+  f.push_back(number_field("reasoner.lookahead_tick_s", FRAS_MEMBER(reasoner.lookahead_tick_s), 0, 10));
   f.push_back(number_field("solver.tolerance", FRAS_MEMBER(solver.tolerance), 0, 1, true));
   f.push_back(
       integer_field("solver.max_newton_iterations", FRAS_MEMBER(solver.max_newton_iterations), 1, 1000));
@@ -462,6 +468,10 @@ const char* to_string(ClosePoints points) {
 }
 const char* to_string(MoveTarget target) {
   return target == MoveTarget::roi ? "roi" : "block_point";
+}
+
+const char* to_string(Strategy strategy) {
+  return strategy == Strategy::paper ? "paper" : "predictive";
 }
 
 const char* to_string(Objective objective) {

@@ -23,6 +23,9 @@ enum class GraspModel { rigid, spring };
 /// as the paper writes it, or every FE node (the bottom nodes lying on the ROI included).
 enum class ClosePoints { top, all };
 enum class Objective { clearance, paper };
+/// How the reasoner chooses a grasp: by the rules alone (the paper's), or with the look-ahead's
+/// predicted outcome of its best candidates as facts (predictive; asp/predictive.lp).
+enum class Strategy { paper, predictive };
 /// Where move(A, B) carries the grasped tissue in x–y (Alg. 1 compute_target gives (x_B, y_B, z_i)):
 /// the current position of B's material point, or p_ROI itself (B is the block above the ROI).
 enum class MoveTarget { block_point, roi };
@@ -120,6 +123,14 @@ struct ReasonerConfig {
   /// move (fresh re-plan mode, fras's encoding): a re-plan then starts from the loaded knowledge base
   /// with check(0) and the first 4 steps ground (asp/prepared.lp) and grounds only base.
   bool prepare_ahead = true;
+  Strategy strategy = Strategy::paper;
+  /// predictive: the ASP objective's k best grasp points whose outcome the look-ahead simulates.
+  int lookahead_k = 8;
+  /// predictive: the look-ahead mesh's element size, mm (0 = the episode's own tissue.element_mm).
+  double lookahead_element_mm = 0.0;
+  /// predictive: the look-ahead's control tick, s (0 = motion.tick_s); quasi-static, so a longer
+  /// tick only takes larger load increments.
+  double lookahead_tick_s = 0.0;
 };
 
 struct SolverConfig {
@@ -209,6 +220,7 @@ const char* to_string(MaterialModel model);
 const char* to_string(ForceMeasure measure);
 const char* to_string(ClosePoints points);
 const char* to_string(Objective objective);
+const char* to_string(Strategy strategy);
 const char* to_string(AttachmentModel model);
 const char* to_string(GraspModel model);
 const char* to_string(MoveTarget target);

@@ -57,6 +57,12 @@ std::string context_to_asp(const Context& context, int clearance_cap_mm) {
   }
   if (context.visible_roi) line("visible_roi");
   if (context.ignore_aps) line("ignore_aps");
+  for (const Prediction& p : context.predictions) {
+    line(fmt::format("predicted({},{},{},{})", block_term(p.block), to_string(p.trajectory), p.visible_pct,
+                     p.force_centi_n));
+  }
+  if (!context.predictions.empty())
+    line(fmt::format("visibility_threshold_pct({})", context.visibility_threshold_pct));
   return out;
 }
 

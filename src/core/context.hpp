@@ -2,6 +2,7 @@
 /// The context: the fluents situation awareness derives (Alg. 2) and the task reasoner reads.
 /// It is what the supervising surgeon sees as "what the system believes".
 
+#include "core/plan.hpp"
 #include "core/types.hpp"
 
 #include <array>
@@ -30,6 +31,16 @@ struct ArmFacts {
   Vec3 tip_mm = Vec3::Zero();
 };
 
+/// The look-ahead's predicted outcome of one candidate grasp and pull (the predictive strategy,
+/// src/prediction): rendered as predicted(B, Trajectory, VisiblePct, ForceCentiN) for asp/predictive.lp.
+struct Prediction {
+  BlockId block;
+  PullTrajectory trajectory = PullTrajectory::vertical;
+  int visible_pct =
+      0;  ///< predicted |P_v| / |P_close| at the end of the pull (or where ε stopped it), %, rounded down
+  int force_centi_n = 0;  ///< predicted largest measured force until then, cN, rounded up
+};
+
 struct Context {
   int grid = 0;                    ///< N
   std::vector<BlockFacts> blocks;  ///< N×N, index (j-1)*N + (i-1)
@@ -38,6 +49,9 @@ struct Context {
   double visibility = 0.0;  ///< |P_v| / |P_close|
   Vec3 roi_mm = Vec3::Zero();
   bool ignore_aps = false;  ///< Scenario C: ignore APs in this grasp selection
+  /// The predictive strategy's look-ahead (empty otherwise), and δ in % for its rules.
+  std::vector<Prediction> predictions;
+  int visibility_threshold_pct = 70;
 
   const BlockFacts& block(BlockId id) const { return blocks.at(index(id)); }
   BlockFacts& block(BlockId id) { return blocks.at(index(id)); }
@@ -55,7 +69,8 @@ std::optional<BlockId> roi_block(const Context& context);
 /// The context as clingo facts over the current-step vocabulary read by asp/ (one atom per
 /// line, each ending in '.'): grid/1, block/1, block_point/4 (whole mm), reachable/2, fixed/1,
 /// above_roi/1, closed_gripper/1, at/2, in_hand/2, max_height/1, moved/1, visible_roi/0, failed/1,
-/// ignore_aps/0, and the derived clearance/2 and roi_distance/2 (whole mm).
+/// ignore_aps/0, and the derived clearance/2 and roi_distance/2 (whole mm); with predictions,
+/// predicted/4 and visibility_threshold_pct/1.
 std::string context_to_asp(const Context& context, int clearance_cap_mm);
 
 }  // namespace fras

@@ -96,6 +96,17 @@ std::string to_json(const EpisodeResult& result, bool with_curve) {
                       {"max_strain", result.max_strain},
                       {"safety_ms_per_tick", result.safety_ms_per_tick},
                       {"hazard_ticks", result.hazard_ticks}};
+  if (!result.lookahead_ms.empty()) j["lookahead_ms"] = result.lookahead_ms;
+  if (!result.prediction_checks.empty()) {
+    nlohmann::json checks = nlohmann::json::array();
+    for (const PredictionCheck& c : result.prediction_checks) {
+      checks.push_back({{"predicted_visibility", c.predicted_visibility},
+                        {"executed_visibility", c.executed_visibility},
+                        {"predicted_force_N", c.predicted_force_n},
+                        {"executed_force_N", c.executed_force_n}});
+    }
+    j["prediction_checks"] = checks;
+  }
   if (with_curve) j["force_curve"] = result.force_curve;
   return j.dump();
 }
@@ -138,6 +149,14 @@ EpisodeResult episode_from_json(const std::string& text) {
       if (!per_hazard.is_object()) throw InputError("episode JSON: \"hazard_ticks\" must be an object");
       for (const auto& [hazard, ticks] : per_hazard.items())
         r.hazard_ticks[hazard] = episode_count(ticks, "hazard_ticks." + hazard);
+    }
+    if (j.contains("lookahead_ms")) r.lookahead_ms = j.at("lookahead_ms").get<std::vector<double>>();
+    if (j.contains("prediction_checks")) {
+      for (const auto& c : j.at("prediction_checks")) {
+        r.prediction_checks.push_back(
+            {c.at("predicted_visibility").get<double>(), c.at("executed_visibility").get<double>(),
+             c.at("predicted_force_N").get<double>(), c.at("executed_force_N").get<double>()});
+      }
     }
     if (j.contains("force_curve"))
       r.force_curve = j.at("force_curve").get<std::vector<std::array<double, 2>>>();

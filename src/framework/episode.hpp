@@ -37,14 +37,26 @@ struct Replan {
   std::string trigger;  ///< "force limit", "grasp captured nothing", "expected effect ...", ...
 };
 
+/// One executed pull the predictive strategy's look-ahead had predicted: what it predicted and
+/// what then happened (visibility at the pull's end, or where ε stopped it; the largest measured
+/// force during the pull).
+struct PredictionCheck {
+  double predicted_visibility = 0.0;
+  double executed_visibility = 0.0;
+  double predicted_force_n = 0.0;
+  double executed_force_n = 0.0;
+};
+
 struct EpisodeResult {
   std::uint64_t seed = 0;
   ScenarioKind scenario = ScenarioKind::standard;
   bool visible = false;     ///< visibility ≥ δ at the end (campaign success)
   double visibility = 0.0;  ///< |P_v| / |P_close| at the end
   std::vector<Replan> replans;
-  double max_tool_force_n = 0.0;  ///< over the episode, the measure the force limit uses
-  std::vector<double> plan_ms;    ///< each planning call
+  double max_tool_force_n = 0.0;     ///< over the episode, the measure the force limit uses
+  std::vector<double> plan_ms;       ///< each planning call
+  std::vector<double> lookahead_ms;  ///< each look-ahead of the predictive strategy (ranking and simulation)
+  std::vector<PredictionCheck> prediction_checks;  ///< the predictive strategy's executed pulls
   int ticks = 0;
   double sim_ms_per_tick = 0.0;  ///< mean FE time per control tick that moved the tissue
   double wall_s = 0.0;

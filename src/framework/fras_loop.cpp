@@ -15,6 +15,7 @@
 #include "framework/fras_loop.hpp"
 
 #include "core/errors.hpp"
+#include "framework/predictive.hpp"
 #include "motion/primitive.hpp"
 #include "sim/vtk_series.hpp"
 
@@ -56,6 +57,12 @@ Episode::Episode(const Config& config, const EpisodeOptions& options)
   if (!options.vtk_dir.empty()) vtk_ = std::make_unique<sim::VtkSeriesWriter>(options.vtk_dir);
   if (options.observer) observer_ = options.observer;
   if (options.control) control_ = options.control;
+  if (config_.reasoner.strategy == Strategy::predictive) {
+    std::vector<sim::AttachmentDisc> discs;
+    for (const AttachmentPatch& p : environment_.attachments) discs.push_back({p.centre_mm, p.radius_mm});
+    lookahead_ = std::make_unique<prediction::Lookahead>(
+        prediction::make_lookahead_world(config_, std::move(discs), environment_.roi_mm, false));
+  }
   observer_->on_start(config_, options_.scenario, environment_, world_.tissue().mesh().node_count(),
                       world_.tissue().mesh().tet_count());
 }
@@ -121,8 +128,30 @@ RobotState Episode::observed_robot() const {
   return robot;
 }
 
+void Episode::add_predictions(Context& context) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<BlockId> ranked = ranked_grasp_points(reasoner_, context, config_.reasoner.lookahead_k);
+  const prediction::LookaheadResult looked = lookahead_->predict(context, ranked);
+  for (const prediction::Outcome& o : looked.outcomes)
+    context.predictions.push_back(prediction::to_prediction(o, config_.force.limit_n));
+  context.visibility_threshold_pct =
+      static_cast<int>(std::lround(100.0 * config_.awareness.visibility_threshold));
+  result_.lookahead_ms.push_back(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+}
+
+void Episode::check_prediction(const Action& pull, const Context& after) {
+  for (const Prediction& p : last_context_.predictions) {
+    if (p.block != *pull.block || p.trajectory != pull.trajectory) continue;
+    result_.prediction_checks.push_back(
+        {p.visible_pct / 100.0, after.visibility, p.force_centi_n / 100.0, action_force_max_n_});
+    return;
+  }
+}
+
 Plan Episode::plan(const std::string& trigger) {
   last_context_ = sense();
+  if (lookahead_ && needs_lookahead(last_context_)) add_predictions(last_context_);
   deadline_missed_ = faults_.deadline_missed();
   Plan plan;
   if (deadline_missed_) {
@@ -144,7 +173,13 @@ std::optional<std::string> Episode::execute(const Action& action) {
   const Context before = sense();
   const RobotState robot = observed_robot();
   const auto arm = static_cast<std::size_t>(arm_index(action.arm));
-  const Vec3 target = awareness_.compute_target(action, before, robot);
+  Vec3 target = awareness_.compute_target(action, before, robot);
+  if (action.kind == ActionKind::pull && action.trajectory != PullTrajectory::vertical) {
+    const std::optional<BlockId> roi = roi_block(before);
+    target = motion::pull_reference_mm(action.trajectory, robot.tip_mm[arm], observed().attachment_points_mm,
+                                       roi ? before.block(*roi).point_mm : environment_.roi_mm);
+  }
+  action_force_max_n_ = 0.0;
   auto primitive = motion::make_primitive(action, robot.tip_mm[arm], target, robot.jaw_deg[arm],
                                           config_.motion, world_.tissue_top_z_mm());
   const double start_z = robot.tip_mm[arm].z();
@@ -169,6 +204,8 @@ std::optional<std::string> Episode::execute(const Action& action) {
     awareness_.note_grasp(action.arm, *action.block, captured);  // a grasp names its block (core/plan.hpp)
     if (!captured) failure = "grasp captured no tissue";
   }
+  if (action.kind == ActionKind::pull && action.block && !last_context_.predictions.empty())
+    check_prediction(action, sense());
   if (!failure) failure = missing_effect(action, sense());
   observer_->on_action_end(t_s_, action, failure.value_or(outcome));
   return failure;
@@ -363,6 +400,7 @@ double Episode::record_tick(const Action& action, double progress, const TissueO
                             double lift_mm) {
   const double force = awareness_.measured_force_n(observation, action.arm);
   result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
+  action_force_max_n_ = std::max(action_force_max_n_, force);
   if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift_mm, force});
   return report_tick(action, progress, observation, lift_mm);
 }

@@ -9,6 +9,7 @@
 #include "framework/scenario.hpp"
 #include "framework/trace.hpp"
 #include "framework/world.hpp"
+#include "prediction/lookahead.hpp"
 #include "reasoner/reasoner.hpp"
 #include "safety/fault_injector.hpp"
 #include "safety/monitor.hpp"
@@ -96,6 +97,11 @@ class Episode {
 
  private:
   std::optional<std::string> missing_effect(const Action& action, const Context& after);
+  /// The predictive strategy: the look-ahead's predictions of the k best grasp points join the
+  /// context (framework/predictive.hpp), when the decision commits a new grasp.
+  void add_predictions(Context& context);
+  /// After a pull the look-ahead predicted: what it predicted against what happened.
+  void check_prediction(const Action& pull, const Context& after);
   /// The world's observation and robot state as the loop sees them: the fault injector's readings.
   TissueObservation observed() const;
   RobotState observed_robot() const;
@@ -148,7 +154,9 @@ class Episode {
   double safety_ms_ = 0.0;        ///< wall time of the monitor and its ground-truth read-out
   int safety_ticks_ = 0;
   EpisodeResult result_;
-  Context last_context_;  ///< the context of the last plan() call
+  Context last_context_;                              ///< the context of the last plan() call
+  std::unique_ptr<prediction::Lookahead> lookahead_;  ///< reasoner.strategy: predictive
+  double action_force_max_n_ = 0.0;                   ///< largest measured force of the running action
   std::chrono::steady_clock::time_point start_;
   bool aborted_ = false;
   int ticks_ = 0, solved_ticks_ = 0, plans_ = 0;

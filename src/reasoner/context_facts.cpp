@@ -149,6 +149,14 @@ class FactReader {
       if (BlockView* b = block_at(args[0])) b->clearance_mm = number(1);
     } else if (name == "roi_distance" && args.size() == 2) {
       if (BlockView* b = block_at(args[0])) b->roi_distance_mm = number(1);
+    } else if (name == "predicted" && args.size() == 4 && args[1].type() == Clingo::SymbolType::Function) {
+      const std::optional<BlockId> id = block_of(args[0]);
+      if (id && block_at(args[0])) {
+        view_.predictions.push_back({*id, pull_trajectory_from_string(args[1].name()),
+                                     static_cast<int>(number(2)), static_cast<int>(number(3))});
+      }
+    } else if (name == "visibility_threshold_pct" && args.size() == 1) {
+      view_.visibility_threshold_pct = number(0);
     } else if (name == "ap_distance_sum" && args.size() == 2) {
       if (BlockView* b = block_at(args[0])) b->ap_distance_sum_mm = number(1), has_ap_sum_ = true;
     }

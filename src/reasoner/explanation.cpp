@@ -123,6 +123,9 @@ ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_d
   if (with_ap_distance_sums) {
     for (BlockView& v : view.blocks) v.ap_distance_sum_mm = ap_distance_sum_mm(view, v);
   }
+  for (const Prediction& p : context.predictions)
+    view.predictions.push_back({p.block, p.trajectory, p.visible_pct, p.force_centi_n});
+  view.visibility_threshold_pct = context.visibility_threshold_pct;
   for (Arm arm : kArms) {
     const ArmFacts& a = context.arms[arm_index(arm)];
     ArmView& v = view.arms[arm_index(arm)];
@@ -167,6 +170,44 @@ std::vector<std::string> describe_context(const ContextView& view) {
   return lines;
 }
 
+namespace {
+
+/// "(3,4), pull tilted 20° away from the AP at (4,4): predicted 92 % visible at 0.41 N; runner-up
+/// (2,3): 61 %": why the predictive strategy chose the pull's block and trajectory.
+std::string prediction_reason(const ContextView& view, const Action& pull) {
+  const PredictionView* chosen = nullptr;
+  const PredictionView* runner_up = nullptr;
+  for (const PredictionView& p : view.predictions) {
+    if (p.block == *pull.block && p.trajectory == pull.trajectory) chosen = &p;
+  }
+  if (!chosen) return {};
+  for (const PredictionView& p : view.predictions) {
+    if (p.block == chosen->block) continue;
+    if (!runner_up || p.visible_pct > runner_up->visible_pct ||
+        (p.visible_pct == runner_up->visible_pct && p.force_centi_n < runner_up->force_centi_n))
+      runner_up = &p;
+  }
+  std::string trajectory = describe(pull.trajectory);
+  if (tilt_deg(pull.trajectory) > 0.0) {
+    const BlockView* block = view.find(*pull.block);
+    const BlockView* nearest = nullptr;
+    for (const BlockView& b : view.blocks) {
+      if (b.fixed && block &&
+          (!nearest || rounded_distance_mm(*block, b) < rounded_distance_mm(*block, *nearest)))
+        nearest = &b;
+    }
+    if (nearest) trajectory += fmt::format(" at {}", block_label(nearest->id));
+  }
+  std::string words = fmt::format("{}, {}: predicted {} % visible at {:.2f} N", block_label(chosen->block),
+                                  trajectory, chosen->visible_pct, chosen->force_centi_n / 100.0);
+  if (runner_up)
+    words += fmt::format("; runner-up {}: {} % ({})", block_label(runner_up->block), runner_up->visible_pct,
+                         describe(runner_up->trajectory));
+  return words;
+}
+
+}  // namespace
+
 void explain(const ContextView& view, Objective objective, Plan& plan,
              const std::optional<std::vector<BlockId>>& admissible) {
   plan.explanation = describe_context(view);
@@ -203,6 +244,9 @@ void explain(const ContextView& view, Objective objective, Plan& plan,
         action.reason =
             fmt::format("{} pull block {}: lift the tissue to expose the ROI (expected: ROI visible)",
                         arm_name(action.arm), label);
+        if (const std::string predicted = action.block ? prediction_reason(view, action) : std::string();
+            !predicted.empty())
+          action.reason = fmt::format("{} pull block {} — {}", arm_name(action.arm), label, predicted);
         break;
       case ActionKind::move:
         action.reason = fmt::format(

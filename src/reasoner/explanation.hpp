@@ -34,6 +34,14 @@ struct ArmView {
   std::optional<BlockId> in_hand;
 };
 
+/// One predicted/4 fact: the look-ahead's outcome of a candidate (asp/predictive.lp).
+struct PredictionView {
+  BlockId block;
+  PullTrajectory trajectory = PullTrajectory::vertical;
+  int visible_pct = 0;
+  int force_centi_n = 0;
+};
+
 /// The observation (current step) of one planning call.
 struct ContextView {
   int grid = 0;
@@ -41,6 +49,8 @@ struct ContextView {
   std::array<ArmView, 2> arms;
   bool visible_roi = false;
   bool ignore_aps = false;
+  std::vector<PredictionView> predictions;  ///< predicted/4 (the predictive strategy)
+  int visibility_threshold_pct = 70;        ///< visibility_threshold_pct/1
 
   const BlockView* find(BlockId id) const;
   std::optional<BlockId> roi_block() const;

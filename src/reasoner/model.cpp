@@ -156,6 +156,17 @@ void read_model(const ModelCollector& collector, const ContextView& view, bool f
   const auto symbols = collector.symbols();
   const ImplicitBlocks blocks = implicit_blocks(symbols, view);
   for (const Clingo::Symbol& s : symbols) read_atom(s, blocks, fras_encoding, plan);
+  // pull_trajectory(B,T) of asp/predictive.lp: the shape of the pull of block B.
+  for (const Clingo::Symbol& s : symbols) {
+    if (s.type() != Clingo::SymbolType::Function || std::string_view(s.name()) != "pull_trajectory" ||
+        s.arguments().size() != 2 || s.arguments()[1].type() != Clingo::SymbolType::Function)
+      continue;
+    const std::optional<BlockId> block = block_of(s.arguments()[0]);
+    for (Action& a : plan.actions) {
+      if (a.kind == ActionKind::pull && a.block == block)
+        a.trajectory = pull_trajectory_from_string(s.arguments()[1].name());
+    }
+  }
   std::sort(plan.atoms.begin(), plan.atoms.end());
   std::sort(plan.actions.begin(), plan.actions.end(),
             [](const Action& a, const Action& b) { return a.step < b.step; });

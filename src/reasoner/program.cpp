@@ -62,7 +62,7 @@ std::optional<Arm> arm_of(Clingo::Symbol s) {
 
 std::vector<std::filesystem::path> kb_files(const std::filesystem::path& dir, Encoding encoding) {
   if (encoding == Encoding::paper) return {dir / "baseline" / "paper.lp"};
-  return {dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp", dir / "goal.lp"};
+  return {dir / "domain.lp", dir / "actions.lp", dir / "recovery.lp", dir / "goal.lp", dir / "predictive.lp"};
 }
 
 std::vector<Clingo::AST::Statement> parse_kb(const std::vector<std::filesystem::path>& files) {
@@ -99,7 +99,8 @@ std::string observation_rules() {
   for (const auto& [name, arity] : kObserved) {
     rules += arity == 0   ? fmt::format("{} :- 1 = @{}().\n", name, name)
              : arity == 1 ? fmt::format("{}(X) :- X = @{}().\n", name, name)
-                          : fmt::format("{}(X,Y) :- (X,Y) = @{}().\n", name, name);
+             : arity == 2 ? fmt::format("{}(X,Y) :- (X,Y) = @{}().\n", name, name)
+                          : fmt::format("{}(X,Y,V,F) :- (X,Y,V,F) = @{}().\n", name, name);
   }
   return rules;
 }
@@ -169,6 +170,13 @@ Observation observation_of(const ContextView& view, bool with_sums) {
     if (b.roi_distance_mm >= 0) roi.push_back(symbol_pair(term, Number(b.roi_distance_mm)));
     if (with_sums) sums.push_back(symbol_pair(term, Number(b.ap_distance_sum_mm)));
   }
+  for (const PredictionView& p : view.predictions) {
+    const std::array<Clingo::Symbol, 4> args{block_symbol(p.block), Clingo::Id(to_string(p.trajectory)),
+                                             Number(p.visible_pct), Number(p.force_centi_n)};
+    obs.of("predicted").push_back(Clingo::Function("", {args.data(), args.size()}));
+  }
+  if (!view.predictions.empty())
+    obs.of("visibility_threshold_pct").push_back(Number(view.visibility_threshold_pct));
   for (const Clingo::Symbol& atom : arm_atoms(view)) {
     const auto args = atom.arguments();
     obs.of(atom.name())

@@ -1,0 +1,73 @@
+// fras oracle: the physical limit of an environment — every candidate grasp and pull simulated on
+// the episode's own mesh with the force limit active (src/prediction/oracle.hpp); the campaign form
+// over many seeds, under mpirun like fras campaign.
+
+#include "command.hpp"
+#include "experiments/distributed.hpp"
+#include "experiments/oracle.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+namespace fras::cli {
+
+namespace {
+
+struct OracleOptions {
+  CommonOptions common;
+  std::uint64_t seed = 1;
+  int episodes = 0;  ///< 0: the single environment of --seed
+  std::uint64_t seed0 = 1;
+  int jobs = 0;
+};
+
+void print_environment(const experiments::OracleEnvironment& e) {
+  const prediction::OracleResult& r = e.result;
+  const prediction::Outcome& u = r.best_under_limit_outcome;
+  const prediction::Outcome& a = r.best_any_outcome;
+  fmt::print(
+      "seed {}: under ε {:.1f} % by {} {} ({} {:.2f} N{}), at any force {:.1f} % by {} {} ({:.2f} N); "
+      "{} candidates{}, {:.1f} s ({:.0f} ms each)\n",
+      e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
+      arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", 100 * r.best_any,
+      block_label(a.candidate.block), describe(a.candidate.trajectory), a.force_any_n, r.candidates,
+      r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s, r.candidate_ms_mean);
+}
+
+int run(const OracleOptions& o) {
+  const Config config = o.common.load();
+  const experiments::Distributed mpi;
+  if (o.episodes <= 0) {
+    const experiments::OracleEnvironment e = experiments::oracle_environment(config, o.seed, o.jobs);
+    print_environment(e);
+    if (o.common.json) fmt::print("{}\n", experiments::oracle_json(e));
+    return kExitOk;
+  }
+  const std::vector<experiments::OracleEnvironment> environments =
+      experiments::oracle_campaign(config, o.seed0, o.episodes, o.jobs, &mpi);
+  if (mpi.rank() != 0) return kExitOk;
+  for (const experiments::OracleEnvironment& e : environments) print_environment(e);
+  if (o.common.json) fmt::print("{}\n", experiments::oracle_campaign_json(environments));
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_oracle_command(CLI::App& app, Handler& handler) {
+  auto o = std::make_shared<OracleOptions>();
+  CLI::App* command = app.add_subcommand(
+      "oracle", "The physical limit: every candidate grasp and pull of an environment, on its own mesh");
+  add_common_options(*command, o->common);
+  command->add_option("--seed", o->seed, "The environment's seed")
+      ->check(seed_check())
+      ->capture_default_str();
+  command->add_option("--episodes", o->episodes, "Campaign form: this many environments from --seed0");
+  command->add_option("--seed0", o->seed0, "Seed of the campaign's first environment")
+      ->check(seed_check())
+      ->capture_default_str();
+  command->add_option("--jobs", o->jobs, "Threads for the candidates (0 = all cores)")->capture_default_str();
+  command->callback([&handler, o] { handler = [o] { return run(*o); }; });
+}
+
+}  // namespace fras::cli

@@ -1,0 +1,35 @@
+#pragma once
+/// The predictive strategy's look-ahead (asp/predictive.lp): the outcome of the ASP objective's
+/// k best grasp points, each with every pull trajectory, simulated before a grasp is committed, as
+/// predicted/4 facts of the context.
+
+#include "prediction/candidate.hpp"
+
+#include <vector>
+
+namespace fras::prediction {
+
+/// The predictions of one decision, with its cost.
+struct LookaheadResult {
+  std::vector<Outcome> outcomes;  ///< per candidate, in the order blocks × trajectories
+  double wall_ms = 0.0;
+};
+
+class Lookahead {
+ public:
+  /// @param world the tissue the candidates are simulated on (make_lookahead_world).
+  explicit Lookahead(LookaheadWorld world) : world_(std::move(world)) {}
+
+  /// Simulates each of `blocks` (with the arm the context assigns it) × every trajectory, from the
+  /// tissue at rest: a grasp is committed with nothing held, and after a failure the held tissue
+  /// is released before the new grasp (the prediction's error against what then happens is
+  /// measured, EXPERIMENTS.md).
+  LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0) const;
+
+  const LookaheadWorld& world() const { return world_; }
+
+ private:
+  LookaheadWorld world_;
+};
+
+}  // namespace fras::prediction

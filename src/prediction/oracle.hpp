@@ -1,0 +1,36 @@
+#pragma once
+/// The oracle of the physical limit: every candidate of an environment (each block an arm can
+/// reach × every pull trajectory, core/plan.hpp) simulated on the episode's own mesh with the force
+/// limit active and run on past it; the best visibility reached with the force ≤ ε throughout (the
+/// pull stopped where the force reached ε, as the episode's force limit stops it) and the best at
+/// any force. No strategy that grasps once with a trajectory of the family can beat the first.
+
+#include "prediction/candidate.hpp"
+
+#include <vector>
+
+namespace fras::prediction {
+
+struct OracleResult {
+  int candidates = 0;
+  int failed = 0;  ///< candidates whose FE solve failed (they count as predicting nothing)
+  /// Best visibility with the tool force ≤ ε throughout (the pull ended where ε stopped it), the
+  /// candidate that reached it and its largest force.
+  double best_under_limit = 0.0;
+  Outcome best_under_limit_outcome;
+  /// Best visibility at the end of the whole pull whatever the force, its candidate and force.
+  double best_any = 0.0;
+  Outcome best_any_outcome;
+  double wall_s = 0.0;
+  double candidate_ms_mean = 0.0;  ///< mean wall time of one candidate
+};
+
+/// The candidates of a context: every block an arm can reach (reachable_by) × every trajectory.
+std::vector<Candidate> all_candidates(const Context& context);
+
+/// Simulates `candidates` (simulate_candidates, any_force) and keeps the best of each kind; ties
+/// go to the lower force, then to the earlier candidate.
+OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate>& candidates,
+                        int threads = 0);
+
+}  // namespace fras::prediction

@@ -1,0 +1,1 @@
+fras_add_test(prediction_test candidate_test.cpp oracle_test.cpp)
