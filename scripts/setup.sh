@@ -29,7 +29,7 @@ packages=(
   # ROS 1 (Debian's ros_comm): roscpp and the message headers for the ros module, genmsg/gencpp to
   # generate crtk_msgs, roscore (roslaunch, rosmaster, rosout) and rostopic for its tests.
   libroscpp-dev libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev python3-genmsg python3-gencpp
-  python3-roslaunch python3-rosmaster rosout python3-rostopic
+  python3-roslaunch python3-rosmaster rosout python3-rostopic python3-genpy python3-geometry-msgs python3-sensor-msgs
 )
 
 sudo_cmd=()

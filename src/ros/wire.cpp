@@ -74,6 +74,7 @@ template <typename Msg, typename Value, typename Convert>
 }  // namespace
 
 double now_s() {
+  if (!::ros::Time::isValid()) ::ros::Time::init();  // before the node starts (a test, a stamp)
   return ::ros::Time::now().toSec();
 }
 
