@@ -46,7 +46,7 @@ target_include_directories(fras PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/s
                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/fras>)
 target_link_libraries(fras PUBLIC Eigen3::Eigen PRIVATE fras_warnings)
 
-# Modules in DESIGN.md's dependency order; each src/<module>/CMakeLists.txt declares its target
+# Modules in their dependency order (docs/architecture.md, "Modules"); each src/<module>/CMakeLists.txt declares its target
 # with fras_module(<module> DEPENDS ...). Folders not (yet) in the tree are skipped.
 foreach(module core sim robot awareness reasoner motion safety ros prediction framework experiments monitor)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)

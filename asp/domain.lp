@@ -6,7 +6,7 @@
 
 #program base.
 
-% Which grasp-point preference to use: clearance (default) or paper (DESIGN.md).
+% Which grasp-point preference to use: clearance (default) or paper (docs/architecture.md, "Grasp-point preference").
 #const objective = clearance.
 
 % --- Statics -----------------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 # fras_module(<name> [DEPENDS <module>...]): the library target fras_<name> of src/<name>/, an
 # OBJECT library (libfras is made of all of them, FRAS_MODULES in the order they were added).
 #
-# The layering of DESIGN.md's dependency table is enforced by what a module's code can see: the
+# The layering of docs/architecture.md ("Modules") is enforced by what a module's code can see: the
 # include path of fras_<name> holds only build/layers/<m>/ for <name> itself and for the modules it
 # DEPENDS on (transitively, through PUBLIC linking), and each such folder holds a single link
 # <m> -> src/<m>. So `#include "reasoner/reasoner.hpp"` in src/sim fails to compile ("No such file

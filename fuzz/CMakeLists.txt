@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 22), built by the fuzz preset: clang++ with -fsanitize=fuzzer-no-link,address
+# libFuzzer targets, built by the fuzz preset: clang++ with -fsanitize=fuzzer-no-link,address
 # on the parsers and -fsanitize=fuzzer on the targets. Only the parsers' sources are compiled (the
 # config loader, the mesh readers, the context reader, the episode JSON reader, the console's
 # request handling, the record reader and its replay), not the solver, so that the build stays

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the libFuzzer targets of fuzz/ (issue 22) on their seed corpora in fuzz/corpus/, two at a
+# Runs the libFuzzer targets of fuzz/ on their seed corpora in fuzz/corpus/, two at a
 # time: FRAS_FUZZ_SECONDS per target (default 30), or FRAS_FUZZ_RUNS inputs per target when set
 # (the long runs of BENCHMARKS.md). New inputs go to build/fuzz/work/, never into the repository;
 # a crash, leak or hang (an input over 10 s) fails the run and leaves the input as

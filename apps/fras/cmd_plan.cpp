@@ -1,5 +1,5 @@
 // fras plan --context FILE.lp [--explain] [--json]: the task reasoner's plan for an exported
-// context (DESIGN.md, command table). The same files plan alike with `clingo asp/*.lp FILE.lp`.
+// context (docs/architecture.md, "Command line"). The same files plan alike with `clingo asp/*.lp FILE.lp`.
 
 #include "command.hpp"
 #include "core/errors.hpp"

@@ -1,4 +1,5 @@
-// fras run: one tissue-retraction episode with its interpretable trace (DESIGN.md contract).
+// fras run: one tissue-retraction episode with its interpretable trace (docs/architecture.md, "Command
+// line").
 
 #include "command.hpp"
 #include "core/errors.hpp"

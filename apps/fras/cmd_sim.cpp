@@ -1,5 +1,5 @@
 // fras sim: grasp the top surface at (X, Y) mm and lift vertically in 1 mm steps, printing the
-// tool force per step (DESIGN.md contract table; issue 3, point 7).
+// tool force per step (docs/architecture.md, "Command line").
 
 #include "command.hpp"
 #include "core/errors.hpp"
@@ -96,7 +96,7 @@ double grasp_height_mm(const sim::TetMesh& mesh, double gx, double gy, const std
 int run_sim(const SimOptions& options) {
   Config config = options.common.load();
   const auto [gx, gy] = parse_xy(options.grasp, "--grasp");
-  // 1 mm per tick: the upper bound keeps a mistyped height from running for hours (issue 22).
+  // 1 mm per tick: the upper bound keeps a mistyped height from running for hours.
   constexpr double kMaxLiftMm = 500.0;
   if (!(options.lift_mm > 0.0) || !(options.lift_mm <= kMaxLiftMm)) {
     throw InputError(

@@ -11,7 +11,7 @@
 
 namespace fras::cli {
 
-/// Exit codes of DESIGN.md.
+/// Exit codes (docs/architecture.md, "Command line").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
@@ -46,7 +46,7 @@ void add_psm_command(CLI::App& app, Handler& handler);
 void add_oracle_command(CLI::App& app, Handler& handler);
 
 /// A CLI11 check for a seed: a decimal integer in [0, 2^64 − 1]. CLI11 itself would read "-1"
-/// into a std::uint64_t as 2^64 − 1 (issue 22).
+/// into a std::uint64_t as 2^64 − 1.
 CLI::Validator seed_check();
 
 /// The default config file: configs/robust.yaml (fras's own strategy, the built-in defaults) in the source

@@ -1,4 +1,4 @@
-// fras: the command line. Subcommands are in cmd_*.cpp; see DESIGN.md's contract table.
+// fras: the command line. Subcommands are in cmd_*.cpp; see docs/architecture.md, "Command line".
 
 #include "command.hpp"
 #include "core/allocator.hpp"
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    // One error line, like every other bad input (DESIGN.md).
+    // One error line, like every other bad input (docs/architecture.md, "Command line").
     fmt::print(stderr, "fras: error: {}\n", e.what());
     return kExitBadInput;
   }

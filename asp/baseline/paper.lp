@@ -1,10 +1,10 @@
 % Baseline: the paper's encoding, reconstructed literally from §III-B.1, so that fras's speed is
-% compared on the same decision problem (issue 4, point 6). Run on its own:
+% compared on the same decision problem. Run on its own:
 %   clingo asp/baseline/paper.lp ctx.lp
 % What makes it the paper's: every fluent carries the time step, including the block positions,
 % and distance(B1,B2,X,t) is ground in ASP for every pair of blocks at every time step; the grasp
 % preference is the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t), fixed(B2,t)}, with
-% the ROI distance minimised at lower priority (DESIGN.md, objective: paper). Distances are whole
+% the ROI distance minimised at lower priority (docs/architecture.md, "Grasp-point preference"). Distances are whole
 % mm, rounded Euclidean distances between the whole-mm block points (block_point/4); the integer
 % square root is found by a bounded search (no arithmetic function for it in ASP).
 % The action model and the recovery conditions are the ones of asp/*.lp, written per time step.

@@ -1,5 +1,5 @@
-// The safety monitor's cost per control tick (issue 22: at most 2 % of a tick), on the paper's
-// world (configs/robust.yaml, seed 1's environment, solver.threads = 1) with PSM1 holding the tissue
+// The safety monitor's cost per control tick (its budget: a small fraction of a tick, BENCHMARKS.md), on the
+// paper's world (configs/robust.yaml, seed 1's environment, solver.threads = 1) with PSM1 holding the tissue
 // at the centre of its top surface, lifted 10 mm. Each iteration is one control tick moving the
 // tip 0.5 mm (up and down in turn, so the state stays put):
 //   BM_Tick             the tick without the monitor (both PSMs advance, the FE solve);

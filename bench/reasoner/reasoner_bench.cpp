@@ -1,4 +1,4 @@
-// The task reasoner's planning and re-planning times (issue 4): initial plan for N×N grids,
+// The task reasoner's planning and re-planning times: initial plan for N×N grids,
 // re-plans for Scenarios B (lateral move) and C (release and regrasp), with a fresh clingo
 // Control per call, prepared ahead between plans or built in the call (Cold). Results:
 // BENCHMARKS.md.

@@ -1,9 +1,8 @@
 // Quasi-static tick cost (1 mm lift increment, warm start, mid-lift) beside one CHOLMOD numeric
 // factorisation of the same Newton matrix (factor_ms; own_factor_ms: the solver's own supernodal
 // factorisation on CHOLMOD's symbolic factor, in single precision, the one the ticks use), on the
-// default mesh (5 mm, 2 layers) and a fine mesh (2.5 mm, 2 layers, 23 040 tets); issue 3,
-// benchmark. Single-threaded (solver.threads = 1).
-// Run: build/<dir>/bench/sim/sim_bench --benchmark_counters_tabular=true
+// default mesh (5 mm, 2 layers) and a fine mesh (2.5 mm, 2 layers, 23 040 tets). Single-threaded
+// (solver.threads = 1). Run: build/<dir>/bench/sim/sim_bench --benchmark_counters_tabular=true
 
 #include "lift.hpp"
 

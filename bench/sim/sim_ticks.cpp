@@ -2,7 +2,7 @@
 // it) tick by tick, for instruction counts that do not drift with the box's speed as wall-clock
 // time does: lifts to 10 mm, then runs TICKS ticks of 1 mm and prints each tick's Newton
 // iterations, factorisations, wall time and tool force. Under callgrind only those ticks are
-// counted (issue 3, BENCHMARKS.md):
+// counted (BENCHMARKS.md, "sim: the FE tick"):
 //   valgrind --tool=callgrind --collect-atstart=no build/<dir>/bench/sim/sim_ticks 5 10
 // Arguments: element size in mm (default 5), ticks (default 10), material (stvk, neo_hookean or
 // corotated; default stvk).

@@ -1,6 +1,6 @@
 #pragma once
 /// The N × N discretisation of the tissue's x–y extent into candidate grasp blocks (Alg. 2
-/// line 13; DESIGN.md "Blocks"): i along x, j along y, both 1…N.
+/// line 13; docs/architecture.md, "Blocks"): i along x, j along y, both 1…N.
 
 #include "core/types.hpp"
 

@@ -58,7 +58,8 @@ struct Context {
   std::size_t index(BlockId id) const { return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1)); }
 };
 
-/// distance(B1,B2) of DESIGN.md: Euclidean distance between block points in whole mm (rounded).
+/// distance(B1,B2) (docs/architecture.md, "Blocks"): Euclidean distance between block points in whole mm
+/// (rounded).
 int block_distance_mm(const Context& context, BlockId a, BlockId b);
 /// Distance from a block point to the nearest fixed block point, in whole mm; `cap_mm` when
 /// there is no fixed block.

@@ -1,5 +1,6 @@
 #pragma once
-/// Typed errors. The CLI maps InputError to exit code 2 and everything else to 1 (DESIGN.md).
+/// Typed errors. The CLI maps InputError to exit code 2 and everything else to 1 (docs/architecture.md,
+/// "Command line").
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
-/// Plain data types shared by every module. Frame (DESIGN.md): tissue centred at the origin
-/// in x–y, bottom face at z = 0, z up; positions in mm unless a name says otherwise.
+/// Plain data types shared by every module. Frame (docs/architecture.md, "Frames and units"): tissue centred
+/// at the origin in x–y, bottom face at z = 0, z up; positions in mm unless a name says otherwise.
 
 #include <Eigen/Core>
 

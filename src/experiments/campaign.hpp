@@ -68,7 +68,7 @@ struct CampaignSpec {
   int episodes = 100;
   std::uint64_t seed0 = 1;
   int jobs = 0;
-  /// Fault injection (issue 22): "" = none, a class of safety/fault_classes.hpp, "all" (each
+  /// Fault injection: "" = none, a class of safety/fault_classes.hpp, "all" (each
   /// seed gets the class seed mod the number of classes), or a YAML file whose faults: section is used.
   std::string faults;
 };

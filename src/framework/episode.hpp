@@ -1,6 +1,6 @@
 #pragma once
 /// One tissue-retraction episode: its scenario, the result that `fras run` and campaigns report
-/// (DESIGN.md JSON contract), and the observer through which the loop shows what it does.
+/// (docs/architecture.md, "Episode JSON"), and the observer through which the loop shows what it does.
 
 #include "core/config.hpp"
 #include "core/context.hpp"
@@ -79,9 +79,9 @@ struct EpisodeResult {
   bool replanned(ReplanKind kind) const;
 };
 
-/// The episode as one JSON object (DESIGN.md keys: seed, scenario, visible, visibility, replans,
-/// max_tool_force_N, plan_ms, ticks, sim_ms_per_tick, wall_s, end_reason; plus force_curve
-/// when `with_curve`).
+/// The episode as one JSON object (docs/architecture.md, "Episode JSON": seed, scenario, visible, visibility,
+/// replans, max_tool_force_N, plan_ms, ticks, sim_ms_per_tick, wall_s, end_reason; plus force_curve when
+/// `with_curve`).
 std::string to_json(const EpisodeResult& result, bool with_curve);
 /// Parses what to_json wrote (used to gather results across MPI ranks and to re-read --out files).
 /// @throws InputError for malformed text.

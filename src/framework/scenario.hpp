@@ -1,5 +1,5 @@
 #pragma once
-/// Random environments of the paper's evaluation (§IV, DESIGN.md "attachment points" and "ROI"):
+/// Random environments of the paper's evaluation (§IV; docs/architecture.md, "Modelling choices"):
 /// per seed, a fraction f of the N×N blocks each holds one attachment-point disc at a random
 /// point, and the ROI lies on the support under the tissue, at least `roi.margin_mm` inside the
 /// edges and `roi.attachment_clearance_mm` clear of every disc (default: the P_close radius, so

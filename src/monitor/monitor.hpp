@@ -78,7 +78,7 @@ class Monitor final : public framework::EpisodeObserver, public framework::Episo
   framework::PlanVerdict review_plan(const Context& context, const Plan& plan) override;
 
   // --- the server's threads -------------------------------------------------------------
-  /// GET /api/state: the current tick's JSON (DESIGN.md / README API table).
+  /// GET /api/state: the current tick's JSON (docs/architecture.md, "The console's HTTP API").
   std::string state_json() const;
   /// GET /api/mesh: the rest top surface {"vertices_mm": [x,y,z,...], "triangles": [a,b,c,...]}.
   std::string mesh_json() const;

@@ -16,7 +16,8 @@
 namespace fras::reasoner::detail {
 
 /// Interrupts a solve at its deadline. One thread per Reasoner, asleep between plans: starting a
-/// thread per plan cost 60 µs, 3% of a re-plan.
+/// thread per plan was a measurable share of a re-plan (BENCHMARKS.md, "Figures behind code
+/// choices").
 class Watchdog {
  public:
   Watchdog() : thread_([this] { watch(); }) {}

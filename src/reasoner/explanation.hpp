@@ -1,6 +1,6 @@
 #pragma once
 /// What the reasoner read, in a form that both a fras::Context and an exported context file give,
-/// and the words that make a plan readable for the supervising surgeon (issue 4, point 4).
+/// and the words that make a plan readable for the supervising surgeon.
 
 #include "core/config.hpp"
 #include "core/context.hpp"

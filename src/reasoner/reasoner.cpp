@@ -27,8 +27,9 @@ struct Reasoner::Impl {
   ReasonerConfig config;
   Encoding encoding;
   std::unique_ptr<detail::Watchdog> watchdog = std::make_unique<detail::Watchdog>();
-  /// The knowledge base, parsed once: adding the statements to a Control costs a third of adding
-  /// the text (0.18 against 0.54 ms at every plan, measured), since clingo's parser runs only once.
+  /// The knowledge base, parsed once: adding the statements to a Control is cheaper than adding
+  /// the text at every plan, since clingo's parser runs only once (BENCHMARKS.md, "Figures behind
+  /// code choices").
   std::vector<Clingo::AST::Statement> kb;
 
   /// The rules of observation_rules(), parsed once too (fras's encoding).

@@ -13,7 +13,7 @@
 namespace fras::reasoner {
 
 /// Which knowledge base: fras's (asp/*.lp) or the paper's encoding as a baseline
-/// (asp/baseline/paper.lp, issue 4 point 6).
+/// (asp/baseline/paper.lp), to time the paper's decision problem.
 enum class Encoding { fras, paper };
 
 const char* to_string(Encoding encoding);

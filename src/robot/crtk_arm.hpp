@@ -6,8 +6,8 @@
 /// to a real dVRK (ROS topics PSM1/measured_cp, PSM1/servo_cp, PSM1/jaw/move_jp, …) can implement
 /// it later without touching the callers.
 ///
-/// Units at this boundary follow fras (DESIGN.md): Cartesian poses in the tissue frame, mm; joint
-/// positions in rad for revolute joints and mm for the prismatic insertion.
+/// Units at this boundary follow fras (docs/architecture.md, "Frames and units"): Cartesian poses in the
+/// tissue frame, mm; joint positions in rad for revolute joints and mm for the prismatic insertion.
 
 #include <Eigen/Geometry>
 

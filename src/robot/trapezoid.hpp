@@ -1,7 +1,8 @@
 #pragma once
 /// Rest-to-rest trapezoidal velocity profile along a scalar path coordinate (a distance in mm,
 /// or a normalised coordinate in [0, 1]). Used by the simulated PSM's joint-space moves and by
-/// the Cartesian motion primitives (DESIGN.md: "trapezoidal profile, 10 mm/s, 50 mm/s²").
+/// the Cartesian motion primitives (docs/architecture.md, "Modelling choices": trapezoidal
+/// profile, 10 mm/s, 50 mm/s²).
 
 namespace fras::robot {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Fault injection between the world and the loop (issue 22): the force and kinematics readings
+/// Fault injection between the world and the loop: the force and kinematics readings
 /// the loop works from are the true values with noise, bias, dropouts and latency; the injector
 /// also decides, tick by tick, whether the FE solve fails, a PSM goes to FAULT or the grasp slips,
 /// and, per reasoner call, whether the call misses its deadline. Every fault kind draws from its

@@ -1,5 +1,5 @@
 #pragma once
-/// The independent safety monitor (DESIGN.md, Supervision and safety). Every control tick it
+/// The independent safety monitor (docs/architecture.md, "Safety"). Every control tick it
 /// checks the hazards of hazard.hpp on the simulation's ground truth (node positions, reaction
 /// forces, the arms' measured joints) and on the readings the loop worked from, and asks for a
 /// safe stop when one holds. It counts safety_violations: ticks on which a hazard held while no

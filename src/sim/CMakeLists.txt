@@ -1,4 +1,4 @@
-# Module sim: FE tissue simulation (DESIGN.md §Simulation, issue 3).
+# Module sim: FE tissue simulation (docs/architecture.md, "Simulation").
 fras_module(sim DEPENDS core)
 # One folder per unit: mesh/ (tetrahedral meshes; MSH, legacy VTK and VTU read and written),
 # material/ (hyperelastic laws), contact/ (the support barrier), linalg/ (the node-block Newton

@@ -215,9 +215,9 @@ bool TissueSimulation::Impl::held() const {
 }
 
 /// At equilibrium the free-node gradient vanishes; at a Dirichlet node the constraint must supply
-/// r = ∂E/∂x_i to balance it (r is the force on the tissue; DESIGN.md: the negated residual); a
-/// spring-held node's reaction is its spring's force on it, −k (x − x̄). Σ_i r_i = total weight when
-/// nothing else holds the tissue.
+/// r = ∂E/∂x_i to balance it (r is the force on the tissue; docs/architecture.md, "Simulation": the negated
+/// residual); a spring-held node's reaction is its spring's force on it, −k (x − x̄). Σ_i r_i = total weight
+/// when nothing else holds the tissue.
 void TissueSimulation::Impl::compute_reactions() {
   const Eigen::VectorXd& gradient = potential->gradient();
   result.tool_force_vec_n = {Vec3::Zero(), Vec3::Zero()};
@@ -252,7 +252,8 @@ void TissueSimulation::Impl::compute_reactions() {
 }
 
 namespace {
-/// Refuses meshes beyond tissue.max_nodes, which would run for minutes per tick (issue 22).
+/// Refuses meshes beyond tissue.max_nodes, which would run for minutes per tick (an input that looks like a
+/// hang).
 TetMesh within_size(TetMesh mesh, const TissueConfig& tissue) {
   if (mesh.node_count() > tissue.max_nodes) {
     throw InputError(fmt::format("{}: {} nodes, more than tissue.max_nodes = {}", mesh.source,

@@ -1,5 +1,5 @@
 #pragma once
-/// The FE tissue simulation of §III-B.4 (DESIGN.md §Simulation): per control tick, the tools
+/// The FE tissue simulation of §III-B.4 (docs/architecture.md, "Simulation"): per control tick, the tools
 /// move by one increment and the tissue's equilibrium is found by minimising the incremental
 /// potential
 ///   E(x) = Σ_e V_e Ψ(F_e) + Σ_i m_i g z_i + κ Σ_i b(z_i + ε) + Σ_s k_s/2 |x_s − x̄_s|²
@@ -28,8 +28,8 @@
 namespace fras::sim {
 
 /// An attachment point: bottom-surface nodes whose x–y distance to centre_mm is at most
-/// radius_mm are fixed (DESIGN.md domain table); see AttachmentConfig::model for the other ways
-/// a disc can hold the tissue.
+/// radius_mm are fixed (docs/architecture.md, "Modelling choices"); see AttachmentConfig::model for the other
+/// ways a disc can hold the tissue.
 struct AttachmentDisc {
   Vec3 centre_mm = Vec3::Zero();  ///< tissue frame, mm (z ignored)
   double radius_mm = 5.0;
@@ -136,7 +136,7 @@ class TissueSimulation {
   TissueObservation observe(const Vec3& roi_mm) const;
 
   /// Wall time (ms) of one numeric factorisation of the last Newton matrix, for comparing a tick
-  /// with the cost of one factorisation: by cholmod_factorize (the default, DESIGN.md's factor_ms),
+  /// with the cost of one factorisation: by cholmod_factorize (the default, `fras sim`'s factor_ms),
   /// or by the solver's own supernodal factorisation on CHOLMOD's symbolic factor as the ticks use it
   /// (SparseCholesky, in single precision where float does not break down).
   double time_factorization_ms(FactorizationTimer timer = FactorizationTimer::cholmod);

@@ -1,4 +1,4 @@
-// Inputs that used to hang or wrap (issue 22, point 5): each is refused with one error line
+// Inputs that used to hang or wrap: each is refused with one error line
 // naming the option or key, and exit code 2, before any work starts.
 
 #include "cli_helpers.hpp"

@@ -103,7 +103,7 @@ TEST(CliRun, UnwritableRecordIsBadInputAndRunsNothing) {
 }
 
 TEST(CliSim, HangingBlockWithoutSupportCarriesItsWeight) {
-  // Issue 23's setup: a 20 × 20 × 5 mm block, no support, no AP, grasped at its top centre and
+  // A setup that used to fail: a 20 × 20 × 5 mm block, no support, no AP, grasped at its top centre and
   // lifted 30 mm: it hangs from the tool, which carries its weight at every tick.
   const CliResult r = run_cli(
       "sim --grasp 0,0 --lift 30 --set 'tissue.size_mm=[20,20,5]' --set tissue.element_mm=2.5 --set "
@@ -117,7 +117,7 @@ TEST(CliSim, HangingBlockWithoutSupportCarriesItsWeight) {
 
 TEST(CliSim, NothingHoldingTheTissueIsBadInput) {
   // Unsupported, no AP, and the grasp off the tissue catches nothing: no equilibrium exists. The
-  // grasp off the tissue is refused first, naming the nearest tissue (issue 22).
+  // grasp off the tissue is refused first, naming the nearest tissue.
   const CliResult r = run_cli("sim --grasp 80,80 --lift 5 --set tissue.support=false");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--grasp 80,80: no tissue within"), std::string::npos) << r.err;

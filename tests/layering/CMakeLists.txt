@@ -1,4 +1,4 @@
-# The layering of DESIGN.md's dependency table, checked on the module targets' real include paths
+# The layering of docs/architecture.md ("Modules"), checked on the module targets' real include paths
 # (cmake/FrasModule.cmake): each module sees exactly itself and the modules it depends on, never a
 # module added after it, and an upward include fails to compile. Writes one line per module:
 # <module>|<modules it should see>|<its include directories>.

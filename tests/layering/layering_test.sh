@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Checks, for every module target, which modules' headers its include path reaches (with
 # __has_include, so the probe costs milliseconds): exactly the module itself and its declared
-# dependencies, and no module added after it (DESIGN.md's order). Then compiles one real upward
-# include (sim including reasoner) and expects the compiler's "No such file" error, and checks
+# dependencies, and no module added after it (the order of docs/architecture.md, "Modules").
+# Then compiles one real upward include (sim including reasoner) and expects the compiler's
+# "No such file" error, and checks
 # that no source under src/ reaches around the include path with "../".
 set -euo pipefail
 cxx="$1" table="$2" src_root="$3" order="$4" work="$5"
@@ -32,7 +33,7 @@ for line_module in "${modules[@]}"; do
   after=0
   for other in "${modules[@]}"; do
     if [[ $after == 1 && " $seen " == *" $other "* ]]; then
-      echo "FAIL: module $module sees $other, which is higher in DESIGN.md's order"
+      echo "FAIL: module $module sees $other, which is higher in the module order"
       failures=$((failures + 1))
     fi
     [[ "$other" == "$module" ]] && after=1

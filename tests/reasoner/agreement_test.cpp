@@ -1,5 +1,5 @@
-// Agreement tests of issue 4: the clingo CLI and the driver (point 4), the paper's encoding and
-// fras's with objective: paper (point 6).
+// Agreement tests: the clingo CLI and the driver plan alike, and so do the paper's encoding and
+// fras's with objective: paper.
 
 #include "core/rng.hpp"
 #include "experiments/plan_bench.hpp"

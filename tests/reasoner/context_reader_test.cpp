@@ -1,4 +1,4 @@
-// The context reader of `fras plan --context` (issue 22): exported contexts read, anything that
+// The context reader of `fras plan --context`: exported contexts read, anything that
 // could make the grounder run away or allocate without bound is refused with an InputError
 // naming its line. Inputs of the kind fuzz/fuzz_context.cpp produces.
 

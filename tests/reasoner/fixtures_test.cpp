@@ -1,4 +1,4 @@
-// The fixtures of asp/tests: exported contexts and their expected plans (issue 4, Tests).
+// The fixtures of asp/tests: exported contexts and their expected plans.
 
 #include "reasoner/reasoner.hpp"
 #include "test_support.hpp"

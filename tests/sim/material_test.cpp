@@ -1,5 +1,5 @@
 // Materials: energy, gradient and Hessian against central finite differences on random
-// deformations including compression (issue 3, verification 1), and the projection is PSD.
+// deformations including compression, and the projection is PSD.
 
 #include "sim/material/material.hpp"
 

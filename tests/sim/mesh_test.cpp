@@ -1,5 +1,4 @@
-// Meshes: the structured box, MSH/VTK/VTU round trips and the invalid-mesh errors of issue 3,
-// point 1.
+// Meshes: the structured box, MSH/VTK/VTU round trips and the invalid-mesh errors.
 
 #include "sim/mesh/mesh.hpp"
 #include "core/errors.hpp"
@@ -258,8 +257,8 @@ TEST(MeshRead, MshUnknownNodeTagNamesTheLine) {
   expect_mesh_error(bad, "line ");
 }
 
-// Counts and indices from the file never size an allocation or a cast unchecked (issue 22: the
-// first case is the input fuzz/fuzz_mesh.cpp found, which threw std::length_error).
+// Counts and indices from the file never size an allocation or a cast unchecked (the first
+// case is the input fuzz/fuzz_mesh.cpp found, which threw std::length_error).
 TEST(MeshRead, MshNodeCountBeyondTheFileIsAnError) {
   const fs::path full = scratch("count.msh");
   write_msh(make_box_mesh(small_box()), full, false);

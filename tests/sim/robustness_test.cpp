@@ -1,4 +1,4 @@
-// Every physically valid setup solves (issue 23 point 2): tissue hanging from a grasp or from its
+// Every physically valid setup solves: tissue hanging from a grasp or from its
 // APs without the support, by load continuation and dynamic relaxation where quasi-static Newton
 // stalls; a setup without any equilibrium is an input error before any solve.
 
@@ -43,7 +43,7 @@ TEST(NoEquilibrium, NothingHoldingTheTissueIsAnInputErrorBeforeAnySolve) {
 }
 
 TEST(Hanging, BlockHangingFromTheGraspCarriesItsWeightThroughALift) {
-  // The setup of issue 23: `fras sim --grasp 0,0 --lift 30` on a 20 × 20 × 5 mm block of 2.5 mm
+  // A setup that used to fail: `fras sim --grasp 0,0 --lift 30` on a 20 × 20 × 5 mm block of 2.5 mm
   // elements, no support, no AP. Grasped at rest, it settles hanging from the tool (gravity ramped)
   // and is lifted 30 mm in 1 mm ticks; the tool carries the whole weight at every tick.
   Config c;
@@ -132,7 +132,7 @@ double smallest_volume_ratio(const TissueSimulation& s) {
 }
 
 TEST(Slivers, ALateralMoveAtALargeStretchSolvesItsWholeIncrement) {
-  // The nolimit episodes on the 3.33 mm mesh (issue 23): the tool, far above its APs, moves
+  // The nolimit episodes on the 3.33 mm mesh: the tool, far above its APs, moves
   // sideways. The corotated law contracts an element stretched beyond ~3 until the collapse barrier
   // holds it, so the elements at the grasp are slivers (det F ~ 1e-3); with the free nodes left
   // where they were, moving the grasped nodes by a few µm turned one over, the tick halved its

@@ -1,5 +1,5 @@
 // The FE tissue simulation: patch test, small-strain cantilever, static balance, grasp forces
-// near and far from APs, support contact, robustness and outputs (issue 3, verification).
+// near and far from APs, support contact, robustness and outputs.
 
 #include "sim/simulation.hpp"
 #include "core/errors.hpp"
@@ -28,7 +28,7 @@ using test_support::small_config;
 
 namespace fs = std::filesystem;
 
-constexpr double kSupportTolerance_mm = 0.01;  // issue 3: no node below z = 0 by more than this
+constexpr double kSupportTolerance_mm = 0.01;  // no node below z = 0 by more than this
 
 /// Lifts `arm` from `tip` by `height_mm` in 1 mm ticks; returns the last tick.
 TickResult lift(TissueSimulation& s, Arm arm, const Vec3& tip, double height_mm) {
@@ -426,7 +426,7 @@ TEST(VtkSeries, WritesOneVtuPerTickAndAPvdListingThem) {
 TEST(GraspForceSlow, NearAnApIsMuchLargerThanFarFromEveryAp) {
   // Default tissue and mesh. One AP disc at (−30, −40); the near grasp is 10 mm from the disc
   // edge (15 mm from its centre), the far grasp 60 mm or more from every disc. Compared at
-  // 20 mm lift (issue 3); the near grasp then goes on to 50 mm (the nolimit scenario's pull),
+  // 20 mm lift; the near grasp then goes on to 50 mm (the nolimit scenario's pull),
   // which must converge at every tick: StVK's lateral collapse under the strip's large stretch
   // is stopped by the collapse barrier (material.hpp).
   Config c;

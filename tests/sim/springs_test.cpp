@@ -1,4 +1,4 @@
-// The attachment and grasp models of issue 19 point 3 (attachments.model, grasp.model) and the AP
+// The attachment and grasp models (attachments.model, grasp.model) and the AP
 // reaction read-out: the physics of spring-held and through-thickness attachments and of a spring
 // grasp (potential_test.cpp checks the spring terms' derivatives).
 

@@ -1,4 +1,4 @@
-# The paper's standard setup (DESIGN.md domain table; §IV). Units are in the key names.
+# The paper's standard setup (docs/architecture.md, "Modelling choices"; §IV). Units are in the key names.
 seed: 1
 tissue:
   size_mm: [100, 120, 5]     # x × y × z (§IV)

@@ -9,7 +9,7 @@
 /// Resting tissue therefore floats in the contact layer, within d̂ of the plane (bottom nodes at
 /// 0.10–0.14 mm on the default tissue), as IPC's contacts do. A layer as thin as ε made the
 /// barrier's stiffness change by orders of magnitude as a node lifted off by a few µm, and the
-/// lagged factor stopped being a good preconditioner (BENCHMARKS.md, issue 3).
+/// lagged factor stopped being a good preconditioner (BENCHMARKS.md, "sim: the FE tick").
 
 #include <algorithm>
 #include <cmath>

@@ -27,9 +27,9 @@ namespace {
 
 /// Debian's CHOLMOD 3 (SuiteSparse 5.12) is built with OpenMP and opens `num_threads(4)` parallel
 /// regions in the supernodal numeric factorisation (CHOLMOD_OMP_NUM_THREADS, fixed at compile
-/// time, so omp_set_num_threads cannot lower it). On the 2-core box their spinning worker threads
-/// took ~40 % of the CPU of a tick (perf: libgomp spin + kernel futex/yield) for loops of a few
-/// thousand entries. We parallelise across episodes and assemble with TBB, so CHOLMOD runs on the
+/// time, so omp_set_num_threads cannot lower it). Their spinning worker threads took a large share
+/// of a tick's CPU (BENCHMARKS.md, "Figures behind code choices") for loops of a few thousand
+/// entries. We parallelise across episodes and assemble with TBB, so CHOLMOD runs on the
 /// calling thread: max-active-levels 0 makes every OpenMP region inactive (1 thread). Looked up
 /// at run time: the symbol exists only when libgomp is loaded (i.e. CHOLMOD uses OpenMP). An
 /// inactive region still costs a team start and a futex wake: the ticks' numeric factorisation

@@ -44,11 +44,11 @@ class SparseCholesky {
   /// supernode update, each a libgomp team start and a futex wake even when inactive, which ours
   /// does not pay (BENCHMARKS.md has the timings). A simplicial factor goes to cholmod_factorize.
   ///
-  /// Precision::single factorises in float (OpenBLAS ssyrk / sgemm / spotrf / strsm; about 1.7×
-  /// faster than double, BENCHMARKS.md), for a factor used as a preconditioner; solve() then has a float
-  /// factor's accuracy (a relative error of ~6e-8 × cond(A)). Where float breaks down (a pivot ≤ 0 in
-  /// rounding: an indefinite matrix, or a definite one with a condition number near 1e7 and beyond) the
-  /// matrix is factorised again in double, which decides definiteness as for Precision::full.
+  /// Precision::single factorises in float (OpenBLAS ssyrk / sgemm / spotrf / strsm; faster
+  /// than double, BENCHMARKS.md "Figures behind code choices"), for a factor used as a preconditioner;
+  /// solve() then has a float factor's accuracy (a relative error of ~6e-8 × cond(A)). Where float breaks
+  /// down (a pivot ≤ 0 in rounding: an indefinite matrix, or a definite one with a condition number near 1e7
+  /// and beyond) the matrix is factorised again in double, which decides definiteness as for Precision::full.
   /// @returns false if the matrix is not positive definite.
   bool factorize(const std::vector<double>& values, Precision precision = Precision::full);
   /// The same by cholmod_factorize (the reference factorize() is measured against).

@@ -276,8 +276,8 @@ void stvk_hessian(const double* f, const double* g, const double* s, double v, d
 void StVenantKirchhoff::element_at(const TetGeometry& geometry, const Mat3& deformation, double* energy,
                                    Vec12* gradient, Mat12* hessian, bool project) const {
   // Scalar code on the entries (F column-major, f[i + 3 j] = F_ij; g[j + 3 a] = (g_a)_j): the
-  // Eigen expressions of the same formulas took ~2.5× the instructions per element (callgrind,
-  // BENCHMARKS.md issue 3), and this routine runs ~10 times per tet and tick.
+  // Eigen expressions of the same formulas took several times the instructions per element
+  // (BENCHMARKS.md, "Figures behind code choices"), and this routine runs several times per tet and tick.
   const double mu = lame_.mu_pa, lambda = lame_.lambda_pa, v = geometry.volume_m3;
   const double* f = deformation.data();
   const double* g = geometry.grad.data();

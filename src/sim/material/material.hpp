@@ -133,7 +133,7 @@ class Material {
 /// barrier acts, the eigenvalues of the exact 9×9 ∂P/∂F are clamped at 0 (the nearest PSD
 /// tangent); the cheaper S → S₊ substitution used before was a much poorer model there.
 ///
-/// Collapse barrier (our addition, issue 3): StVK penalises tr(E), not J, so under a large
+/// Collapse barrier (our addition): StVK penalises tr(E), not J, so under a large
 /// stretch σ₁ its energy decreases monotonically as the two other principal stretches go to 0:
 /// with Ψ(σ) = μ Σ E_i² + λ/2 (Σ E_i)², E_i = (σ_i² − 1)/2, ∂Ψ/∂σ₂ = σ₂ (2μ E₂ + λ tr E) > 0 for
 /// every σ₂, σ₃ ∈ (0, 1] once E₁ > 1 + μ/λ (σ₁ > 1.79 for ν = 0.45). Such an element has no

@@ -1,5 +1,5 @@
 #pragma once
-/// Tetrahedral meshes of the tissue (DESIGN.md §Simulation). Positions are in mm in the tissue
+/// Tetrahedral meshes of the tissue (docs/architecture.md, "Simulation"). Positions are in mm in the tissue
 /// frame: centred at the origin in x–y, bottom face at z = 0, z up.
 
 #include "core/config.hpp"
