@@ -58,8 +58,8 @@ reasoner:
   prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
   strategy: predictive       # the look-ahead's predictions as facts (asp/predictive.lp)
   lookahead_k: 8             # predictive: the objective's k best grasp points simulated before the grasp
-  lookahead_element_mm: 0    # predictive: the look-ahead mesh's element size, mm (0 = tissue.element_mm)
-  lookahead_tick_s: 0        # predictive: the look-ahead's control tick, s (0 = motion.tick_s)
+  lookahead_element_mm: 10   # the look-ahead mesh: 429 nodes against the episode's 3 441, so that a decision stays near 1 s (BENCHMARKS.md)
+  lookahead_tick_s: 0.25     # the look-ahead's tick: 0.25 s, 2.5 mm of pull per quasi-static increment
 solver:
   tolerance: 1.0e-6          # free-node residual relative to the tissue weight
   max_newton_iterations: 30

@@ -164,6 +164,8 @@ Plan Episode::plan(const std::string& trigger) {
   result_.plan_ms.push_back(plan.total_ms);
   std::string words;
   for (const std::string& line : awareness_.describe(last_context_, observed())) words += line + '\n';
+  if (!last_context_.predictions.empty())
+    words += describe_predictions(last_context_, result_.lookahead_ms.back()) + '\n';
   observer_->on_plan(t_s_, trigger, last_context_, words, plan);
   ++plans_;
   return plan;

@@ -1,5 +1,9 @@
 #include "framework/predictive.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
 namespace fras::framework {
 
 std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context context, int k) {
@@ -31,6 +35,25 @@ bool needs_lookahead(const Context& context) {
     if (arm.in_hand && !arm.max_height) return false;
   }
   return true;
+}
+
+std::string describe_predictions(const Context& context, double lookahead_ms) {
+  std::vector<Prediction> best = context.predictions;
+  std::stable_sort(best.begin(), best.end(), [](const Prediction& a, const Prediction& b) {
+    return a.visible_pct != b.visible_pct ? a.visible_pct > b.visible_pct : a.force_centi_n < b.force_centi_n;
+  });
+  constexpr std::size_t kShown = 4;
+  std::string words = fmt::format(
+      "look-ahead: {} candidates in {:.0f} ms; predicted:", context.predictions.size(), lookahead_ms);
+  for (std::size_t k = 0; k < std::min(kShown, best.size()); ++k) {
+    words += fmt::format("{} {} {} {} % at {:.2f} N", k == 0 ? "" : ",", block_label(best[k].block),
+                         describe(best[k].trajectory), best[k].visible_pct, best[k].force_centi_n / 100.0);
+  }
+  const bool any = std::any_of(best.begin(), best.end(), [&context](const Prediction& p) {
+    return p.visible_pct > context.visibility_threshold_pct;
+  });
+  if (!any) words += "; none is predicted to expose the ROI: the paper's rules choose";
+  return words;
 }
 
 }  // namespace fras::framework

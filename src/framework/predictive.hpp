@@ -9,6 +9,7 @@
 #include "prediction/lookahead.hpp"
 #include "reasoner/reasoner.hpp"
 
+#include <string>
 #include <vector>
 
 namespace fras::framework {
@@ -22,5 +23,11 @@ std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context c
 /// hidden and no arm holds tissue that may still be pulled (a held grasp the force limit stopped
 /// or that completed without exposure is released for a new one).
 bool needs_lookahead(const Context& context);
+
+/// The look-ahead in words for the trace and the console: how many candidates in how long, and the
+/// best predictions (highest visibility, then least force), e.g. "look-ahead: 32 candidates in
+/// 412 ms; predicted: (3,4) pull tilted 20° away from the AP 92 % at 0.41 N, (2,3) vertical pull 61 %
+/// at 0.50 N, ...".
+std::string describe_predictions(const Context& context, double lookahead_ms);
 
 }  // namespace fras::framework
