@@ -68,6 +68,8 @@ solver:
   dynamic: false
   dt_s: 0.05
   threads: 0                 # 0 = all cores
+  tick_budget_newton_iterations: 3000  # a tick past this many Newton iterations fails (no equilibrium within the budget): a safe stop, never a hang
+  tick_budget_s: 60          # ... or past this wall time, s (depends on the machine; the iteration budget binds first)
 safety:                      # the independent safety monitor (README, Safety)
   react: true                # false: shadow mode, hazards only counted (safety_violations); a failed FE solve stops either way
   force_limit_factor: 1.2    # the force hazard: true tool force above this · ε (above 1 + force.move_guard_fraction, the loop's own allowance)

@@ -10,6 +10,7 @@ endif()
 set(src ${PROJECT_SOURCE_DIR}/src)
 add_library(fras_fuzz_parsers STATIC
             ${src}/core/config.cpp ${src}/core/types.cpp ${src}/core/context.cpp ${src}/core/plan.cpp
+            ${src}/core/data_dir.cpp
             ${src}/sim/mesh/mesh.cpp ${src}/sim/mesh/mesh_io.cpp ${src}/sim/mesh/msh_reader.cpp
             ${src}/sim/mesh/vtk_legacy_reader.cpp ${src}/sim/mesh/vtu_reader.cpp ${src}/sim/mesh/mesh_writers.cpp
             ${src}/reasoner/reasoner.cpp ${src}/reasoner/program.cpp ${src}/reasoner/context_facts.cpp
@@ -19,8 +20,10 @@ target_include_directories(fras_fuzz_parsers PUBLIC ${src})
 target_link_libraries(fras_fuzz_parsers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                                                fras_clingo pugixml::pugixml ZLIB::ZLIB Threads::Threads
                                         PRIVATE fras_warnings)
-target_compile_definitions(fras_fuzz_parsers PRIVATE FRAS_ASP_BUILD_DIR="${PROJECT_SOURCE_DIR}/asp"
-                                                     FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")
+target_compile_definitions(fras_fuzz_parsers PRIVATE FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp"
+                                                     FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                     FRAS_DATADIR_REL="${CMAKE_INSTALL_DATADIR}"
+                                                     FRAS_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 
 add_custom_target(fuzz_targets)
 function(fras_add_fuzzer name source)
@@ -44,8 +47,7 @@ add_library(fras_fuzz_console STATIC ${src}/monitor/api.cpp ${src}/monitor/monit
                                      ${src}/framework/record.cpp ${src}/framework/scenario.cpp
                                      console_tissue_stub.cpp)
 target_link_libraries(fras_fuzz_console PUBLIC fras_fuzz_parsers PRIVATE fras_warnings)
-target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_BUILD_DIR="${PROJECT_SOURCE_DIR}/web"
-                                                     FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
+target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
 fras_add_fuzzer(fuzz_console fuzz_console.cpp)
 target_link_libraries(fuzz_console PRIVATE fras_fuzz_console)
 

@@ -1,5 +1,6 @@
 #include "convert.hpp"
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
@@ -44,7 +45,14 @@ std::string yaml_value(const py::handle& value, const std::string& key) {
 
 Config load_config(const py::object& config, const py::object& overrides) {
   std::filesystem::path path;
-  if (!config.is_none()) path = py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>();
+  if (!config.is_none()) {
+    const std::string text = py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>();
+    try {
+      path = resolve_config(text);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("config: {}", e.what()));
+    }
+  }
   std::vector<std::string> settings;
   if (py::isinstance<py::dict>(overrides)) {
     for (const auto& [key, value] : overrides.cast<py::dict>()) {
@@ -61,7 +69,7 @@ Config load_config(const py::object& config, const py::object& overrides) {
       settings.push_back(item.cast<std::string>());
     }
   }
-  return fras::load_config(path, settings);
+  return fras::load_config(path, settings, "overrides");
 }
 
 std::uint64_t to_seed(const py::object& seed, const char* what) {

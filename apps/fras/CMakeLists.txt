@@ -2,8 +2,7 @@ add_executable(fras_app main.cpp cmd_config.cpp cmd_sim.cpp cmd_plan.cpp cmd_pla
                         cmd_campaign.cpp cmd_monitor.cpp cmd_psm.cpp cmd_oracle.cpp)
 set_target_properties(fras_app PROPERTIES OUTPUT_NAME fras)
 target_link_libraries(fras_app PRIVATE fras::fras fras_allocator fras_warnings CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
-target_compile_definitions(fras_app PRIVATE FRAS_VERSION="${PROJECT_VERSION}"
-                                           FRAS_CONFIG_INSTALL_PATH="${CMAKE_INSTALL_FULL_DATADIR}/fras/configs/robust.yaml")
+target_compile_definitions(fras_app PRIVATE FRAS_VERSION="${PROJECT_VERSION}")
 if(FRAS_HAVE_ROS)
   target_compile_definitions(fras_app PRIVATE FRAS_HAVE_ROS=1)
 endif()

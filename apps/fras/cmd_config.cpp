@@ -20,7 +20,7 @@ void add_config_command(CLI::App& app, Handler& handler) {
       if (*dump) {
         fmt::print("{}", dump_config(config));
       } else {
-        fmt::print("{}: ok\n", options->config_path);
+        fmt::print("{}: ok\n", options->config_path.empty() ? "built-in defaults" : options->config_path);
       }
       return kExitOk;
     };

@@ -6,6 +6,7 @@
 #include "framework/trace.hpp"
 #include "monitor/monitor.hpp"
 #include "monitor/server.hpp"
+#include "reasoner/reasoner.hpp"
 #include "signals.hpp"
 #ifdef FRAS_HAVE_ROS
 #include "ros/ros_arm_pair.hpp"
@@ -15,7 +16,9 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
+#include <system_error>
 
 namespace fras::cli {
 
@@ -28,6 +31,7 @@ struct RunOptions {
   bool seed_given = false;
   std::string record_path;
   std::string vtk_dir;
+  std::string export_context_dir;  ///< --export-context DIR, "" = none
   bool quiet = false;
   std::string monitor_address;  ///< --monitor [HOST:]PORT, "" = no console
   bool start_paused = false;
@@ -60,6 +64,30 @@ struct RosNodeGuard {
   }
 };
 
+/// --export-context DIR: each planning call's context as DIR/context_NNN.lp (NNN from 001), the
+/// facts `fras plan --context` and `clingo asp/*.lp` plan for as the loop did.
+class ContextExporter final : public framework::EpisodeObserver {
+ public:
+  explicit ContextExporter(std::filesystem::path dir) : dir_(std::move(dir)) {
+    std::error_code error;
+    std::filesystem::create_directories(dir_, error);
+    if (error || !std::filesystem::is_directory(dir_))
+      throw InputError(fmt::format("--export-context {}: cannot create the folder", dir_.string()));
+  }
+  void on_start(const Config& config, framework::ScenarioKind, const framework::Environment&, int,
+                int) override {
+    reasoner_ = config.reasoner;
+  }
+  void on_plan(double, const std::string&, const Context& context, const std::string&, const Plan&) override {
+    reasoner::write_context_file(dir_ / fmt::format("context_{:03}.lp", ++count_), context, reasoner_);
+  }
+
+ private:
+  std::filesystem::path dir_;
+  ReasonerConfig reasoner_;
+  int count_ = 0;
+};
+
 int run(const RunOptions& o) {
   std::vector<std::string> overrides = o.common.overrides;
   if (!o.robot.empty()) overrides.push_back("robot.backend=" + o.robot);
@@ -90,6 +118,11 @@ int run(const RunOptions& o) {
   if (!o.record_path.empty()) {
     recorder = std::make_unique<framework::JsonlRecorder>(o.record_path);
     observers.add(recorder.get());
+  }
+  std::unique_ptr<ContextExporter> exporter;
+  if (!o.export_context_dir.empty()) {
+    exporter = std::make_unique<ContextExporter>(o.export_context_dir);
+    observers.add(exporter.get());
   }
   framework::EpisodeOptions options;
   options.scenario = scenario;
@@ -137,6 +170,8 @@ void add_run_command(CLI::App& app, Handler& handler) {
       ->each([o](const std::string&) { o->seed_given = true; });
   command->add_option("--record", o->record_path, "Write every tick as JSON lines to this file");
   command->add_option("--vtk", o->vtk_dir, "Write the tissue as a VTU/PVD time series into this folder");
+  command->add_option("--export-context", o->export_context_dir,
+                      "Write each planning call's context as DIR/context_NNN.lp, for fras plan --context");
   command->add_flag("--quiet", o->quiet, "Only planning calls and action boundaries, no per-tick lines");
   command->add_option(
       "--monitor", o->monitor_address,

@@ -19,7 +19,7 @@ inline constexpr int kExitNoSuccess = 3;
 
 /// Options every subcommand takes.
 struct CommonOptions {
-  std::string config_path;             ///< --config FILE
+  std::string config_path;             ///< --config paper|robust|FILE; "" = the built-in defaults
   std::vector<std::string> overrides;  ///< --set key=value
   bool json = false;                   ///< --json: one JSON object as the last line of stdout
 
@@ -48,9 +48,5 @@ void add_oracle_command(CLI::App& app, Handler& handler);
 /// A CLI11 check for a seed: a decimal integer in [0, 2^64 − 1]. CLI11 itself would read "-1"
 /// into a std::uint64_t as 2^64 − 1 (issue 22).
 CLI::Validator seed_check();
-
-/// The default config file: configs/robust.yaml (fras's own strategy, the built-in defaults) in the source
-/// tree or the installed copy.
-std::string default_config_path();
 
 }  // namespace fras::cli

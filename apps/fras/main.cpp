@@ -2,6 +2,7 @@
 
 #include "command.hpp"
 #include "core/allocator.hpp"
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
@@ -13,12 +14,20 @@
 namespace fras::cli {
 
 Config CommonOptions::load() const {
-  return load_config(config_path, overrides);
+  try {
+    return load_config(resolve_config(config_path), overrides);
+  } catch (const InputError& e) {
+    // resolve_config names a profile it cannot find without the flag.
+    if (config_path == "paper" || config_path == "robust")
+      throw InputError(fmt::format("--config: {}", e.what()));
+    throw;
+  }
 }
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
-  options.config_path = default_config_path();
-  command.add_option("--config", options.config_path, "YAML config file")->capture_default_str();
+  command.add_option("--config", options.config_path,
+                     "A shipped profile (paper | robust) or a YAML config file; default: the built-in "
+                     "defaults (= the robust profile, no file needed)");
   command.add_option("--set", options.overrides, "Override a setting: key=value (dotted key)")
       ->take_all()
       ->allow_extra_args(false);
@@ -34,13 +43,6 @@ CLI::Validator seed_check() {
         return fmt::format("expected an integer in [0, 18446744073709551615], got '{}'", text);
       },
       "SEED");
-}
-
-std::string default_config_path() {
-  for (const char* candidate : {"configs/robust.yaml", FRAS_CONFIG_INSTALL_PATH}) {
-    if (std::filesystem::exists(candidate)) return candidate;
-  }
-  return "configs/robust.yaml";
 }
 
 }  // namespace fras::cli

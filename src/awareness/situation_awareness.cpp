@@ -177,14 +177,19 @@ void SituationAwareness::add_block_fluents(const TissueObservation& observation,
     for (int i = 1; i <= grid_.n(); ++i) {
       BlockFacts block;
       block.id = {i, j};
-      block.point_mm = observation.top_points_mm[block_nodes_[context.blocks.size()]];
+      const std::size_t node = block_nodes_[context.blocks.size()];
+      block.point_mm = observation.top_points_mm[node];
       // Lines 16–17.
       block.above_roi = roi_block == block.id;
-      // Lines 19–20, with the kinematic check.
+      // Lines 19–20, with the kinematic check of the point now. The arm is the one on the block's
+      // side of the tissue at rest (§III-A: PSM1 on the +y side, PSM2 on the −y side): a block on
+      // the midline keeps its arm while the tissue sags by a hair to either side, so that a plan's
+      // reach and grasp of it name the same admissible block.
+      const double side_y = node < observation.rest_top_points_mm.size()
+                                ? observation.rest_top_points_mm[node].y()
+                                : block.point_mm.y();
       const Arm nearest =
-          std::abs(arm_base_y_mm_[1] - block.point_mm.y()) < std::abs(arm_base_y_mm_[0] - block.point_mm.y())
-              ? Arm::psm2
-              : Arm::psm1;
+          std::abs(arm_base_y_mm_[1] - side_y) < std::abs(arm_base_y_mm_[0] - side_y) ? Arm::psm2 : Arm::psm1;
       const std::optional<std::string> refusal =
           reach_check_ ? reach_check_(nearest, block.point_mm) : std::optional<std::string>{};
       if (refusal) {

@@ -75,6 +75,21 @@ Field number_field(std::string key, Member member, double lo, double hi, bool lo
   return f;
 }
 
+/// A physical parameter: a number in [lo, hi], the range `why` justifies (in the error line, so that
+/// a value off by orders of magnitude says what fras accepts and why instead of running for minutes).
+template <typename Member>
+Field physical_field(std::string key, Member member, double lo, double hi, const std::string& why) {
+  Field f = number_field(key, member, lo, hi);
+  const std::string expected = f.expected + " (" + why + ")";
+  f.expected = expected;
+  f.read = [=](Config& c, const YAML::Node& n, const std::string& where) {
+    const double v = as_number(n, where, key, expected);
+    if (v < lo || v > hi) fail(where, key, fmt::format("expected {}, got {}", expected, n.Scalar()));
+    member(c) = v;
+  };
+  return f;
+}
+
 template <typename Member>
 Field integer_field(std::string key, Member member, long long lo, long long hi) {
   const std::string expected = hi == std::numeric_limits<long long>::max()
@@ -152,16 +167,16 @@ Field enum_field(std::string key, Member member, std::vector<std::pair<std::stri
     return c.path;        \
   }
 
-/// tissue.size_mm: three lengths > 0.
+/// tissue.size_mm: three lengths of 1 mm to 1 m (a tissue flap under a laparoscope, not a building).
 Field tissue_size_field() {
   Field size;
   size.key = "tissue.size_mm";
-  size.expected = "a list of 3 numbers > 0 (x, y, z in mm)";
+  size.expected = "a list of 3 numbers in [1, 1000] (x, y, z in mm: a tissue of 1 mm to 1 m)";
   size.read = [expected = size.expected](Config& c, const YAML::Node& n, const std::string& where) {
     if (!n.IsSequence() || n.size() != 3) fail(where, "tissue.size_mm", "expected " + expected);
     for (std::size_t i = 0; i < 3; ++i) {
       const double v = as_number(n[i], where, "tissue.size_mm", expected);
-      if (v <= 0) fail(where, "tissue.size_mm", fmt::format("expected {}, got {}", expected, v));
+      if (v < 1 || v > 1000) fail(where, "tissue.size_mm", fmt::format("expected {}, got {}", expected, v));
       c.tissue.size_mm[i] = v;
     }
   };
@@ -183,10 +198,16 @@ void add_tissue_fields(std::vector<Field>& f) {
                                         {{"stvk", MaterialModel::stvk},
                                          {"neo_hookean", MaterialModel::neo_hookean},
                                          {"corotated", MaterialModel::corotated}}));
-  f.push_back(number_field("tissue.young_modulus_kpa", FRAS_MEMBER(tissue.young_modulus_kpa), 0, kInf, true));
-  f.push_back(number_field("tissue.poisson_ratio", FRAS_MEMBER(tissue.poisson_ratio), 0, 0.5, false, true));
-  f.push_back(number_field("tissue.density_kg_m3", FRAS_MEMBER(tissue.density_kg_m3), 0, kInf, true));
-  f.push_back(number_field("tissue.gravity_m_s2", FRAS_MEMBER(tissue.gravity_m_s2), 0, kInf));
+  // The physical ranges (README, "Physical ranges"): what soft tissue and its surroundings span.
+  f.push_back(physical_field("tissue.young_modulus_kpa", FRAS_MEMBER(tissue.young_modulus_kpa), 0.1, 5000,
+                             "kPa: soft tissue spans about 0.1 kPa (brain, fat) to a few MPa (cartilage)"));
+  f.push_back(
+      physical_field("tissue.poisson_ratio", FRAS_MEMBER(tissue.poisson_ratio), 0, 0.49,
+                     "soft tissue is nearly incompressible, 0.4-0.49; nearer 0.5 linear tetrahedra lock"));
+  f.push_back(physical_field("tissue.density_kg_m3", FRAS_MEMBER(tissue.density_kg_m3), 500, 2500,
+                             "kg/m^3: soft tissue is 900-1100, bone about 2000"));
+  f.push_back(physical_field("tissue.gravity_m_s2", FRAS_MEMBER(tissue.gravity_m_s2), 0, 100,
+                             "m/s^2: 0 (weightless) to about 10 g"));
   f.push_back(bool_field("tissue.support", FRAS_MEMBER(tissue.support)));
   f.push_back(number_field("attachments.fraction", FRAS_MEMBER(attachments.fraction), 0, 1));
   f.push_back(
@@ -195,8 +216,10 @@ void add_tissue_fields(std::vector<Field>& f) {
                                           {{"bottom", AttachmentModel::bottom},
                                            {"through", AttachmentModel::through},
                                            {"spring", AttachmentModel::spring}}));
-  f.push_back(number_field("attachments.spring_stiffness_n_m", FRAS_MEMBER(attachments.spring_stiffness_n_m),
-                           0, kInf, true));
+  f.push_back(physical_field("attachments.spring_stiffness_n_m",
+                             FRAS_MEMBER(attachments.spring_stiffness_n_m), 10, 1e6,
+                             "N/m per disc: softer barely carries the tissue's weight, stiffer holds as a "
+                             "fixed AP does (attachments.model: bottom)"));
   f.push_back(number_field("roi.margin_mm", FRAS_MEMBER(roi.margin_mm), 0, kInf));
   f.push_back(number_field("roi.attachment_clearance_mm", FRAS_MEMBER(roi.attachment_clearance_mm), 0, kInf));
 }
@@ -225,8 +248,9 @@ void add_task_fields(std::vector<Field>& f) {
   f.push_back(number_field("grasp.capture_radius_mm", FRAS_MEMBER(grasp.capture_radius_mm), 0, kInf, true));
   f.push_back(enum_field<GraspModel>("grasp.model", FRAS_MEMBER(grasp.model),
                                      {{"rigid", GraspModel::rigid}, {"spring", GraspModel::spring}}));
-  f.push_back(
-      number_field("grasp.spring_stiffness_n_m", FRAS_MEMBER(grasp.spring_stiffness_n_m), 0, kInf, true));
+  f.push_back(physical_field("grasp.spring_stiffness_n_m", FRAS_MEMBER(grasp.spring_stiffness_n_m), 10, 1e6,
+                             "N/m: softer lets the tissue slip centimetres out of the jaws, stiffer holds "
+                             "as a rigid grasp does (grasp.model: rigid)"));
   f.push_back(number_field("motion.pull_height_mm", FRAS_MEMBER(motion.pull_height_mm), 0, kInf, true));
   f.push_back(number_field("motion.speed_mm_s", FRAS_MEMBER(motion.speed_mm_s), 0, kInf, true));
   f.push_back(number_field("motion.accel_mm_s2", FRAS_MEMBER(motion.accel_mm_s2), 0, kInf, true));
@@ -262,6 +286,9 @@ void add_reasoner_and_solver_fields(std::vector<Field>& f) {
   f.push_back(bool_field("solver.dynamic", FRAS_MEMBER(solver.dynamic)));
   f.push_back(number_field("solver.dt_s", FRAS_MEMBER(solver.dt_s), 0, 10, true));
   f.push_back(integer_field("solver.threads", FRAS_MEMBER(solver.threads), 0, 1024));
+  f.push_back(integer_field("solver.tick_budget_newton_iterations",
+                            FRAS_MEMBER(solver.tick_budget_newton_iterations), 1, 10000000));
+  f.push_back(number_field("solver.tick_budget_s", FRAS_MEMBER(solver.tick_budget_s), 0, 86400, true));
 }
 
 /// safety.* and faults.*: the safety monitor and the injected faults.
@@ -418,7 +445,8 @@ void validate(const Config& c, const std::string& where) {
 
 }  // namespace
 
-Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides,
+                   const std::string& overrides_name) {
   Config config;
   const std::string where = path.empty() ? std::string("<defaults>") : path.string();
   if (!path.empty()) {
@@ -441,22 +469,22 @@ Config load_config(const std::filesystem::path& path, const std::vector<std::str
   for (const std::string& assignment : overrides) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw InputError(fmt::format("--set {}: expected key=value", assignment));
+      throw InputError(fmt::format("{} {}: expected key=value", overrides_name, assignment));
     }
     const std::string key = assignment.substr(0, eq);
     const Field* field = find_field(key);
-    if (!field) throw InputError(fmt::format("--set: {}: unknown key", key));
+    if (!field) throw InputError(fmt::format("{}: {}: unknown key", overrides_name, key));
     YAML::Node value;
     try {
       value = YAML::Load(assignment.substr(eq + 1));
     } catch (const YAML::Exception& e) {
-      throw InputError(fmt::format("--set: {}: expected {}, cannot parse '{}'", key, field->expected,
-                                   assignment.substr(eq + 1)));
+      throw InputError(fmt::format("{}: {}: expected {}, cannot parse '{}'", overrides_name, key,
+                                   field->expected, assignment.substr(eq + 1)));
     }
     if (value.IsNull()) value = YAML::Node(std::string());
-    field->read(config, value, "--set");
+    field->read(config, value, overrides_name);
   }
-  validate(config, overrides.empty() ? where : where + " (with --set)");
+  validate(config, overrides.empty() ? where : where + " (with " + overrides_name + ")");
   return config;
 }
 

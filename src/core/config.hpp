@@ -146,6 +146,15 @@ struct SolverConfig {
   bool dynamic = false;  ///< implicit Euler instead of quasi-static
   double dt_s = 0.05;    ///< time step of the dynamic solve
   int threads = 0;       ///< assembly threads; 0 = all cores
+  /// One tick's budget: Newton iterations summed over its increments, halvings and dynamic
+  /// relaxation. Past it the tick fails ("no equilibrium within the budget"), which the safety
+  /// monitor turns into a safe stop, instead of searching on for minutes. Checked between Newton
+  /// solves (a tick overruns it by at most max_newton_iterations); deterministic, unlike the
+  /// wall-time budget below. The default is far above what a solvable tick uses (BENCHMARKS.md).
+  int tick_budget_newton_iterations = 3000;
+  /// The same as wall time, s: the last resort where an iteration itself grows slow (a huge mesh);
+  /// it depends on the machine's speed and load, so the iteration budget is meant to bind first.
+  double tick_budget_s = 60.0;
 };
 
 /// The independent safety monitor (src/safety; README "Safety"): thresholds of its hazard table.
@@ -249,7 +258,10 @@ struct Config {
 /// Loads a YAML config, applies `key=value` overrides (dotted keys), validates everything.
 /// An empty path means the built-in defaults (equal to configs/robust.yaml).
 /// @throws InputError one line naming the file, the dotted key and the allowed range.
-Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+/// `overrides_name` is how errors name the overrides' origin ("--set" on the command line,
+/// "overrides" in Python).
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides = {},
+                   const std::string& overrides_name = "--set");
 
 /// The effective config as YAML, loadable by load_config.
 std::string dump_config(const Config& config);

@@ -46,11 +46,12 @@ const char* to_string(ScenarioKind kind) {
   return "?";
 }
 
-ScenarioKind parse_scenario(const std::string& name) {
+ScenarioKind parse_scenario(const std::string& name, const std::string& argument) {
   for (ScenarioKind kind : {ScenarioKind::standard, ScenarioKind::ignore_aps, ScenarioKind::nolimit}) {
     if (name == to_string(kind)) return kind;
   }
-  throw InputError(fmt::format("--scenario: expected one of standard, ignore_aps, nolimit, got '{}'", name));
+  throw InputError(
+      fmt::format("{}: expected one of standard, ignore_aps, nolimit, got '{}'", argument, name));
 }
 
 Config scenario_config(Config config, ScenarioKind kind) {

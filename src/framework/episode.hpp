@@ -22,8 +22,8 @@ enum class ScenarioKind {
   nolimit,     ///< A with ε = ∞: the forces that would have been applied
 };
 const char* to_string(ScenarioKind kind);
-/// @throws InputError for an unknown name.
-ScenarioKind parse_scenario(const std::string& name);
+/// @throws InputError for an unknown name, naming `argument` (the CLI flag or the Python argument).
+ScenarioKind parse_scenario(const std::string& name, const std::string& argument = "--scenario");
 /// The config an episode of this scenario runs with (ignore_aps sets the first-grasp flag,
 /// nolimit sets force.limit_n = 0 and puts the safety monitor in shadow mode).
 Config scenario_config(Config config, ScenarioKind kind);

@@ -36,8 +36,6 @@ std::optional<BlockId> chosen_block(const Plan& plan) {
   return std::nullopt;
 }
 
-constexpr const char* kAborted = "aborted by the supervisor";
-
 }  // namespace
 
 Episode::Episode(const Config& config, const EpisodeOptions& options)
@@ -73,18 +71,18 @@ EpisodeResult Episode::run() {
   std::string end_reason;
   try {
     std::string trigger = "initial plan";
-    if (!control_->before_tick(ticks_, t_s_)) return finish(kAborted);
+    if (!control_->before_tick(ticks_, t_s_)) return finish(aborted_end().reason);
     for (int replans = 0;; ++replans) {
       const Plan plan = this->plan(trigger);
-      if (plan.status == PlanStatus::goal_reached) return finish("ROI exposed");
+      if (plan.status == PlanStatus::goal_reached) return finish(roi_exposed().reason);
       if (plan.status == PlanStatus::no_plan && deadline_missed_ && replans < config_.reasoner.max_replans) {
         trigger = "the reasoner missed its deadline";  // the arms hold meanwhile: ask again
         continue;
       }
-      if (plan.status == PlanStatus::no_plan) return finish("no plan: " + plan.reason);
+      if (plan.status == PlanStatus::no_plan) return finish(no_plan(plan.reason).reason);
       if (replans > 0) result_.replans.push_back({plan.replan_kind, t_s_, trigger});
       if (replans > config_.reasoner.max_replans) {
-        return finish(fmt::format("re-plan limit ({}) reached", config_.reasoner.max_replans));
+        return finish(replan_limit(config_.reasoner.max_replans).reason);
       }
       if (control_->review_plan(last_context_, plan) == PlanVerdict::reject) {
         const std::optional<BlockId> vetoed = chosen_block(plan);
@@ -94,17 +92,16 @@ EpisodeResult Episode::run() {
                    : std::string("the supervisor vetoed the plan");
         continue;
       }
-      std::optional<std::string> failure;
+      StepOutcome outcome;
       for (const Action& action : plan.actions) {
-        if ((failure = execute(action))) break;
+        outcome = step(action);
+        if (outcome.failure || outcome.end) break;
       }
-      if (!safe_stop_.empty()) return finish("safe stop: " + safe_stop_);
-      if (aborted_) return finish(kAborted);
-      trigger = failure.value_or("plan completed");
-      if (t_s_ > options_.max_episode_s) return finish("safe stop: episode time limit reached");
+      if (outcome.end) return finish(outcome.end->reason);
+      trigger = outcome.failure.value_or("plan completed");
     }
   } catch (const SimulationError& e) {
-    end_reason = fmt::format("safe stop: {}", e.what());
+    end_reason = safe_stop_end(e.what()).reason;
   }
   return finish(end_reason);
 }
@@ -169,7 +166,11 @@ Plan Episode::plan(const std::string& trigger) {
   return plan;
 }
 
-std::optional<std::string> Episode::execute(const Action& action) {
+std::vector<Action> Episode::executable_actions() {
+  return reasoner_.executable_actions(sense());
+}
+
+StepOutcome Episode::step(const Action& action) {
   const Context before = sense();
   const RobotState robot = observed_robot();
   const auto arm = static_cast<std::size_t>(arm_index(action.arm));
@@ -179,6 +180,8 @@ std::optional<std::string> Episode::execute(const Action& action) {
     target = motion::pull_reference_mm(action.trajectory, robot.tip_mm[arm], observed().attachment_points_mm,
                                        roi ? before.block(*roi).point_mm : environment_.roi_mm);
   }
+  const int ticks_before = ticks_;
+  const double start_force_n = awareness_.measured_force_n(observed(), action.arm);
   action_force_max_n_ = 0.0;
   auto primitive = motion::make_primitive(action, robot.tip_mm[arm], target, robot.jaw_deg[arm],
                                           config_.motion, world_.tissue_top_z_mm());
@@ -208,7 +211,22 @@ std::optional<std::string> Episode::execute(const Action& action) {
     check_prediction(action, sense());
   if (!failure) failure = missing_effect(action, sense());
   observer_->on_action_end(t_s_, action, failure.value_or(outcome));
-  return failure;
+  StepOutcome result;
+  result.outcome = failure.value_or(outcome);
+  result.failure = std::move(failure);
+  result.ticks = ticks_ - ticks_before;
+  result.max_force_n = action_force_max_n_;
+  const double limit_n = config_.force.limit_n;
+  result.caused_force_limit =
+      limit_n > 0.0 && action_force_max_n_ >= limit_n && action_force_max_n_ > start_force_n;
+  if (!safe_stop_.empty()) {
+    result.end = safe_stop_end(safe_stop_);
+  } else if (aborted_) {
+    result.end = aborted_end();
+  } else if (t_s_ > options_.max_episode_s) {
+    result.end = time_limit(options_.max_episode_s);
+  }
+  return result;
 }
 
 Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive& primitive, double start_z) {
@@ -216,7 +234,7 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
   if (!control_->before_tick(ticks_, t_s_)) {
     aborted_ = true;
     primitive.interrupt();
-    return ActionTick::stop(kAborted);
+    return ActionTick::stop(aborted_end().reason);
   }
   if (t_s_ > options_.max_episode_s) {
     primitive.interrupt();

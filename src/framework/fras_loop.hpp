@@ -7,6 +7,7 @@
 #include "framework/episode.hpp"
 #include "framework/safety_bridge.hpp"
 #include "framework/scenario.hpp"
+#include "framework/step.hpp"
 #include "framework/trace.hpp"
 #include "framework/world.hpp"
 #include "prediction/lookahead.hpp"
@@ -83,7 +84,13 @@ class Episode {
   /// with the failure check of Alg. 1.
   /// @returns why a re-plan is needed (force limit, refused target, missing expected effect,
   ///          abort), or nothing when the action had its expected effect.
-  std::optional<std::string> execute(const Action& action);
+  std::optional<std::string> execute(const Action& action) { return step(action).failure; }
+  /// execute() with what a caller that chooses the actions needs: the outcome, the force the
+  /// action caused, and the episode's end when the step ended it (a safe stop, an abort, the time
+  /// limit). The loop (run()), the Python environment and the console run this one step.
+  StepOutcome step(const Action& action);
+  /// The actions the knowledge base allows now (Reasoner::executable_actions on sense()).
+  std::vector<Action> executable_actions();
   /// Ends the episode: final visibility, timings, observers' on_end. Call once.
   EpisodeResult finish(const std::string& end_reason);
 

@@ -1,5 +1,6 @@
 #include "monitor/api.hpp"
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
@@ -119,9 +120,8 @@ WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir
 
 std::string default_web_dir() {
   if (const char* dir = std::getenv("FRAS_WEB_DIR")) return dir;
-  for (const char* candidate : {FRAS_WEB_BUILD_DIR, FRAS_WEB_INSTALL_DIR})
-    if (std::filesystem::exists(std::filesystem::path(candidate) / "index.html")) return candidate;
-  return FRAS_WEB_BUILD_DIR;
+  if (const auto dir = find_data_dir("web", "index.html")) return dir->string();
+  return FRAS_WEB_INSTALL_DIR;
 }
 
 std::string default_three_dir() {

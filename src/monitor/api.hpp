@@ -46,8 +46,9 @@ using WebFiles = std::map<std::string, StaticFile>;
 /// OrbitControls.js from `three_dir` (Debian's libjs-three).
 /// @throws InputError naming a missing file and what installs it.
 WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir);
-/// The folders load_web_files needs, found from the build tree, the install prefix, or
-/// FRAS_WEB_DIR / FRAS_THREE_DIR in the environment.
+/// The folders load_web_files needs: FRAS_WEB_DIR / FRAS_THREE_DIR in the environment, else the
+/// console's web/ by find_data_dir (installed next to libfras, the source tree, the configured
+/// prefix) and Debian's libjs-three.
 std::string default_web_dir();
 std::string default_three_dir();
 

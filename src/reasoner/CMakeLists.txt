@@ -5,5 +5,4 @@ fras_module(reasoner DEPENDS core)
 # model.cpp reads the plan from a model, explanation.cpp says why in words.
 target_sources(fras_reasoner PRIVATE reasoner.cpp program.cpp context_facts.cpp model.cpp explanation.cpp)
 target_link_libraries(fras_reasoner PRIVATE fras_clingo fmt::fmt Threads::Threads)
-target_compile_definitions(fras_reasoner PRIVATE FRAS_ASP_BUILD_DIR="${PROJECT_SOURCE_DIR}/asp"
-                                                 FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")
+target_compile_definitions(fras_reasoner PRIVATE FRAS_ASP_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/asp")

@@ -1,5 +1,6 @@
 #include "reasoner/program.hpp"
 
+#include "core/data_dir.hpp"
 #include "core/errors.hpp"
 
 #include <fmt/format.h>
@@ -23,9 +24,8 @@ Encoding encoding_from_string(const std::string& name) {
 
 std::filesystem::path default_asp_dir() {
   if (const char* env = std::getenv("FRAS_ASP_DIR"); env && *env) return env;
-  if (std::filesystem::exists(std::filesystem::path(FRAS_ASP_BUILD_DIR) / "domain.lp"))
-    return FRAS_ASP_BUILD_DIR;
-  return FRAS_ASP_INSTALL_DIR;
+  if (auto dir = find_data_dir("asp", "domain.lp")) return *dir;
+  return std::filesystem::path(FRAS_ASP_INSTALL_DIR);
 }
 
 namespace detail {

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <tuple>
 
 namespace fras::reasoner {
 
@@ -39,6 +40,9 @@ struct Reasoner::Impl {
   std::unique_ptr<detail::Prepared> prepared;
 
   std::vector<std::string> control_args;
+  std::filesystem::path asp_dir;
+  /// asp/agent/executable.lp, parsed at the first executable_actions() call.
+  std::vector<Clingo::AST::Statement> executable;
 
   int grounded_horizon = -1;  ///< the steps the Control of the running plan holds
 
@@ -291,6 +295,7 @@ Reasoner::Reasoner(const ReasonerConfig& config, Encoding encoding, std::filesys
   }
   impl_->config = config;
   impl_->encoding = encoding;
+  impl_->asp_dir = asp_dir;
   const bool ahead = config.prepare_ahead && encoding == Encoding::fras;
   {
     const std::lock_guard<std::mutex> lock(detail::clingo_mutex());
@@ -355,6 +360,62 @@ Plan Reasoner::plan(const Context& context) {
   }
   const detail::Observation obs = detail::observation_of(view, sums);
   return impl_->run(view, nullptr, &obs);
+}
+
+std::vector<Action> Reasoner::executable_actions(const Context& context) {
+  if (impl_->encoding != Encoding::fras)
+    throw InputError("executable actions: only fras's encoding names them (asp/agent/executable.lp)");
+  const std::lock_guard<std::mutex> lock(detail::clingo_mutex());
+  if (context.grid < 1 || context.blocks.size() != static_cast<std::size_t>(context.grid * context.grid)) {
+    throw InputError(fmt::format("context: expected {}×{} blocks, got {}", context.grid, context.grid,
+                                 context.blocks.size()));
+  }
+  const int cap = static_cast<int>(std::lround(impl_->config.clearance_cap_mm));
+  const ContextView view = view_of(context, cap, false);
+  impl_->check_view(view);
+  const detail::Observation obs = detail::observation_of(view, false);
+  if (impl_->executable.empty())
+    impl_->executable = detail::parse_kb({impl_->asp_dir / "agent" / "executable.lp"});
+  std::vector<const char*> args{"--warn=none", "--enum-mode=brave", "--opt-mode=ignore"};
+  Clingo::Control ctl(Clingo::StringSpan{args.data(), args.size()}, [](Clingo::WarningCode, char const*) {});
+  impl_->add_kb(ctl, true);
+  ctl.with_builder([&](Clingo::ProgramBuilder& builder) {
+    for (const Clingo::AST::Statement& statement : impl_->executable) builder.add(statement);
+  });
+  const std::vector<Clingo::Part> parts{{"base", {}},
+                                        {"check", {&Impl::step_number(0), 1}},
+                                        {"step", {&Impl::step_number(1), 1}},
+                                        {"check", {&Impl::step_number(1), 1}}};
+  ctl.ground(parts, [&obs](Clingo::Location, char const* name, Clingo::SymbolSpan,
+                           Clingo::SymbolSpanCallback report) { obs.serve(name, report); });
+  impl_->assign_horizon(ctl, -1, 0);  // no goal at t = 0
+  ctl.assign_external(Clingo::Function("query", {Clingo::Number(1)}), Clingo::TruthValue::False);
+  ctl.assign_external(Clingo::Function("blocked", {Clingo::Number(1)}), Clingo::TruthValue::False);
+  std::vector<Clingo::Symbol> brave;
+  for (const Clingo::Model& model : ctl.solve()) brave = model.symbols(Clingo::ShowType::Shown);
+  std::vector<Action> actions;
+  for (const Clingo::Symbol& atom : brave) {
+    if (atom.type() != Clingo::SymbolType::Function || std::string_view(atom.name()) != "executable" ||
+        atom.arguments().size() != 1)
+      continue;
+    const Clingo::Symbol term = atom.arguments()[0];
+    Action action;
+    action.kind = action_kind_from_string(term.name());
+    const auto args_of = term.arguments();
+    const std::optional<Arm> arm = args_of.size() >= 1 ? detail::arm_of(args_of[0]) : std::nullopt;
+    if (!arm) continue;
+    action.arm = *arm;
+    if (args_of.size() == 2) action.block = detail::block_of(args_of[1]);
+    actions.push_back(action);
+  }
+  std::sort(actions.begin(), actions.end(), [](const Action& a, const Action& b) {
+    const auto key = [](const Action& x) {
+      return std::tuple(arm_index(x.arm), static_cast<int>(x.kind), x.block ? x.block->i : 0,
+                        x.block ? x.block->j : 0);
+    };
+    return key(a) < key(b);
+  });
+  return actions;
 }
 
 Plan Reasoner::plan_asp(const std::string& facts) {

@@ -20,8 +20,8 @@ const char* to_string(Encoding encoding);
 /// @throws InputError for a name other than fras or paper.
 Encoding encoding_from_string(const std::string& name);
 
-/// asp/ of the source tree (FRAS_ASP_BUILD_DIR) or the installed copy (FRAS_ASP_INSTALL_DIR);
-/// the environment variable FRAS_ASP_DIR overrides both.
+/// The knowledge base folder: the environment variable FRAS_ASP_DIR, else find_data_dir("asp")
+/// (an installed share/fras/asp next to libfras, the source tree's asp/, the configured prefix).
 std::filesystem::path default_asp_dir();
 
 /// The facts the knowledge base reads for `context`: context_to_asp(context, cap) plus
@@ -54,6 +54,13 @@ class Reasoner {
   /// status no_plan with the reason.
   /// @throws InputError for a context without blocks or with a grid that does not match N×N.
   Plan plan(const Context& context);
+
+  /// The actions executable in `context` (fras's encoding only): those the knowledge base lets the
+  /// first step of a plan take (their pre-conditions hold, no executability constraint forbids
+  /// them), read as clingo's brave consequences of asp/agent/executable.lp without goal or
+  /// objective. Sorted by arm, kind, block; each with step 0 and no reason.
+  /// @throws InputError as plan(), or for the paper's encoding.
+  std::vector<Action> executable_actions(const Context& context);
 
   /// Plans for the facts of an exported context file, verbatim (fras plan --context).
   /// @throws InputError when the facts do not parse or lack grid/1 and block/1.

@@ -115,6 +115,11 @@ struct TissueSimulation::Impl {
                        double& residual);
   void finish_tick(const Tick& t, double residual);
   std::string failure(double residual) const;
+  /// Whether this tick has spent its budget (solver.tick_budget_*): `iterations` Newton iterations
+  /// so far, wall time since tick_start_ms.
+  bool over_budget(int iterations) const;
+  [[noreturn]] void fail_over_budget(const Tick& t);
+  double tick_start_ms = 0.0;
   bool follow_dirichlet(const Eigen::VectorXd& from);
 };
 

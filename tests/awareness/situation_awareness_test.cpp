@@ -207,19 +207,20 @@ TEST(SituationAwareness, FixedWhenAnApCentreLiesInTheBlock) {
   EXPECT_EQ(fixed, (std::vector<BlockId>{{1, 1}, {5, 3}, {4, 5}}));
 }
 
-TEST(SituationAwareness, ReachableByTheArmNearestInY) {
+TEST(SituationAwareness, ReachableByTheArmOnTheBlocksSideAtRest) {
   const TissueObservation o = lattice(Vec3(2.0, 3.0, 0.0));
   const SituationAwareness sa(grid5(), ForceConfig{}, o, kArmY);
   const Context c = sa.compute_fluents(o, parked());
   EXPECT_EQ(c.block({1, 5}).reachable_by, Arm::psm1);  // y = 48
   EXPECT_EQ(c.block({5, 1}).reachable_by, Arm::psm2);  // y = −48
   EXPECT_EQ(c.block({2, 3}).reachable_by, Arm::psm1);  // y = 0: a tie goes to PSM1
-  // With a displaced block point the current y decides.
+  // A block point that sags across the midline keeps the arm of its side at rest, so that a plan's
+  // reach and grasp name the same admissible block.
   TissueObservation moved = o;
   for (Vec3& p : moved.top_points_mm) {
     if (p.isApprox(Vec3(0.0, 0.0, 5.0))) p = Vec3(0.0, -0.1, 5.0);
   }
-  EXPECT_EQ(sa.compute_fluents(moved, parked()).block({3, 3}).reachable_by, Arm::psm2);
+  EXPECT_EQ(sa.compute_fluents(moved, parked()).block({3, 3}).reachable_by, Arm::psm1);
 }
 
 TEST(SituationAwareness, UnreachableBlocksCarryTheRefusalReason) {

@@ -42,7 +42,7 @@ TEST(CliBadInput, HugeLiftIsRefused) {
 
 TEST(CliBadInput, MeshBeyondTheNodeLimitIsRefused) {
   expect_refused("config --dump --set tissue.element_mm=0.1", "tissue.max_nodes");
-  expect_refused("config --dump --set tissue.size_mm=[1e9,1e9,5]", "tissue.max_nodes");
+  expect_refused("config --dump --set tissue.size_mm=[1000,1000,5]", "tissue.max_nodes");
 }
 
 TEST(CliBadInput, MalformedBase64InAVtuMeshNamesTheFileAndTheArray) {

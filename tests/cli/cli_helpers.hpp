@@ -3,6 +3,8 @@
 
 #include <sys/wait.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -25,15 +27,15 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
-/// Runs `fras <args>` in the source tree (so configs/robust.yaml is found).
-inline CliResult run_cli(const std::string& args) {
+/// Runs `fras <args>` in the folder `cwd`.
+inline CliResult run_cli_in(const std::filesystem::path& cwd, const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path();
   const auto tag = std::to_string(::getpid()) + "_" + std::to_string(counter++);
   const auto out = dir / ("fras_cli_out_" + tag);
   const auto err = dir / ("fras_cli_err_" + tag);
-  const std::string command = std::string("cd '") + FRAS_SOURCE_DIR + "' && '" + FRAS_CLI + "' " + args +
-                              " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const std::string command = std::string("cd '") + cwd.string() + "' && '" + FRAS_CLI + "' " + args + " >'" +
+                              out.string() + "' 2>'" + err.string() + "' </dev/null";
   const int status = std::system(command.c_str());
   CliResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -42,6 +44,18 @@ inline CliResult run_cli(const std::string& args) {
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return result;
+}
+
+/// Runs `fras <args>` in the source tree (relative paths such as asp/tests/... resolve there).
+inline CliResult run_cli(const std::string& args) {
+  return run_cli_in(FRAS_SOURCE_DIR, args);
+}
+
+/// The JSON object of `--json`: the last line of stdout.
+inline nlohmann::json last_json_line(const std::string& out) {
+  const auto end = out.find_last_not_of('\n');
+  const auto start = out.rfind('\n', end);
+  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end - start));
 }
 
 /// Number of lines in a string (a trailing newline ends the last line).

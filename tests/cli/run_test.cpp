@@ -13,10 +13,9 @@
 namespace fras::test {
 namespace {
 
-nlohmann::json last_json_line(const std::string& out) {
-  const auto end = out.find_last_not_of('\n');
-  const auto start = out.rfind('\n', end);
-  return nlohmann::json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end - start));
+std::string fmt_context(std::size_t k) {
+  std::string n = std::to_string(k);
+  return "context_" + std::string(3 - std::min<std::size_t>(3, n.size()), '0') + n + ".lp";
 }
 
 TEST(CliRun, TraceShowsContextPlanAndActionsThenJson) {
@@ -86,6 +85,41 @@ TEST(CliRun, RecordWritesEveryTickAsJsonLinesAndVtkSeries) {
   for (std::size_t at = pvd.find("<DataSet"); at != std::string::npos; at = pvd.find("<DataSet", at + 1))
     ++listed;
   EXPECT_EQ(listed, vtus);
+}
+
+TEST(CliRun, ExportedContextsPlanAsTheLoopDid) {
+  const auto dir = fras::test::temp_path("fras_cli_contexts");
+  const auto record = fras::test::temp_path("fras_cli_contexts.jsonl");
+  const CliResult r =
+      run_cli("run --seed 2 --quiet --set tissue.element_mm=10 --set awareness.grid=5 --export-context '" +
+              dir.string() + "' --record '" + record.string() + "'");
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.err;
+  std::vector<nlohmann::json> plans;
+  std::istringstream lines(slurp(record));
+  for (std::string line; std::getline(lines, line);) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (j["type"] == "plan") plans.push_back(j);
+  }
+  ASSERT_GE(plans.size(), 2u);
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const auto file = dir / fmt_context(k + 1);
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    // The exported context plans, with the same settings, as the loop's planning call did.
+    const CliResult plan = run_cli("plan --json --set awareness.grid=5 --context '" + file.string() + "'");
+    ASSERT_TRUE(plan.exit_code == 0 || plan.exit_code == 3) << plan.err;
+    const nlohmann::json planned = last_json_line(plan.out);
+    std::vector<std::string> exported, looped;
+    for (const auto& a : planned["actions"])
+      exported.push_back(a[0].get<std::string>() + " " + a[1].get<std::string>() +
+                         (a.size() == 4 ? " " + a[2].get<std::string>() : ""));
+    for (const auto& a : plans[k]["actions"])
+      looped.push_back(a["name"].get<std::string>() + " " + a["arm"].get<std::string>() +
+                       (a.contains("block") ? " b(" + std::to_string(a["block"][0].get<int>()) + "," +
+                                                  std::to_string(a["block"][1].get<int>()) + ")"
+                                            : ""));
+    EXPECT_EQ(exported, looped) << file;
+    EXPECT_EQ(planned["status"], plans[k]["status"]) << file;
+  }
 }
 
 TEST(CliRun, UnknownScenarioIsBadInput) {

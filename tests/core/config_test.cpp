@@ -124,7 +124,7 @@ TEST(Config, OutOfRangeValuesAreReportedWithTheRange) {
       error_of(write_yaml("size", "tissue: {size_mm: [100, -1, 5]}\n")).find("tissue.size_mm: expected"),
       std::string::npos);
   EXPECT_NE(error_of(write_yaml("nu", "tissue: {poisson_ratio: 0.5}\n"))
-                .find("tissue.poisson_ratio: expected a number in [0, 0.5)"),
+                .find("tissue.poisson_ratio: expected a number in [0, 0.49] (soft tissue"),
             std::string::npos);
   EXPECT_NE(error_of(write_yaml("enum", "force: {measure: peak}\n"))
                 .find("force.measure: expected one of tool, max_node"),
@@ -144,7 +144,7 @@ TEST(Config, AttachmentAndGraspModelsAreParsedAndValidated) {
   const auto path = write_yaml("models", dump_config(c));
   EXPECT_EQ(dump_config(load_config(path)), dump_config(c));
   EXPECT_NE(error_of("", {"attachments.spring_stiffness_n_m=0"})
-                .find("attachments.spring_stiffness_n_m: expected a number > 0, got 0"),
+                .find("attachments.spring_stiffness_n_m: expected a number in [10, 1000000] (N/m per disc"),
             std::string::npos);
   EXPECT_NE(error_of("", {"grasp.spring_stiffness_n_m=-5"}).find("grasp.spring_stiffness_n_m: expected"),
             std::string::npos);

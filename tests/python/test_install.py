@@ -17,12 +17,14 @@ def test_installed_package_imports_and_runs(tmp_path):
     subprocess.run(["cmake", "--install", build, "--prefix", str(prefix)], check=True, capture_output=True)
     assert (prefix / site / "fras" / "__init__.py").exists()
     env = {"PATH": os.environ.get("PATH", ""), "PYTHONPATH": str(prefix / site)}
+    prefix = prefix.resolve()
     script = (
-        "import fras, os; print(os.path.dirname(fras.__file__)); "
+        "import fras, os; print(os.path.dirname(fras.__file__)); print(fras.default_asp_dir()); "
         "print(fras.parse_action('grasp(psm1,b(2,2))')['kind']); "
         "env = fras.RetractionEnv(overrides={'tissue.element_mm': 10, 'awareness.grid': 3}); "
         "print(env.reset(seed=2)[1]['context']['grid'])"
     )
     out = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, env=env, capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == [str(prefix / site / "fras"), "grasp", "3"]
+    # The installed knowledge base, found next to the installed libfras, not the source tree's.
+    assert out.stdout.split() == [str(prefix / site / "fras"), str(prefix / "share" / "fras" / "asp"), "grasp", "3"]

@@ -47,6 +47,7 @@ struct TissueSimulation::Impl::Tick {
 TickResult TissueSimulation::Impl::step(const std::array<Vec3, 2>& tip_mm) {
   Tick t;
   t.start_ms = now_ms();
+  tick_start_ms = t.start_ms;
   ++tick;
   t.target = grasp_tip;
   for (int arm = 0; arm < 2; ++arm) {
@@ -94,6 +95,7 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
   double fraction = 0.0, h = 1.0;
   Eigen::VectorXd resume;  // empty unless the last try stalled (see below)
   while (fraction < 1.0) {
+    if (over_budget(t.out.newton_iterations)) fail_over_budget(t);
     const double next = std::min(1.0, fraction + h);
     std::array<Eigen::Vector3d, 2> tips;
     for (std::size_t a = 0; a < 2; ++a) tips[a] = t.tip_start[a] + next * (t.target[a] - t.tip_start[a]);
@@ -142,6 +144,7 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
     if (!solver.dynamic &&
         relax_remaining(fraction, t.tip_start, t.target, t.moved, t.out.newton_iterations, residual))
       return;
+    if (over_budget(t.out.newton_iterations)) fail_over_budget(t);
     x = t.x_start;
     set_dirichlet_targets(t.tip_start);
     terms().gravity_scale = 1.0;
@@ -150,6 +153,24 @@ void TissueSimulation::Impl::solve_tick(Tick& t, double& residual) {
     throw SimulationError(fmt::format("tick {}: no equilibrium after {} halvings of {}{}", tick,
                                       solver.max_halvings, load, failure(residual)));
   }
+}
+
+bool TissueSimulation::Impl::over_budget(int iterations) const {
+  return iterations >= solver.tick_budget_newton_iterations ||
+         now_ms() - tick_start_ms >= 1e3 * solver.tick_budget_s;
+}
+
+/// Leaves the tissue as it was at the tick's start and reports the spent budget.
+void TissueSimulation::Impl::fail_over_budget(const Tick& t) {
+  x = t.x_start;
+  set_dirichlet_targets(t.tip_start);
+  terms().gravity_scale = 1.0;
+  terms().inertia = solver.dynamic;
+  throw SimulationError(
+      fmt::format("tick {}: no equilibrium within the budget ({} Newton iterations in {:.1f} s; "
+                  "solver.tick_budget_newton_iterations = {}, solver.tick_budget_s = {})",
+                  tick, t.out.newton_iterations, 1e-3 * (now_ms() - t.start_ms),
+                  solver.tick_budget_newton_iterations, solver.tick_budget_s));
 }
 
 /// How the last try failed, for solve_tick's error: the residual it reached (`residual`, relative
@@ -262,7 +283,7 @@ bool TissueSimulation::Impl::relax(int& iterations, double& residual) {
   Eigen::VectorXd start;
   bool done = false;
   double best = potential->free_residual();  // x's: the caller evaluated it
-  for (int k = 0; k < kRelaxMaxSteps && dt >= kRelaxMinDt && !done; ++k) {
+  for (int k = 0; k < kRelaxMaxSteps && dt >= kRelaxMinDt && !done && !over_budget(iterations); ++k) {
     start = x;
     t.inertia = true;
     t.inertia_target = x;
@@ -318,7 +339,7 @@ bool TissueSimulation::Impl::relax_remaining(double fraction, const std::array<E
     }
     x = before;
     part *= 0.5;
-    if (part < min_part) {
+    if (part < min_part || over_budget(iterations)) {
       x = x_start;
       return false;
     }
