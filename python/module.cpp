@@ -9,6 +9,7 @@
 #include "reasoner/reasoner.hpp"
 #include "retraction_env.hpp"
 
+#include <fmt/format.h>
 #include <pybind11/pybind11.h>
 
 namespace py = pybind11;
@@ -20,7 +21,7 @@ py::object run_episode(const std::string& scenario, const py::object& seed, cons
                        const py::object& overrides, bool force_curve) {
   const Config effective = load_config(config, overrides);
   framework::EpisodeOptions options;
-  options.scenario = framework::parse_scenario(scenario);
+  options.scenario = framework::parse_scenario(scenario, "scenario");
   options.seed = seed.is_none() ? effective.seed : to_seed(seed, "seed");
   std::string json;
   {
@@ -33,8 +34,12 @@ py::object run_episode(const std::string& scenario, const py::object& seed, cons
 py::object campaign(const std::string& scenario, int episodes, const py::object& seed0, int jobs,
                     const py::object& config, const py::object& overrides, bool with_episodes) {
   const Config effective = load_config(config, overrides);
+  // The campaign's own checks name the CLI's flags; these name the arguments.
+  if (episodes < 1) throw InputError(fmt::format("episodes: expected an integer >= 1, got {}", episodes));
+  if (jobs < 0) throw InputError(fmt::format("jobs: expected an integer >= 0, got {}", jobs));
   experiments::CampaignSpec spec;
-  spec.scenarios = experiments::parse_scenarios(scenario);
+  spec.scenarios = scenario == "all" ? experiments::parse_scenarios(scenario)
+                                     : std::vector{framework::parse_scenario(scenario, "scenario")};
   spec.episodes = episodes;
   spec.seed0 = to_seed(seed0, "seed0");
   spec.jobs = jobs;

@@ -1,6 +1,6 @@
 // fras.RetractionEnv (see python/fras/__init__.py for the Python-side documentation): one
 // framework::Episode driven step by step. reset() builds the episode of a seed; step(action) runs
-// one high-level action to completion with Episode::execute (motion control, the force check of
+// one high-level action to completion with Episode::step (motion control, the force check of
 // Alg. 1 and situation awareness exactly as in `fras run`); plan() calls Episode::plan. A Python
 // loop "plan, then step through the plan until an action fails" therefore replays run()'s episode
 // tick for tick (tests/python/test_env.py checks it).
@@ -11,6 +11,9 @@
 #include "core/context.hpp"
 #include "core/errors.hpp"
 #include "framework/fras_loop.hpp"
+#include "observation.hpp"
+#include "sim/mesh/mesh.hpp"
+#include "sim/mesh/mesh_io.hpp"
 
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
@@ -32,44 +35,33 @@ std::string user_atom(const Action& action) {
   return fmt::format("{}({})", to_string(action.kind), arm_name(action.arm));
 }
 
-/// What one step did, seen tick by tick: the largest force the force limit compares with ε.
-class StepObserver final : public framework::EpisodeObserver {
- public:
-  explicit StepObserver(ForceMeasure measure) : measure_(measure) {}
-  void begin_step() { max_force_n_ = 0.0; }
-  double max_force_n() const { return max_force_n_; }
-  void on_tick(const framework::TickRecord& tick) override {
-    const double force = measure_ == ForceMeasure::max_node
-                             ? tick.max_node_force_n
-                             : std::max(tick.tool_force_n[0], tick.tool_force_n[1]);
-    max_force_n_ = std::max(max_force_n_, force);
-  }
-
- private:
-  ForceMeasure measure_;
-  double max_force_n_ = 0.0;
-};
-
 class RetractionEnv {
  public:
   RetractionEnv(const py::object& config, const py::object& overrides, const std::string& scenario,
-                py::object reward, double force_penalty, int max_steps, double max_episode_s)
+                py::object reward, double force_penalty, double step_cost, int max_steps,
+                double max_episode_s)
       : config_(load_config(config, overrides)),
         config_label_(config.is_none()
                           ? std::string()
                           : py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>()),
-        scenario_(framework::parse_scenario(scenario)),
-        observer_(config_.force.measure),
+        scenario_(framework::parse_scenario(scenario, "scenario")),
         reward_(std::move(reward)),
         force_penalty_(force_penalty),
+        step_cost_(step_cost),
         max_steps_(max_steps),
         max_episode_s_(max_episode_s) {
+    // The observation's point count is the mesh's top surface, the same for every seed.
+    const sim::TetMesh mesh = config_.tissue.mesh.empty() ? sim::make_box_mesh(config_.tissue)
+                                                          : sim::read_mesh(config_.tissue.mesh);
+    tissue_points_ = static_cast<int>(mesh.top_nodes.size());
     if (!reward_.is_none() && !PyCallable_Check(reward_.ptr()))
       throw InputError(
           fmt::format("reward: expected None or a callable (obs_before, action, obs, info) -> float, got {}",
                       py::repr(reward_).cast<std::string>()));
     if (!(force_penalty >= 0.0))
       throw InputError(fmt::format("force_penalty: expected a number >= 0, got {}", force_penalty));
+    if (!(step_cost >= 0.0))
+      throw InputError(fmt::format("step_cost: expected a number >= 0, got {}", step_cost));
     if (max_steps < 1)
       throw InputError(fmt::format("max_steps: expected an integer >= 1, got {}", max_steps));
     if (!(max_episode_s > 0.0))
@@ -89,14 +81,13 @@ class RetractionEnv {
         const std::string name = py::str(key).cast<std::string>();
         if (name != "scenario")
           throw InputError(fmt::format("reset options: unknown key '{}'; expected scenario", name));
-        scenario = framework::parse_scenario(py::str(value).cast<std::string>());
+        scenario = framework::parse_scenario(py::str(value).cast<std::string>(), "options[\"scenario\"]");
       }
     }
     const std::uint64_t episode_seed = seed.is_none() ? next_seed_ : to_seed(seed, "seed");
     framework::EpisodeOptions episode_options;
     episode_options.scenario = scenario;
     episode_options.seed = episode_seed;
-    episode_options.observer = &observer_;
     episode_options.max_episode_s = max_episode_s_;
     {
       const py::gil_scoped_release release;
@@ -107,15 +98,18 @@ class RetractionEnv {
     seed_ = episode_seed;
     next_seed_ = episode_seed + 1;
     steps_ = 0;
-    safe_stopped_ = false;
-    end_reason_.clear();
+    end_.reset();
     result_ = py::none();
     trigger_ = "initial plan";
     const Context context = episode_->sense();
     visibility_ = context.visibility;
-    last_obs_ = observation(context);
+    last_obs_ = observation(*episode_, context);
+    refresh_executable();
     py::dict info = context_info(context);
     info["seed"] = seed_;
+    info["success"] = false;
+    info["end_reason"] = py::none();
+    info["failure"] = py::none();
     return py::make_tuple(last_obs_, info);
   }
 
@@ -123,60 +117,57 @@ class RetractionEnv {
     const Busy busy(*this, "step");
     framework::Episode& episode = running("step");
     const Action action = to_action(action_object);
-    const Context before = episode.sense();
-    check_action(episode, before, action);
-    observer_.begin_step();
-    const int ticks_before = episode.ticks();
-    std::optional<std::string> failure;
-    std::string safe_stop;
+    check_action(episode, episode.sense(), action);
+    framework::StepOutcome outcome;
     {
       const py::gil_scoped_release release;
       try {
-        failure = episode.execute(action);
+        outcome = episode.step(action);
       } catch (const SimulationError& e) {
-        safe_stop = fmt::format("safe stop: {}", e.what());
+        outcome.failure = framework::safe_stop_end(e.what()).reason;
+        outcome.end = framework::safe_stop_end(e.what());
       }
     }
     ++steps_;
-    // The safety monitor's safe stop (a hazard, or a failed FE solve in any scenario) ends the
-    // episode as one thrown out of the loop does: the arms hold in FAULT, nothing more can run.
-    if (safe_stop.empty() && !episode.safe_stop_reason().empty())
-      safe_stop = "safe stop: " + episode.safe_stop_reason();
-    if (!safe_stop.empty()) failure = safe_stop;
-    trigger_ = failure.value_or("plan completed");
+    trigger_ = outcome.failure.value_or("plan completed");
     const Context after = episode.sense();
-    py::dict obs = observation(after);
-    const bool terminated = after.visible_roi && safe_stop.empty();
-    end_reason_.clear();
-    if (!safe_stop.empty()) {
-      end_reason_ = safe_stop;
-      safe_stopped_ = true;
-    } else if (terminated) {
-      end_reason_ = "ROI exposed";
-    } else if (episode.t_s() > max_episode_s_) {
-      end_reason_ = "safe stop: episode time limit reached";
-    } else if (steps_ >= max_steps_) {
-      end_reason_ = fmt::format("step limit ({}) reached", max_steps_);
-    }
-    const bool truncated = !terminated && !end_reason_.empty();
+    py::dict obs = observation(episode, after);
+    end_ = episode_end(outcome, after);
+    const bool success = end_ && end_->success();
     py::dict info = context_info(after);
     info["action"] = user_atom(action);
-    info["failure"] = failure ? py::object(py::str(*failure)) : py::object(py::none());
-    info["step_ticks"] = episode.ticks() - ticks_before;
-    info["step_max_force_N"] = observer_.max_force_n();
+    info["outcome"] = outcome.outcome;
+    // A failure is what keeps the task from its goal: a pull that the force limit stopped with the
+    // ROI exposed is a success, not a failure.
+    info["failure"] =
+        !success && outcome.failure ? py::object(py::str(*outcome.failure)) : py::object(py::none());
+    info["success"] = success;
+    info["end_reason"] = end_ ? py::object(py::str(end_->reason)) : py::object(py::none());
+    info["step_ticks"] = outcome.ticks;
+    info["step_max_force_N"] = outcome.max_force_n;
+    info["caused_force_limit"] = outcome.caused_force_limit;
     info["force_limit_N"] = episode.config().force.limit_n;
-    if (!end_reason_.empty()) info["end_reason"] = end_reason_;
     double reward = 0.0;
     if (reward_.is_none()) {
-      const double limit_n = episode.config().force.limit_n;
-      const bool tripped = limit_n > 0.0 && observer_.max_force_n() >= limit_n;
-      reward = after.visibility - visibility_ - (tripped ? force_penalty_ : 0.0);
+      reward =
+          after.visibility - visibility_ - (outcome.caused_force_limit ? force_penalty_ : 0.0) - step_cost_;
     } else {
       reward = reward_(last_obs_, action_dict(action), obs, info).cast<double>();
     }
     visibility_ = after.visibility;
     last_obs_ = obs;
+    const bool truncated = end_ && end_->truncated();
+    const bool terminated = end_ && !truncated;
     return py::make_tuple(obs, reward, terminated, truncated, info);
+  }
+
+  /// The executable actions as atoms ("reach(psm1,b(2,3))"), sorted.
+  py::list legal_actions() {
+    const Busy busy(*this, "legal_actions");
+    running("legal_actions");
+    py::list atoms;
+    for (const Action& a : executable_) atoms.append(user_atom(a));
+    return atoms;
   }
 
   py::dict plan() {
@@ -209,16 +200,14 @@ class RetractionEnv {
     if (!result_.is_none()) return result_;
     const Busy busy(*this, "result");
     framework::Episode& episode = running("result");
-    const std::string reason = !end_reason.empty()    ? end_reason
-                               : !end_reason_.empty() ? end_reason_
-                                                      : "ended by the caller";
+    const std::string reason = !end_reason.empty() ? end_reason : end_ ? end_->reason : "ended by the caller";
     std::string json;
     {
       const py::gil_scoped_release release;
       json = framework::to_json(episode.finish(reason), false);
     }
     result_ = from_json(json);
-    end_reason_ = reason;
+    if (!end_) end_ = framework::EpisodeEnd{framework::EndKind::aborted, reason};
     return result_;
   }
 
@@ -236,10 +225,14 @@ class RetractionEnv {
     return fmt::format("RetractionEnv(config={}, scenario='{}', seed={}, grid={}x{}, steps={}, t_s={:.2f}{})",
                        config, framework::to_string(scenario_), seed_, config_.awareness.grid,
                        config_.awareness.grid, steps_, episode_->t_s(),
-                       end_reason_.empty() ? "" : ", ended: " + end_reason_);
+                       end_ ? ", ended: " + end_->reason : "");
   }
 
   int grid() const { return config_.awareness.grid; }
+  int attachments() const { return attachment_count(config_); }
+  int tissue_points() const { return tissue_points_; }
+  int max_steps() const { return max_steps_; }
+  double max_episode_s() const { return max_episode_s_; }
   const char* scenario() const { return framework::to_string(scenario_); }
   py::object seed() const { return episode_ ? py::object(py::int_(seed_)) : py::object(py::none()); }
   int steps() const { return steps_; }
@@ -270,57 +263,89 @@ class RetractionEnv {
 
   framework::Episode& running(const char* what) {
     if (!episode_) throw Error(fmt::format("RetractionEnv.{}: no episode: call reset() first", what));
-    if (!result_.is_none() || (safe_stopped_ && std::string(what) != "result"))
-      throw Error(
-          fmt::format("RetractionEnv.{}: the episode has ended ({}): call reset()", what, end_reason_));
+    if (!result_.is_none() || (end_ && std::string(what) != "result"))
+      throw Error(fmt::format("RetractionEnv.{}: the episode has ended ({}): call reset()", what,
+                              end_ ? end_->reason : "result() was called"));
     return *episode_;
   }
 
-  /// Refuses what motion control cannot start: a block outside the grid, a reach the arm's
-  /// kinematics refuse (the reach check of situation awareness, robot/psm_setup), a grasp with
-  /// the jaw already closed.
-  static void check_action(const framework::Episode& episode, const Context& context, const Action& action) {
+  /// Refuses, before anything moves, what cannot be executed now: a block outside the grid, a reach
+  /// the arm's kinematics refuse (the reach check of situation awareness), then anything the
+  /// knowledge base does not allow in this state (Reasoner::executable_actions).
+  void check_action(const framework::Episode& episode, const Context& context, const Action& action) const {
     const std::string atom = user_atom(action);
     if (action.block && (action.block->i > context.grid || action.block->j > context.grid))
-      throw InputError(fmt::format("{}: block {} lies outside the {}x{} grid (i and j in 1..{})", atom,
+      throw InputError(fmt::format("action {}: block {} lies outside the {}x{} grid (i and j in 1..{})", atom,
                                    block_term(*action.block), context.grid, context.grid, context.grid));
-    const ArmFacts& arm = context.arms[static_cast<std::size_t>(arm_index(action.arm))];
     if (action.kind == ActionKind::reach) {
       if (const auto refused =
               episode.world().reach_check()(action.arm, context.block(*action.block).point_mm))
-        throw InputError(fmt::format("{}: {} cannot reach block {}: {}", atom, arm_name(action.arm),
+        throw InputError(fmt::format("action {}: {} cannot reach block {}: {}", atom, arm_name(action.arm),
                                      block_label(*action.block), *refused));
     }
-    if (action.kind == ActionKind::grasp && arm.closed_gripper)
-      throw InputError(
-          fmt::format("{}: the gripper of {} is already closed (release first)", atom, arm_name(action.arm)));
+    if (!executable_error_.empty())
+      throw InputError(fmt::format("action {}: not executable now: {}", atom, executable_error_));
+    for (const Action& legal : executable_) {
+      if (legal.kind == action.kind && legal.arm == action.arm &&
+          (action.kind == ActionKind::release || legal.block == action.block))
+        return;
+    }
+    throw InputError(fmt::format("action {}: not executable now ({}); legal_actions() = [{}]", atom,
+                                 why_not(context, action), legal_list()));
   }
 
-  py::dict observation(const Context& context) const {
-    const TissueObservation tissue = episode_->world().observe();
-    const RobotState robot = episode_->world().robot_state();
-    py::array_t<double> points({static_cast<py::ssize_t>(tissue.top_points_mm.size()), py::ssize_t{3}});
-    auto p = points.mutable_unchecked<2>();
-    for (py::ssize_t k = 0; k < p.shape(0); ++k) {
-      for (py::ssize_t c = 0; c < 3; ++c) p(k, c) = tissue.top_points_mm[static_cast<std::size_t>(k)][c];
+  /// The facts of the context that bear on `action`, for the error of check_action.
+  static std::string why_not(const Context& context, const Action& action) {
+    const ArmFacts& arm = context.arms[static_cast<std::size_t>(arm_index(action.arm))];
+    std::vector<std::string> facts;
+    if (action.block) {
+      const BlockFacts& b = context.block(*action.block);
+      if (b.fixed && !context.ignore_aps)
+        facts.push_back(fmt::format("block {} is close to an AP", block_label(b.id)));
+      if (b.failed) facts.push_back(fmt::format("a grasp at block {} failed before", block_label(b.id)));
+      if (b.reachable_by && *b.reachable_by != action.arm)
+        facts.push_back(fmt::format("block {} is {}'s", block_label(b.id), arm_name(*b.reachable_by)));
     }
-    py::array_t<double> tips({py::ssize_t{2}, py::ssize_t{3}});
-    py::array_t<double> jaw(2), force(2);
-    auto t = tips.mutable_unchecked<2>();
-    auto j = jaw.mutable_unchecked<1>();
-    auto f = force.mutable_unchecked<1>();
-    for (py::ssize_t a = 0; a < 2; ++a) {
-      for (py::ssize_t c = 0; c < 3; ++c) t(a, c) = robot.tip_mm[static_cast<std::size_t>(a)][c];
-      j(a) = robot.jaw_deg[static_cast<std::size_t>(a)];
-      f(a) = tissue.tool_force_n[static_cast<std::size_t>(a)];
+    facts.push_back(
+        fmt::format("{}: gripper {}", arm_name(action.arm), arm.closed_gripper ? "closed" : "open"));
+    if (arm.at) facts.push_back(fmt::format("at block {}", block_label(*arm.at)));
+    if (arm.in_hand) facts.push_back(fmt::format("holding block {}", block_label(*arm.in_hand)));
+    if (arm.max_height) facts.push_back("stopped by the force limit");
+    std::string text;
+    for (const std::string& f : facts) text += (text.empty() ? "" : ", ") + f;
+    return text;
+  }
+
+  std::string legal_list() const {
+    std::string text;
+    for (const Action& a : executable_) text += (text.empty() ? "" : ", ") + user_atom(a);
+    return text;
+  }
+
+  /// The executable actions now; a context the knowledge base cannot read (a tissue whose
+  /// distances exceed its number ranges) has none, and says why when an action is tried.
+  void refresh_executable() {
+    executable_error_.clear();
+    const py::gil_scoped_release release;
+    try {
+      executable_ = episode_->executable_actions();
+    } catch (const InputError& e) {
+      executable_.clear();
+      executable_error_ = fmt::format("the knowledge base cannot read this context ({})", e.what());
     }
-    py::dict obs;
-    obs["tissue_points_mm"] = points;
-    obs["tool_tips_mm"] = tips;
-    obs["jaw_deg"] = jaw;
-    obs["tool_force_N"] = force;
-    obs["visibility"] = context.visibility;
-    return obs;
+  }
+
+  /// How the step ended the episode, if it did: the step's own end (a safe stop, the time limit),
+  /// the ROI exposed, nothing executable left, or the step limit (framework/step.hpp).
+  std::optional<framework::EpisodeEnd> episode_end(const framework::StepOutcome& outcome,
+                                                   const Context& after) {
+    if (outcome.end && outcome.end->kind == framework::EndKind::safe_stop) return outcome.end;
+    if (after.visible_roi) return framework::roi_exposed();
+    if (outcome.end) return outcome.end;
+    refresh_executable();
+    if (executable_.empty()) return framework::no_executable_action();
+    if (steps_ >= max_steps_) return framework::step_limit(max_steps_);
+    return std::nullopt;
   }
 
   py::dict context_info(const Context& context) const {
@@ -335,20 +360,22 @@ class RetractionEnv {
   Config config_;
   std::string config_label_;
   framework::ScenarioKind scenario_;
-  StepObserver observer_;
   py::object reward_;
   double force_penalty_;
+  double step_cost_;
+  int tissue_points_ = 0;
   int max_steps_;
   double max_episode_s_;
   std::unique_ptr<framework::Episode> episode_;
   std::uint64_t seed_ = 0, next_seed_ = 0;
   int steps_ = 0;
-  bool safe_stopped_ = false;
-  bool busy_ = false;  ///< a SimulationError ended the episode: the world is not valid
+  std::optional<framework::EpisodeEnd> end_;  ///< how the episode ended; step() raises once set
+  std::vector<Action> executable_;            ///< the knowledge base's executable actions now
+  std::string executable_error_;              ///< why there are none, when the context is unreadable
+  bool busy_ = false;
   double visibility_ = 0.0;
   py::object last_obs_ = py::none();
   py::object result_ = py::none();
-  std::string end_reason_;
   std::string trigger_;
 };
 
@@ -356,11 +383,11 @@ class RetractionEnv {
 
 void bind_retraction_env(py::module_& m) {
   py::class_<RetractionEnv>(m, "_RetractionEnv", "The C++ side of fras.RetractionEnv (documented there).")
-      .def(py::init<const py::object&, const py::object&, const std::string&, py::object, double, int,
+      .def(py::init<const py::object&, const py::object&, const std::string&, py::object, double, double, int,
                     double>(),
            py::arg("config") = py::none(), py::arg("overrides") = py::none(),
            py::arg("scenario") = "standard", py::arg("reward") = py::none(), py::arg("force_penalty") = 0.5,
-           py::arg("max_steps") = 100, py::arg("max_episode_s") = 600.0)
+           py::arg("step_cost") = 0.01, py::arg("max_steps") = 100, py::arg("max_episode_s") = 600.0)
       .def("reset", &RetractionEnv::reset, py::arg("seed") = py::none(), py::arg("options") = py::none(),
            "reset(seed=None, options=None) -> (obs, info): a new episode on the random environment of `seed` "
            "(None: the config's seed first, then the previous seed + 1); options={\"scenario\": name} "
@@ -370,6 +397,12 @@ void bind_retraction_env(py::module_& m) {
            "completion (simulated time advances by info[\"step_ticks\"] control ticks of motion.tick_s). "
            "Raises InputError (a ValueError) for an action motion control cannot start.")
       .def("_plan", &RetractionEnv::plan)
+      .def(
+          "legal_actions", &RetractionEnv::legal_actions,
+          "legal_actions() -> [atom, ...]: the actions executable now, as the knowledge base's executability "
+          "rules allow them in the current context (asp/agent/executable.lp), e.g. [\"reach(psm1,b(2,3))\", "
+          "...]. "
+          "step() raises ValueError for any other action.")
       .def("result", &RetractionEnv::result, py::arg("end_reason") = "",
            "result(end_reason=\"\") -> dict: ends the episode and returns its result as run_episode does "
            "(end_reason: by default the reason the episode ended, or \"ended by the caller\").")
@@ -378,6 +411,13 @@ void bind_retraction_env(py::module_& m) {
       .def_property_readonly("grid", &RetractionEnv::grid,
                              "N of the N x N block grid; blocks (i, j), 1 <= i, j <= N.")
       .def_property_readonly("scenario", &RetractionEnv::scenario, "standard, ignore_aps or nolimit.")
+      .def_property_readonly("attachment_count", &RetractionEnv::attachments,
+                             "AP discs of every environment of this config (round(f N^2)).")
+      .def_property_readonly("tissue_point_count", &RetractionEnv::tissue_points,
+                             "Top-surface points of the mesh (rows of obs[\"tissue_points_mm\"]).")
+      .def_property_readonly("max_steps", &RetractionEnv::max_steps, "The step limit (truncation).")
+      .def_property_readonly("max_episode_s", &RetractionEnv::max_episode_s,
+                             "The simulated-time limit, s (truncation).")
       .def_property_readonly("seed", &RetractionEnv::seed, "Seed of the current episode (None before reset).")
       .def_property_readonly("steps", &RetractionEnv::steps, "Steps taken in this episode.")
       .def_property_readonly("t_s", &RetractionEnv::t_s, "Simulated time of this episode, s.")

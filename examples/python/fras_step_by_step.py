@@ -40,10 +40,11 @@ def main():
                 total_reward += reward
                 forces = ", ".join(f"{f:.3f}" for f in obs["tool_force_N"])
                 print(f"  {info['action']:<22} t = {info['t_s']:6.2f} s  visibility {obs['visibility']:4.0%}  "
-                      f"tool forces [{forces}] N  reward {reward:+.3f}  -> {info['failure'] or 'done'}")
-                if info["failure"] or truncated:
+                      f"tool forces [{forces}] N  reward {reward:+.3f}  -> {info['outcome']}")
+                if info["failure"] or terminated or truncated:
                     break
-            if truncated:
+            if terminated or truncated:
+                print(f"\n== the episode ended: {info['end_reason']} (success: {info['success']})")
                 break
         result = env.result()
         print(f"\nend: {result['end_reason']}; visibility {result['visibility']:.0%}, max tool force "

@@ -6,8 +6,9 @@ simulation); this package exposes it:
 
 - ``run_episode(...)`` and ``campaign(...)``: whole runs, returning the dicts that
   ``fras run --json`` and ``fras campaign --json`` print.
-- ``RetractionEnv``: a Gym-style environment whose actions are the reasoner's high-level
-  actions, so a Python policy can be compared with the FRAS reasoner (``env.plan()``).
+- ``RetractionEnv``: a Gymnasium-style environment whose actions are the reasoner's high-level
+  actions, so a Python policy can be compared with the FRAS reasoner (``env.plan()``); its
+  spaces are ``fras.spaces`` objects (Gymnasium's Box/Discrete/Dict, without depending on it).
 - ``FrasError`` and its subclasses ``InputError`` (also a ``ValueError``), ``SimulationError``
   and ``NotAvailableError`` (also ``RuntimeError``s), each with fras's own message.
 
@@ -15,6 +16,9 @@ Units are in the names: ``_mm`` millimetres (tissue frame: x-y centred on the ti
 its bottom face), ``_N`` newtons, ``_deg`` degrees, ``_s`` seconds.
 """
 
+import numpy as _np
+
+from . import spaces  # noqa: F401  (re-exported)
 from ._fras import (  # noqa: F401  (re-exported)
     FrasError,
     InputError,
@@ -39,6 +43,7 @@ __all__ = [
     "default_asp_dir",
     "parse_action",
     "run_episode",
+    "spaces",
 ]
 
 
@@ -63,54 +68,76 @@ class Plan(list):
 
 
 class RetractionEnv(_RetractionEnv):
-    """Tissue retraction as a Gym-style environment (Gymnasium's reset/step API by convention;
-    Gymnasium itself is not required, and no ``observation_space``/``action_space`` objects are
-    defined: the spaces are described here).
+    """Tissue retraction as a Gymnasium-style environment (Gymnasium's reset/step API; Gymnasium
+    itself is not required: ``observation_space`` and ``action_space`` are ``fras.spaces``
+    objects with Gymnasium's attributes, ``shape``, ``dtype``, ``low``/``high``, ``n``,
+    ``contains()``, ``sample()``).
 
     ``env = RetractionEnv(config=None, overrides=None, scenario="standard", reward=None,
-    force_penalty=0.5, max_steps=100, max_episode_s=600.0)``
+    force_penalty=0.5, step_cost=0.01, max_steps=100, max_episode_s=600.0)``
 
-    - ``config``: YAML path; None = the built-in defaults (equal to configs/robust.yaml).
+    - ``config``: None = the built-in defaults (the robust profile, no file needed); "paper" or
+      "robust" = the shipped profile; anything else is a path to a YAML file.
     - ``overrides``: {"dotted.key": value} or ["key=value", ...], as ``fras --set``.
     - ``scenario``: "standard", "ignore_aps" or "nolimit" (§IV-A).
     - ``reward``: None for the default below, or a callable
       ``reward(obs_before, action, obs, info) -> float``.
-    - ``force_penalty``: the default reward's penalty for reaching the force limit.
-    - ``max_steps``, ``max_episode_s``: the episode limits (actions; simulated seconds).
+    - ``force_penalty``, ``step_cost``: the default reward's terms (below).
+    - ``max_steps``, ``max_episode_s``: the limits that truncate an episode (actions; simulated s).
 
     **Actions** are the task reasoner's high-level actions, each run to completion by fras's
     motion control with the force limit (Alg. 1) and situation awareness active as in
-    ``fras run``: a dict ``{"kind": "reach"|"grasp"|"pull"|"move"|"release", "arm":
-    "psm1"|"psm2", "block": (i, j)}`` (release takes no block; i along x, j along y, 1..grid) or
-    the ASP atom as a string, e.g. ``"reach(psm2,b(2,3))"``. An action motion control cannot
-    start raises ``InputError`` (a ``ValueError``) with fras's message: a block outside the
-    grid, a reach the arm's kinematics refuse, a grasp with the gripper already closed, a
-    malformed dict or atom. An action that starts but fails (the force limit stops the pull, the
-    grasp captures nothing, its expected effect does not hold) is not an error: it ends early and
-    ``info["failure"]`` says why, as the reason the FRAS loop would re-plan.
+    ``fras run``. ``action_space`` is ``Discrete(len(env.actions))``; ``env.actions`` is the fixed
+    list of every action atom of the grid, per arm (psm1, then psm2): reach, grasp, pull and move
+    of each block ``b(i,j)`` (index ``(i-1)*N + (j-1)``), then release, so that
+    ``mask.reshape(2, -1)[arm, :4*N*N].reshape(4, N, N)`` lines up with the grid fluents below.
+    ``step`` takes an index into ``env.actions``, the atom (``"reach(psm2,b(2,3))"``) or a dict
+    ``{"kind", "arm", "block": (i, j)}`` (release names no block; i along x, j along y, 1..N).
 
-    **Observations** (``obs``, a dict of numpy float64 arrays): ``tissue_points_mm`` (n x 3: the
-    top-surface FE nodes now), ``tool_tips_mm`` (2 x 3: psm1, psm2), ``jaw_deg`` (2: jaw opening),
-    ``tool_force_N`` (2: |sum of reactions| over each tool's grasped nodes), ``visibility``
-    (float, 0..1: |P_v|/|P_close| of Alg. 2).
+    ``legal_actions()`` (atoms) and ``action_mask()`` (bool array over ``env.actions``) are the
+    actions executable now: the knowledge base's pre-conditions and executability constraints
+    (asp/actions.lp, asp/recovery.lp) on situation awareness's context, as the reasoner's first
+    plan step may take them. A reach goes to an admissible block (reachable by that arm, not close
+    to an AP unless the scenario ignores APs for the first grasp, never a failed block) while no
+    arm holds tissue; grasp closes the jaw at the block the tool is at; pull lifts a grasp the force
+    limit has not stopped; move carries a stopped grasp away from the APs over the ROI (recovery
+    B); release opens a stopped grasp near the APs (recovery C) or a jaw closed on nothing. Any
+    other action raises ``ValueError`` (``fras.InputError``) before anything moves, the arm's
+    kinematics checked first (``"psm1 cannot reach block (1,1): ..."``), then executability (the
+    message names the context's facts and the legal actions). An executable action that fails
+    (the force limit stops the pull, the grasp captures nothing, its expected effect does not
+    hold) is not an error: it ends early and ``info["failure"]`` says why.
 
-    **info**: ``context`` (situation awareness's context as a dict: grid, visibility,
-    visible_roi, roi_mm, ignore_aps, blocks [{block, point_mm, fixed, above_roi, reachable_by,
-    unreachable_reason, failed}], arms {psm1, psm2: {closed_gripper, at, in_hand, max_height,
-    moved, tip_mm}}), ``context_lp`` (the same as ASP facts, the reasoner's input), ``t_s``
-    (simulated s), ``ticks``; after a step also ``action``, ``failure`` (str or None),
-    ``step_ticks``, ``step_max_force_N`` (the largest force the limit compares with ε during
-    the step), ``force_limit_N`` (ε; 0 = no limit) and, when the episode ended, ``end_reason``.
+    **Observations** (``observation_space``, a Dict; units in the names; blocks as (i, j), (0, 0)
+    for none; grid fluents as N x N int8 arrays indexed ``[i-1, j-1]``):
+    ``tissue_points_mm`` (P x 3, the top-surface FE nodes now), ``tool_tips_mm`` (2 x 3: psm1,
+    psm2), ``jaw_deg`` (2), ``tool_force_N`` (2: |sum of reactions| over each tool's grasped
+    nodes), ``visibility`` (float 0..1: |P_v|/|P_close| of Alg. 2); the task: ``roi_mm`` (3: p_ROI
+    on the support), ``roi_block`` (2: the block above it), ``ap_centers_mm`` (K x 3) and
+    ``ap_radius_mm`` (K) of the K attachment discs; each arm's fluents: ``grasp_block`` (2 x 2:
+    in_hand), ``at_block`` (2 x 2), ``closed_gripper``, ``max_height`` (the force limit stopped
+    it), ``moved`` (its lateral move done) (2 each, 0/1); the grid's: ``fixed`` (close to an AP),
+    ``reachable`` (2 x N x N: by psm1, psm2), ``failed`` (a grasp there failed), ``above_roi``.
 
-    **Reward** (default): ``visibility gain - force_penalty * [step_max_force_N >= ε]``: the
-    step's change of the ROI visibility (0..1), minus ``force_penalty`` (default 0.5, half a
-    whole exposure) when the force reached the limit ε during the step (never with ε = 0, the
-    nolimit scenario). FRAS's own pull that exposes the ROI as ε stops it thus earns +0.5.
+    **info**: ``context`` (situation awareness's context as a dict), ``context_lp`` (the same as
+    ASP facts, the reasoner's input), ``t_s`` (simulated s), ``ticks``, ``success``,
+    ``end_reason`` (None while the episode runs), ``failure`` (None unless the step failed
+    without success); after a step also ``action``, ``outcome`` (how the action ended in words,
+    e.g. "force limit: 0.505 N >= ε ..." for a pull that exposed the ROI as ε stopped it: a
+    success), ``step_ticks``, ``step_max_force_N`` (the acting arm's largest force the limit
+    compares with ε), ``caused_force_limit``, ``force_limit_N`` (ε; 0 = no limit).
 
-    **terminated**: the ROI is visible (visibility > δ, Alg. 2). **truncated**: a safe stop (the
-    FE solve failed), more than ``max_episode_s`` simulated seconds, or ``max_steps`` steps.
-    Stepping on after ``terminated``/``truncated`` continues the same episode (Gymnasium leaves it
-    undefined), except after a safe stop or ``result()``, when ``step`` raises ``FrasError``.
+    **Reward** (default): ``visibility gain - force_penalty * caused_force_limit - step_cost``:
+    the step's change of the ROI visibility (0..1), minus ``force_penalty`` (0.5) when the acting
+    arm's force reached ε while rising during this step (force it caused; force held by another arm
+    or from before costs nothing), minus ``step_cost`` (0.01) per action.
+
+    **Ends**: ``terminated`` when the episode reaches a terminal state: the ROI exposed
+    (``info["success"]``), a safe stop of the safety monitor (a hazard, a failed FE solve, a tick
+    with no equilibrium within the solver's budget), or no executable action left.
+    ``truncated`` when a limit cuts it short: ``max_episode_s`` simulated seconds or
+    ``max_steps`` steps. ``info["end_reason"]`` says which, in the words of ``fras run``. After
+    the end, ``step``, ``legal_actions`` and ``plan`` raise ``FrasError`` until ``reset``.
 
     **Seeding**: ``reset(seed=s)`` builds the random environment of seed s (AP placement, ROI),
     the same as ``fras run --seed s``; ``reset()`` without a seed takes the config's seed first,
@@ -122,11 +149,52 @@ class RetractionEnv(_RetractionEnv):
     ``run_episode`` does. The GIL is released while fras computes (reset, step, plan), so other
     Python threads run meanwhile; the environment itself is not thread-safe: a call from a second
     thread while one runs raises ``FrasError``. numpy numbers are accepted wherever a number is
-    (overrides, seeds, blocks).
+    (overrides, seeds, blocks, action indices).
     """
 
     metadata = {"render_modes": []}
     render_mode = None
+
+    def __init__(self, config=None, overrides=None, scenario="standard", reward=None, force_penalty=0.5,
+                 step_cost=0.01, max_steps=100, max_episode_s=600.0):
+        super().__init__(config=config, overrides=overrides, scenario=scenario, reward=reward,
+                         force_penalty=force_penalty, step_cost=step_cost, max_steps=max_steps,
+                         max_episode_s=max_episode_s)
+        n = self.grid
+        self.actions = []
+        for arm in ("psm1", "psm2"):
+            for kind in ("reach", "grasp", "pull", "move"):
+                self.actions += [f"{kind}({arm},b({i},{j}))" for i in range(1, n + 1) for j in range(1, n + 1)]
+            self.actions.append(f"release({arm})")
+        self._index = {atom: k for k, atom in enumerate(self.actions)}
+        self.action_space = spaces.Discrete(len(self.actions))
+        self.observation_space = spaces.observation_space(n, self.tissue_point_count, self.attachment_count)
+
+    def step(self, action):
+        """step(action) -> (obs, reward, terminated, truncated, info): runs one high-level action to
+        completion (simulated time advances by info["step_ticks"] control ticks of motion.tick_s).
+        ``action``: an index into ``env.actions``, an atom or a dict. Raises ValueError (InputError)
+        for an action that cannot be executed now, before anything moves."""
+        if isinstance(action, (int, _np.integer)) and not isinstance(action, bool):
+            if not 0 <= int(action) < len(self.actions):
+                raise InputError(f"action: expected an index in [0, {len(self.actions)}), got {action!r}")
+            action = self.actions[int(action)]
+        return super().step(action)
+
+    def action_mask(self):
+        """A bool array over ``env.actions``: True where the action is executable now."""
+        mask = _np.zeros(len(self.actions), dtype=bool)
+        for atom in self.legal_actions():
+            mask[self._index[atom]] = True
+        return mask
+
+    def action_index(self, action):
+        """The index in ``env.actions`` of an atom or an action dict."""
+        atom = action if isinstance(action, str) else _atom(parse_action_dict(action))
+        try:
+            return self._index[atom.replace(" ", "").rstrip(".")]
+        except KeyError:
+            raise InputError(f"action: {atom!r} is not in env.actions (the {self.grid}x{self.grid} grid)") from None
 
     def plan(self):
         """The FRAS reasoner's plan for the current context (see ``Plan``)."""
@@ -146,3 +214,17 @@ class RetractionEnv(_RetractionEnv):
     def __exit__(self, *exc):
         self.close()
         return False
+
+
+def parse_action_dict(action):
+    """An action dict as step takes it, checked as step checks it (kind, arm, block)."""
+    if not isinstance(action, dict):
+        raise InputError(f"action: expected a dict, an atom or an index, got {action!r}")
+    block = action.get("block")
+    text = f"{action.get('kind')}({action.get('arm')}" + (f",b({block[0]},{block[1]}))" if block is not None else ")")
+    return parse_action(text)
+
+
+def _atom(action):
+    block = action["block"]
+    return f"{action['kind']}({action['arm']}" + (f",b({block[0]},{block[1]}))" if block is not None else ")")

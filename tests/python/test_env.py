@@ -1,5 +1,6 @@
 """fras.RetractionEnv: reset/step semantics, determinism per seed, the FRAS loop from Python,
-invalid actions, numpy shapes and units."""
+invalid actions, numpy shapes and units. The learning agent's view (the task in the observation,
+the spaces as data, legal actions, ends, reward) is in test_agent.py."""
 
 import threading
 
@@ -20,7 +21,7 @@ def env():
 
 def test_reset_gives_numpy_observations_in_mm_and_newtons(env):
     obs, info = env.reset(seed=11)
-    assert set(obs) == {"tissue_points_mm", "tool_tips_mm", "jaw_deg", "tool_force_N", "visibility"}
+    assert set(obs) == set(env.observation_space.keys())
     points = obs["tissue_points_mm"]
     assert points.dtype == np.float64 and points.ndim == 2 and points.shape[1] == 3
     # 10 mm elements over the 100 x 120 mm paper tissue: an 11 x 13 top surface at z = 5 mm.
@@ -45,37 +46,41 @@ def test_the_fras_loop_from_python_replays_run_episode(env):
     """plan, step through the plan until an action fails, re-plan: fras's own loop, tick for tick."""
     env.reset(seed=11)
     rewards = []
-    while True:
+    terminated = False
+    while not terminated:
         plan = env.plan()
         assert isinstance(plan, fras.Plan) and plan.explanation
-        if plan.status != "found":
-            break
+        assert plan.status == "found"
         for action in plan:
             assert set(action) == {"kind", "arm", "block", "step", "reason"}
             obs, reward, terminated, truncated, info = env.step(action)
             rewards.append(reward)
             assert not truncated
-            if info["failure"]:
+            if info["failure"] or terminated:
                 break
-    assert plan.status == "goal_reached" and terminated
+    assert terminated and info["success"] and info["failure"] is None
     assert info["end_reason"] == "ROI exposed"
     result = env.result()
     expected = fras.run_episode(seed=11, overrides=SMALL)
     for key in ("ticks", "visibility", "visible", "max_tool_force_N", "episode_s", "end_reason"):
         assert result[key] == expected[key], key
-    assert len(result["plan_ms"]) == len(expected["plan_ms"])
-    # The default reward: visibility gain, minus force_penalty (0.5) where the force reached ε.
-    assert sum(rewards) == pytest.approx(obs["visibility"] - 0.5 * (expected["max_tool_force_N"] >= 0.5))
+    # The loop plans once more to learn that the goal is reached; the environment ends the episode
+    # as the step exposes the ROI.
+    assert len(result["plan_ms"]) == len(expected["plan_ms"]) - 1
+    # The default reward: visibility gain, minus force_penalty (0.5) where the action's force
+    # reached ε, minus step_cost (0.01) per step.
+    assert sum(rewards) == pytest.approx(
+        obs["visibility"] - 0.5 * (expected["max_tool_force_N"] >= 0.5) - 0.01 * len(rewards))
     with pytest.raises(fras.FrasError, match="the episode has ended"):
         env.step("release(psm1)")
 
 
 def test_same_seed_same_actions_same_observations(env):
-    actions = ["reach(psm1,b(1,3))", {"kind": "grasp", "arm": "psm1", "block": (1, 3)}]
     runs = []
     for seed in (4, 4, 5):
         obs, info = env.reset(seed=seed)
-        steps = [env.step(a) for a in actions]
+        reach = env.legal_actions()[0]
+        steps = [env.step(reach), env.step(reach.replace("reach", "grasp"))]
         runs.append((info["context_lp"], steps[-1][0], steps[-1][4]["ticks"]))
     (lp_a, obs_a, ticks_a), (lp_b, obs_b, ticks_b), (lp_c, _, _) = runs
     assert lp_a == lp_b and ticks_a == ticks_b
@@ -87,7 +92,7 @@ def test_same_seed_same_actions_same_observations(env):
 def test_step_semantics_and_info(env):
     env.reset(seed=11)
     obs, reward, terminated, truncated, info = env.step("reach(psm1,b(1,3))")
-    assert (terminated, truncated, info["failure"], reward) == (False, False, None, 0.0)
+    assert (terminated, truncated, info["failure"], reward) == (False, False, None, -0.01)
     assert info["action"] == "reach(psm1,b(1,3))" and info["step_ticks"] > 0 and info["ticks"] == info["step_ticks"]
     assert info["context"]["arms"]["psm1"]["at"] == (1, 3)
     assert info["force_limit_N"] == 0.5 and info["step_max_force_N"] == 0.0
@@ -96,25 +101,25 @@ def test_step_semantics_and_info(env):
     assert obs["jaw_deg"][0] < 20 and info["context"]["arms"]["psm1"]["in_hand"] == (1, 3)
     # A grasp with the jaw already closed is refused before anything moves.
     ticks = info["ticks"]
-    with pytest.raises(ValueError, match=r"grasp\(psm1,b\(1,3\)\): the gripper of psm1 is already closed"):
+    with pytest.raises(ValueError, match=r"grasp\(psm1,b\(1,3\)\): not executable now \(.*psm1: gripper closed"):
         env.step("grasp(psm1,b(1,3))")
     assert env.ticks == ticks
-    _, _, _, _, info = env.step("release(psm1)")
-    assert info["context"]["arms"]["psm1"]["closed_gripper"] is False
-    assert "steps=3" in repr(env) and "seed=11" in repr(env) and "scenario='standard'" in repr(env)
+    assert env.legal_actions() == ["pull(psm1,b(1,3))"]
+    assert "steps=2" in repr(env) and "seed=11" in repr(env) and "scenario='standard'" in repr(env)
 
 
 @pytest.mark.parametrize(
     "action, message",
     [
-        ("reach(psm2,b(6,1))", r"reach\(psm2,b\(6,1\)\): block b\(6,1\) lies outside the 5x5 grid"),
+        ("reach(psm2,b(6,1))", r"action reach\(psm2,b\(6,1\)\): block b\(6,1\) lies outside the 5x5 grid"),
         ({"kind": "pull", "arm": "psm1", "block": (1, 9)}, "outside the 5x5 grid"),
         ("lift(psm1,b(1,1))", "expected one of reach, grasp, release, pull, move, got 'lift'"),
         ({"kind": "reach", "arm": "psm3", "block": (1, 1)}, "expected psm1 or psm2, got 'psm3'"),
         ({"kind": "reach", "arm": "psm1"}, "reach names a block"),
         ({"kind": "reach", "arm": "psm1", "block": (0, 1)}, r"block: expected \(i, j\) with integers i, j >= 1"),
         ({"kind": "reach", "arm": "psm1", "blok": (1, 1)}, "unknown key 'blok'"),
-        (42, "action: expected a dict"),
+        (4.2, "action: expected a dict"),
+        (202, r"action: expected an index in \[0, 202\), got 202"),
     ],
 )
 def test_invalid_actions_raise_value_error_with_fras_message(env, action, message):
@@ -146,7 +151,8 @@ def test_custom_reward_and_step_limit():
         env.reset(seed=11)
         assert env.step("reach(psm1,b(1,3))")[1:4] == (-1.5, False, False)
         _, r, terminated, truncated, info = env.step("grasp(psm1,b(1,3))")
-        assert (r, terminated, truncated, info["end_reason"]) == (-1.5, False, True, "step limit (2) reached")
+        assert (r, terminated, truncated, info["end_reason"]) == (-1.5, False, True, "step limit: 2 steps reached")
+        assert info["success"] is False and info["failure"] is None
     assert calls == [(0.0, "reach", 0.0, "reach(psm1,b(1,3))"), (0.0, "grasp", 0.0, "grasp(psm1,b(1,3))")]
 
 
@@ -195,7 +201,7 @@ def test_a_second_thread_is_refused_while_a_step_runs():
         outcomes = set()
         while worker.is_alive():
             try:
-                env.step(42)  # refused as invalid when the env is free, without releasing the GIL
+                env.step(4.2)  # refused as invalid when the env is free, without releasing the GIL
             except fras.InputError:
                 outcomes.add("free")
             except fras.FrasError as error:
@@ -212,8 +218,10 @@ def test_a_failed_fe_solve_ends_the_episode_as_a_safe_stop(scenario):
     with fras.RetractionEnv(overrides={**SMALL, "faults.fe_nonconvergence": 1.0}, scenario=scenario) as env:
         env.reset(seed=3)
         obs, reward, terminated, truncated, info = env.step("reach(psm1,b(1,3))")
-        assert truncated and not terminated
+        # A safe stop is a terminal state (the arms hold in FAULT), not a truncation.
+        assert terminated and not truncated and not info["success"]
         assert info["end_reason"].startswith("safe stop: solver_failure: "), info["end_reason"]
+        assert info["failure"] == info["end_reason"]
         assert "injected FE non-convergence" in info["end_reason"]
         with pytest.raises(fras.FrasError, match="the episode has ended"):
             env.step("reach(psm1,b(1,3))")

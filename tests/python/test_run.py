@@ -88,11 +88,13 @@ def test_bad_input_is_a_value_error_with_fras_message(kwargs, message):
     assert message in str(error.value)
 
 
-def test_campaign_bad_counts_name_the_option():
-    with pytest.raises(fras.InputError, match="--episodes: expected an integer >= 1, got 0"):
+def test_campaign_bad_counts_name_the_argument():
+    with pytest.raises(fras.InputError, match="^episodes: expected an integer >= 1, got 0"):
         fras.campaign(episodes=0)
-    with pytest.raises(fras.InputError, match="--jobs: expected an integer >= 0, got -1"):
+    with pytest.raises(fras.InputError, match="^jobs: expected an integer >= 0, got -1"):
         fras.campaign(episodes=1, jobs=-1)
+    with pytest.raises(fras.InputError, match="^scenario: expected one of"):
+        fras.campaign(scenario="bogus", episodes=1)
 
 
 def test_exception_hierarchy():
