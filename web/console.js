@@ -5,7 +5,10 @@
 // the same way and plays it back under a time slider.
 'use strict';
 
-const token = new URLSearchParams(location.search).get('token') || '';
+const params = new URLSearchParams(location.search);
+const token = params.get('token') || '';
+// ?tick=N opens a replay at tick N; ?scale=MM fixes the displacement colour scale at MM mm.
+const openAtTick = params.has('tick') ? Number(params.get('tick')) : null;
 const $ = (id) => document.getElementById(id);
 
 // --- the episode as received -----------------------------------------------------------------
@@ -14,6 +17,8 @@ const S = {
   end: null, review: null, paused: false, aborting: false, eventCount: 0, bytes: 0, wallOrigin: null,
   view: null,  // tick index shown; null = follow the latest
   playing: false, connected: false,
+  fixedScaleMm: params.has('scale') && Number(params.get('scale')) > 0 ? Number(params.get('scale')) : null,
+  firstFrame: null,  // {seq, tick}: the event whose arrival drew the first frame
 };
 
 function decodeSurface(text) {
@@ -53,6 +58,21 @@ function ingest(ev) {
     case 'end': S.end = ev; S.paused = false; break;
   }
   dirty = true;
+  // The first state (the tissue and a tick) is drawn as it arrives, not at the next frame tick.
+  if (!S.firstFrame && S.mesh && (ev.type === 'tick' || ev.type === 'mesh')) drawNow(ev);
+}
+
+function drawNow(ev) {
+  if (S.mesh && !T.tiles.length) buildOverlays();
+  const k = shownIndex();
+  updateScene(k);
+  updatePanels(k);
+  drawCharts(k);
+  if (renderer) renderer.render(scene, camera);
+  needsRender = false;
+  S.firstFrame = { seq: ev.seq, tick: k >= 0 ? S.ticks[k].tick : 0 };
+  document.body.dataset.firstFrameSeq = String(ev.seq);
+  document.body.dataset.firstFrameTick = String(S.firstFrame.tick);
 }
 
 const lastTick = () => S.ticks[S.ticks.length - 1];
@@ -140,14 +160,30 @@ function setupControls() {
     if (e.key === 's' && S.mode !== 'replay') control('step');
   });
   $('btn-replay').onclick = toggleReplay;
+  const fixed = $('scale-fixed'), mm = $('scale-mm');
+  if (S.fixedScaleMm) { fixed.checked = true; mm.value = S.fixedScaleMm; }
+  const rescale = () => {
+    S.fixedScaleMm = fixed.checked && Number(mm.value) > 0 ? Number(mm.value) : null;
+    T.shownSurface = null;  // recolour the shown frame
+    dirty = true;
+  };
+  fixed.onchange = rescale;
+  mm.onchange = rescale;
   $('slider').oninput = () => { S.view = Number($('slider').value); S.playing = false; dirty = true; };
 }
 
 // --- replay ---------------------------------------------------------------------------------
+/// The index in S.ticks of tick number `n` (the last tick at or before it).
+function tickIndexOf(n) {
+  const at = lastAtOrBefore(S.ticks, (t) => t.tick, n);
+  return at ? S.ticks.indexOf(at) : 0;
+}
+
 function startReplay() {
   $('replay').hidden = false;
   $('slider').max = Math.max(0, S.ticks.length - 1);
-  S.view = 0;
+  S.view = openAtTick !== null && Number.isFinite(openAtTick) ? tickIndexOf(openAtTick) : 0;
+  $('slider').value = S.view;
   S.playing = false;
   dirty = true;
 }
@@ -459,7 +495,8 @@ function updateScene(k) {
       d[v] = Math.sqrt(dx * dx + dy * dy + dz * dz);
       maxDisplacement = Math.max(maxDisplacement, d[v]);
     }
-    const scale = Math.max(10, Math.ceil(maxDisplacement / 10) * 10);
+    // Fixed (the supervisor's choice) or following the largest displacement in 10 mm steps.
+    const scale = S.fixedScaleMm || Math.max(10, Math.ceil(maxDisplacement / 10) * 10);
     $('ramp-max').textContent = `${scale} mm`;
     for (let v = 0; v < T.n; ++v) ramp(d[v] / scale, colors, 3 * v);
     T.geometry.attributes.position.needsUpdate = true;
@@ -618,8 +655,72 @@ function updatePanels(k) {
       const div = document.createElement('div'); div.textContent = line; ctx.appendChild(div);
     }
   }
+  updateNow(k, tick, plan);
+  updateEndBanner(k);
   if (S.mode === 'replay' && tick) setText('replay-time', `t = ${fmt(tick.t_s)} s of ${fmt(lastTick().t_s)} s · tick ${tick.tick}`);
   $('btn-replay').textContent = S.playing ? '‖' : '▶';
+}
+
+// The live context in words: what the system believes at the shown tick, from the tick's readings
+// and the actions' outcomes since the last planning call (whose own context is the card below).
+function liveContext(k, tick, plan) {
+  const lines = [];
+  if (!tick || !S.start) return lines;
+  const eps = S.start.force_limit_N, delta = S.start.visibility_threshold;
+  const visible = tick.visibility > delta;
+  lines.push({ text: `ROI ${visible ? 'visible' : 'hidden'}: visibility ${Math.round(100 * tick.visibility)}% ` +
+    `${visible ? '>' : '≤'} δ = ${Math.round(100 * delta)}%`, cls: visible ? 'good' : '' });
+  const arms = plan && plan.arms ? plan.arms.map((a) => ({ ...a })) : [{}, {}];
+  const events = plan ? S.actions.filter((e) => e.seq > plan.seq && e.tickIndex <= k + 1) : [];
+  for (const e of events) {
+    if (e.type !== 'action_end' || !/^done/.test(e.outcome)) continue;
+    const a = arms[e.action.arm === 'psm1' ? 0 : 1];
+    if (e.action.name === 'reach') a.at = e.action.block;
+    if (e.action.name === 'grasp') { a.in_hand = e.action.block; a.closed_gripper = true; }
+    if (e.action.name === 'release') { a.in_hand = null; a.closed_gripper = false; a.max_height = false; }
+  }
+  ['psm1', 'psm2'].forEach((name, i) => {
+    const a = arms[i], force = tick.tool_force_N[i];
+    const over = eps > 0 && force >= eps;
+    const hold = a.in_hand ? `holding block (${a.in_hand.join(',')})` : a.closed_gripper ? 'jaw closed on nothing' : 'jaw open';
+    const at = a.at && !a.in_hand ? `, at block (${a.at.join(',')})` : '';
+    lines.push({ text: `${name}: ${hold}${at}, jaw ${fmt(tick.jaw_deg[i], 0)}°, tool force ${fmt(force, 3)} N ` +
+      `${eps > 0 ? (over ? '≥' : '<') + ' ε = ' + eps + ' N' : '(no force limit)'}`, cls: over ? 'hot' : '' });
+  });
+  if (tick.action) lines.push({ text: `doing ${tick.action}: ${Math.round(100 * tick.action_progress)}%, lift ${fmt(tick.lift_mm, 1)} mm` });
+  const last = [...events].reverse().find((e) => e.type === 'action_end');
+  if (last) lines.push({ text: `last action ${last.action.name}(${last.action.arm}${last.action.block ? ',b(' + last.action.block.join(',') + ')' : ''}): ${last.outcome}`,
+    cls: /^done/.test(last.outcome) ? '' : 'hot' });
+  return lines;
+}
+
+function updateNow(k, tick, plan) {
+  setText('now-meta', tick ? `tick ${tick.tick}, t = ${fmt(tick.t_s)} s: what the system believes now` : 'what the system believes now');
+  const el = $('now-text');
+  const lines = liveContext(k, tick, plan);
+  const key = lines.map((l) => l.text).join('|');
+  if (el.dataset.key === key) return;
+  el.dataset.key = key;
+  el.innerHTML = '';
+  for (const line of lines) {
+    const div = document.createElement('div');
+    div.textContent = line.text;
+    if (line.cls) div.className = line.cls;
+    el.appendChild(div);
+  }
+}
+
+// The end banner: live once the episode ended, in a replay at its last tick.
+function updateEndBanner(k) {
+  const banner = $('end-banner');
+  const show = !!S.end && (S.mode !== 'replay' || k >= S.ticks.length - 1);
+  banner.hidden = !show;
+  if (!show) return;
+  const r = S.end.result;
+  const success = r.visible && !/abort/.test(r.end_reason);
+  banner.className = success ? 'success' : 'failure';
+  setText('end-title', success ? 'EPISODE ENDED · SUCCESS' : 'EPISODE ENDED · NO SUCCESS');
+  setText('end-reason', `${r.end_reason} · visibility ${Math.round(100 * r.visibility)}%`);
 }
 
 // --- charts ---------------------------------------------------------------------------------
@@ -763,11 +864,12 @@ function setupTimelineTips() {
 }
 
 // --- frame loop -----------------------------------------------------------------------------
+const shownIndex = () => (S.view === null ? S.ticks.length - 1 : Math.min(S.view, S.ticks.length - 1));
 let dirty = true, lastPanels = 0, needsRender = true;
 function frame(now) {
   advanceReplay(now);
   if (S.mesh && !T.tiles.length) buildOverlays();
-  const k = S.view === null ? S.ticks.length - 1 : Math.min(S.view, S.ticks.length - 1);
+  const k = shownIndex();
   // The page redraws its panels and charts ten times a second at most; the 3-D view every frame.
   if (dirty && now - lastPanels > 100) {
     updateScene(k);

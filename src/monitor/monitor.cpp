@@ -57,6 +57,7 @@ std::unique_ptr<Monitor> Monitor::replay(std::vector<std::string> record_lines) 
       monitor->state_plan_ = line;
     } else if (type == "end" && j.contains("result") && j["result"].is_object()) {
       monitor->end_reason_ = j["result"].value("end_reason", "");
+      monitor->end_wall_s_ = j["result"].value("wall_s", 0.0);
     }
   }
   for (std::string& line : record_lines) monitor->append_locked(std::move(line));
@@ -150,6 +151,7 @@ void Monitor::on_end(const framework::EpisodeResult& result) {
   if (surface_dirty_) encode_surface_locked();
   ended_ = true;
   end_reason_ = result.end_reason;
+  end_wall_s_ = std::chrono::duration<double>(Clock::now() - wall_start_).count();
   paused_ = false;
   append_locked(framework::end_line(result));
 }
@@ -238,8 +240,10 @@ std::string Monitor::state_json() const {
       {"pace", options_.pace},
       {"tick", tick.is_object() ? tick.value("tick", 0) : 0},
       {"t_s", tick.is_object() ? tick.value("t_s", 0.0) : 0.0},
-      {"wall_s",
-       started_ && !replay_ ? std::chrono::duration<double>(Clock::now() - wall_start_).count() : 0.0},
+      // The episode's wall time so far, frozen at its end; a replay's is the record's.
+      {"wall_s", ended_     ? end_wall_s_
+                 : started_ ? std::chrono::duration<double>(Clock::now() - wall_start_).count()
+                            : 0.0},
       {"action", state_action_},
       {"action_progress", tick.is_object() ? tick.value("action_progress", 0.0) : 0.0},
       {"visibility", tick.is_object() ? tick.value("visibility", 0.0) : 0.0},

@@ -129,6 +129,7 @@ class Monitor final : public framework::EpisodeObserver, public framework::Episo
   std::string state_plan_ = "null";  // the last plan line
   std::string state_action_;         // atom of the running action, "" idle
   std::string end_reason_;
+  double end_wall_s_ = 0.0;  ///< wall time of the episode at its end (a replay: the record's), s
   bool started_ = false, ended_ = false, shutting_down_ = false;
   std::chrono::steady_clock::time_point wall_start_{};
   // Control.

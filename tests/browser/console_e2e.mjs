@@ -6,6 +6,10 @@
 //   3. Abort (pressed twice, as the page asks): the episode ends "aborted by the supervisor", fras
 //      exits with a complete JSON result and a complete --record file;
 //   4. `fras monitor --replay` of that record shows it with a time slider; Ctrl-C stops it cleanly.
+// Along the way, what a supervisor reads: the first frame drawn on the stream's first state, the
+// live context of the current tick beside the last planning call's, a layout that keeps the 3-D
+// view clear at 1280 × 650, a fixed displacement colour scale, the end banner, /api/state's wall
+// time, and ?tick=N opening a replay at that tick.
 // Usage: node console_e2e.mjs FRAS_EXECUTABLE SOURCE_DIR WORK_DIR [SCREENSHOT.png]
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
@@ -114,6 +118,8 @@ try {
   check(drawn > 0.05, `the 3-D canvas has drawn: ${(100 * drawn).toFixed(1)}% of its pixels are not background`);
   const heldTick = await page.$eval('#tick', (e) => e.textContent);
   check(heldTick === '0', `held before the first tick (tick ${heldTick})`);
+  const first = await page.evaluate(() => ({ seq: document.body.dataset.firstFrameSeq, mesh: S.mesh.seq }));
+  check(first.seq === String(first.mesh), `the first frame was drawn on the stream's first state (event ${first.seq}, the mesh is ${first.mesh})`);
 
   // 2. Play, then pause in the pull.
   await clickEnabled(page, '#btn-play');
@@ -167,6 +173,38 @@ try {
   });
   check(forceChart.line > 20 && forceChart.force > 0.1,
     `the force chart draws the pull's force (${forceChart.line} px above zero, max ${forceChart.force.toFixed(3)} N)`);
+  // The live context: the current tick's beliefs, labelled, beside the last planning call's.
+  const now = await page.evaluate(() => ({
+    meta: document.getElementById('now-meta').textContent, text: document.getElementById('now-text').textContent,
+    tick: document.getElementById('tick').textContent, planned: document.querySelector('#context-card h2').textContent,
+    visibility: Math.round(100 * S.ticks[S.ticks.length - 1].visibility),
+    force: S.ticks[S.ticks.length - 1].tool_force_N.map((f) => f.toFixed(3)) }));
+  check(now.meta.startsWith(`tick ${now.tick},`) && /what the system believes now/.test(now.meta),
+    `the live context is labelled with the current tick: ${now.meta}`);
+  check(now.text.includes(`visibility ${now.visibility}%`) && now.text.includes(`tool force ${now.force[0]} N`)
+    && /holding block/.test(now.text), `the live context in words: ${now.text.slice(0, 160)}…`);
+  check(/^At the last planning call/.test(now.planned), `the planning call's context is labelled apart: ${now.planned}`);
+  const heldState = await (await fetch(`${api}api/state`)).json();
+  check(heldState.wall_s > 0.5, `/api/state's wall_s counts the episode's wall time (${heldState.wall_s.toFixed(2)} s)`);
+  // A fixed colour scale stays put whatever the displacement.
+  await page.$eval('#scale-mm', (e) => { e.value = '40'; });
+  await page.click('#scale-fixed');
+  await until('the fixed scale', () => page.$eval('#ramp-max', (e) => e.textContent === '40 mm'));
+  check(true, 'the displacement colour scale fixed at 40 mm');
+  // The layout at 1280 x 650: the charts below the 3-D view, nothing outside the window.
+  await page.setViewport({ width: 1280, height: 650 });
+  await sleep(500);
+  const layout = await page.evaluate(() => {
+    const r = (id) => document.getElementById(id).getBoundingClientRect();
+    const view = r('view'), charts = r('charts'), side = r('side');
+    return { viewBottom: view.bottom, viewHeight: view.height, chartsTop: charts.top, chartsBottom: charts.bottom,
+      sideRight: side.right, width: innerWidth, height: innerHeight };
+  });
+  check(layout.chartsTop >= layout.viewBottom && layout.chartsBottom <= layout.height && layout.viewHeight >= 200
+    && layout.sideRight <= layout.width,
+  `1280 × 650: the 3-D view (${Math.round(layout.viewHeight)} px high, bottom ${Math.round(layout.viewBottom)}) clear of the charts (${Math.round(layout.chartsTop)}–${Math.round(layout.chartsBottom)})`);
+  await page.setViewport({ width: 1600, height: 1000 });
+  await sleep(300);
   const readOnly = await fetch(`${api}api/control`, { method: 'POST', body: '{"command":"resume"}' });
   check(readOnly.status === 403, `a control request without the token is refused (${readOnly.status})`);
   await sleep(300);
@@ -179,6 +217,9 @@ try {
   await until('the end of the episode', () => page.$eval('#status', (e) => /^ENDED/.test(e.textContent)));
   const status = await page.$eval('#status', (e) => e.textContent);
   check(/aborted by the supervisor/.test(status), `the page says: ${status}`);
+  await until('the end banner', () => page.$eval('#end-banner', (e) => !e.hidden));
+  const banner = await page.$eval('#end-banner', (e) => e.textContent);
+  check(/EPISODE ENDED/.test(banner) && /aborted by the supervisor/.test(banner), `the end banner: ${banner}`);
   const { code } = await run.exited;
   const result = JSON.parse(run.out.trim().split('\n').pop());
   check(code === 3 && result.end_reason === 'aborted by the supervisor', `fras exited ${code}: ${result.end_reason}`);
@@ -196,6 +237,14 @@ try {
   await page.click('#btn-replay');
   await until('the replay playing', () => page.evaluate(() => S.view > 5));
   check(true, 'the replay plays under its time slider');
+  const replayApi = replayUrl.replace(/\?token=.*/, '');
+  const replayState = await (await fetch(`${replayApi}api/state`)).json();
+  check(Math.abs(replayState.wall_s - result.wall_s) < 1e-6, `a replay's /api/state wall_s is the record's (${replayState.wall_s})`);
+  await page.goto(`${replayUrl}&tick=40`, { waitUntil: 'load' });
+  await until('the replay at tick 40', () => page.evaluate(() => !document.getElementById('replay').hidden));
+  const opened = await page.evaluate(() => ({ tick: S.ticks[S.view].tick, shown: document.getElementById('tick').textContent }));
+  await until('the tick shown', () => page.$eval('#tick', (e) => e.textContent === '40'));
+  check(opened.tick === 40, `?tick=40 opens the replay at tick ${opened.tick}`);
   replay.kill('SIGINT');
   const stopped = await replay.exited;
   check(stopped.code === 0, `fras monitor stops cleanly on Ctrl-C (exit ${stopped.code})`);

@@ -68,6 +68,11 @@ TEST(Monitor, AbortStopsTheNextTickAndLaterCommandsConflict) {
   framework::EpisodeResult result;
   result.end_reason = "aborted by the supervisor";
   monitor.on_end(result);
+  // The wall time counts from the start and stops at the end.
+  const double wall_at_end = nlohmann::json::parse(monitor.state_json())["wall_s"];
+  EXPECT_GT(wall_at_end, 0.0);
+  std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(nlohmann::json::parse(monitor.state_json())["wall_s"], wall_at_end);
   const CommandResult after = monitor.command("resume");
   EXPECT_EQ(after.status, 409);
   EXPECT_NE(after.message.find("aborted by the supervisor"), std::string::npos);
@@ -147,10 +152,11 @@ TEST(Monitor, ReplayServesTheRecordAndRefusesControl) {
       R"j({"type":"mesh","vertices_mm":[0,0,5,1,0,5,0,1,5],"triangles":[0,1,2],"quantum_mm":0.01,"surface":"AAAA"})j",
       R"j({"type":"plan","t_s":0,"trigger":"initial plan","context_text":"hidden","actions":[],"explanation":[]})j",
       R"j({"type":"tick","tick":7,"t_s":0.35,"tool_force_N":[0.3,0],"visibility":0.5,"action":"pull(psm1)"})j",
-      R"j({"type":"end","result":{"end_reason":"ROI exposed"}})j"};
+      R"j({"type":"end","result":{"end_reason":"ROI exposed","wall_s":2.5}})j"};
   const auto monitor = Monitor::replay(lines);
   const nlohmann::json s = state(*monitor);
   EXPECT_EQ(s["mode"], "replay");
+  EXPECT_EQ(s["wall_s"], 2.5) << "a replay reports the recorded episode's wall time";
   EXPECT_EQ(s["tick"], 7);
   EXPECT_EQ(s["end_reason"], "ROI exposed");
   EXPECT_EQ(nlohmann::json::parse(monitor->mesh_json())["triangles"].size(), 3u);
