@@ -94,7 +94,7 @@ try {
 
   // 1. A held episode.
   const run = startFras(['run', '--scenario', 'standard', '--seed', '1', '--quiet', '--json', '--monitor', '0',
-    '--start-paused', '--pace', '1', '--record', record]);
+    '--start-paused', '--pace', '0.5', '--record', record]);
   children.push(run);
   const url = await run.url;
   check(/^http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}$/.test(url), `monitor line: ${url}`);
