@@ -8,7 +8,7 @@ function(fras_add_bench name)
   target_compile_definitions(${name} PRIVATE FRAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
-foreach(module sim reasoner prediction framework)
+foreach(module sim reasoner prediction framework ros)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

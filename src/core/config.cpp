@@ -318,6 +318,9 @@ void add_safety_fields(std::vector<Field>& f) {
   f.push_back(number_field("faults.deadline_miss", FRAS_MEMBER(faults.deadline_miss), 0, 1));
   f.push_back(number_field("faults.fe_nonconvergence", FRAS_MEMBER(faults.fe_nonconvergence), 0, 1));
   f.push_back(number_field("faults.arm_fault", FRAS_MEMBER(faults.arm_fault), 0, 1));
+  f.push_back(number_field("faults.link_drop", FRAS_MEMBER(faults.link_drop), 0, 1));
+  f.push_back(number_field("faults.link_delay_s", FRAS_MEMBER(faults.link_delay_s), 0, 10));
+  f.push_back(number_field("faults.link_freeze", FRAS_MEMBER(faults.link_freeze), 0, 1));
 }
 
 /// A list of three numbers (a tissue-frame vector).

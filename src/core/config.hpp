@@ -211,6 +211,11 @@ struct FaultConfig {
   double deadline_miss = 0.0;      ///< probability that a reasoner call misses its deadline
   double fe_nonconvergence = 0.0;  ///< probability per tick that the FE solve fails
   double arm_fault = 0.0;          ///< probability per tick that a PSM goes to CRTK FAULT
+  // The robot link (robot.backend ros only; the in-process arms have no link):
+  double link_drop = 0.0;     ///< probability that a reading (measured_cp, jaw/measured_js) is lost
+  double link_delay_s = 0.0;  ///< every reading arrives this late, s
+  double link_freeze =
+      0.0;  ///< probability per tick that an arm's readings freeze (keep coming, stop changing)
 };
 
 /// Where the arms are: fras's own simulated PSMs in process, or arms behind ROS 1 (src/ros).

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -23,7 +24,8 @@ Eigen::Isometry3d nan_pose() {
 
 }  // namespace
 
-RosArm::RosArm(std::string name, std::string ros_namespace, robot::ArmModel model, wire::Queue& queue)
+RosArm::RosArm(std::string name, std::string ros_namespace, robot::ArmModel model, wire::Queue& queue,
+               const FaultConfig& link_faults, std::uint64_t seed)
     : name_(std::move(name)),
       namespace_(std::move(ros_namespace)),
       model_(std::move(model)),
@@ -32,12 +34,17 @@ RosArm::RosArm(std::string name, std::string ros_namespace, robot::ArmModel mode
       measured_js_{{}, std::vector<double>(robot::kPsmJoints, kNaN), {}},
       jaw_measured_{{"jaw"}, {kNaN}, {0.0}},
       jaw_setpoint_{{"jaw"}, {kNaN}, {0.0}},
+      link_faults_(link_faults),
+      rng_(seed),
       client_(namespace_, queue, readings()) {}
 
 wire::ArmReadings RosArm::readings() {
   wire::ArmReadings r;
   r.operating_state = [this](const wire::OperatingState& m) { on_state(m); };
-  r.measured_cp = [this](const wire::Pose& m) { on_measured_cp(m); };
+  r.measured_cp = [this](const wire::Pose& m) {
+    link_ms_.push_back(1e3 * (wire::now_s() - m.header.stamp_s));
+    deliver([this, m] { on_measured_cp(m); });
+  };
   r.setpoint_cp = [this](const wire::Pose& m) { on_setpoint_cp(m); };
   r.measured_js = [this](const wire::Joints& m) {
     on_joints(m, measured_js_, robot::kPsmJoints, "measured_js");
@@ -46,9 +53,11 @@ wire::ArmReadings RosArm::readings() {
     on_joints(m, setpoint_js_, robot::kPsmJoints, "setpoint_js");
   };
   r.jaw_measured_js = [this](const wire::Joints& m) {
-    if (!on_joints(m, jaw_measured_, 1, "jaw/measured_js")) return;
-    jaw_measured_stamp_ = m.header.stamp_s;
-    fresh_jaw_ = true;
+    deliver([this, m] {
+      if (!on_joints(m, jaw_measured_, 1, "jaw/measured_js")) return;
+      jaw_measured_stamp_ = m.header.stamp_s;
+      fresh_jaw_ = true;
+    });
   };
   r.jaw_setpoint_js = [this](const wire::Joints& m) {
     if (!on_joints(m, jaw_setpoint_, 1, "jaw/setpoint_js")) return;
@@ -60,6 +69,26 @@ wire::ArmReadings RosArm::readings() {
   };
   r.error = [this](const std::string& m) { last_error_ = m; };
   return r;
+}
+
+void RosArm::deliver(std::function<void()> apply) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  if (link_faults_.link_drop > 0.0 && uniform(rng_) < link_faults_.link_drop) return;
+  if (link_faults_.link_delay_s > 0.0) {
+    delayed_.emplace_back(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(link_faults_.link_delay_s)),
+                          std::move(apply));
+    return;
+  }
+  apply();
+}
+
+void RosArm::pump() {
+  while (!delayed_.empty() && delayed_.front().first <= Clock::now()) {
+    std::function<void()> apply = std::move(delayed_.front().second);
+    delayed_.pop_front();
+    apply();
+  }
 }
 
 robot::OperatingState RosArm::operating_state() const {
@@ -115,6 +144,7 @@ robot::CommandResult RosArm::pose_command(const Eigen::Isometry3d& pose, bool se
   }
   if (servo) {
     client_.servo_cp(to_wire(in_base));
+    servo_sent_at_ = Clock::now();
     commanded_tip_base_mm_ = in_base.translation();
     commanded_tip_mm_ = pose.translation();
     cp_echo_pending_ = true;
@@ -190,7 +220,8 @@ void RosArm::on_measured_cp(const wire::Pose& msg) {
     measured_cp_ = nan_pose();
     return;
   }
-  measured_cp_ = model_.base_in_tissue * *pose;
+  // A frozen link (faults.link_freeze) keeps delivering, but the pose stops changing.
+  if (!frozen_) measured_cp_ = model_.base_in_tissue * *pose;
   measured_cp_at_ = Clock::now();
   measured_cp_stamp_ = msg.header.stamp_s;
   fresh_cp_ = true;
@@ -229,6 +260,8 @@ bool RosArm::on_joints(const wire::Joints& msg, robot::JointState& into, std::si
 }
 
 void RosArm::mark_tick() {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  if (link_faults_.link_freeze > 0.0 && !frozen_ && uniform(rng_) < link_faults_.link_freeze) frozen_ = true;
   if (measured_cp_at_)
     reading_age_s_ = std::chrono::duration<double>(Clock::now() - *measured_cp_at_).count();
   fresh_cp_ = fresh_jaw_ = false;

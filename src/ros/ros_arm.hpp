@@ -5,12 +5,17 @@
 /// caller's thread, from the pair's callback queue (wire::Queue::poll), so no state is shared
 /// with roscpp's threads.
 
+#include "core/config.hpp"
 #include "robot/arm_pair.hpp"
 #include "ros/wire.hpp"
 
 #include <chrono>
+#include <cstdint>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <random>
 #include <string>
 
 namespace fras::ros {
@@ -20,7 +25,9 @@ using Clock = std::chrono::steady_clock;
 class RosArm final : public robot::CrtkArm {
  public:
   /// @param name the arm's fras name ("psm1"); @param ros_namespace its dVRK namespace ("/PSM1").
-  RosArm(std::string name, std::string ros_namespace, robot::ArmModel model, wire::Queue& queue);
+  /// @param link_faults faults.link_* (dropped, delayed, frozen readings), drawn from `seed`.
+  RosArm(std::string name, std::string ros_namespace, robot::ArmModel model, wire::Queue& queue,
+         const FaultConfig& link_faults = {}, std::uint64_t seed = 1);
   RosArm(const RosArm&) = delete;
   RosArm& operator=(const RosArm&) = delete;
 
@@ -67,10 +74,16 @@ class RosArm final : public robot::CrtkArm {
   /// The tick's readings are taken: their age is kept for health(), and readings that arrived
   /// before now no longer count for tick_complete().
   void mark_tick();
+  /// Applies the delayed readings that are due (faults.link_delay_s).
+  void pump();
   /// The safe stop's hold: hold sent, FAULT reported from now on, every motion refused.
   void fault(const std::string& reason);
   const std::string& fault_reason() const { return fault_reason_; }
   robot::LinkHealth health() const;
+  /// When the last servo_cp left (nothing before the first).
+  const std::optional<Clock::time_point>& servo_sent_at() const { return servo_sent_at_; }
+  /// One-way link latency of each measured_cp, arm stamp to arrival, ms (the benchmark's).
+  const std::vector<double>& link_ms() const { return link_ms_; }
   /// The last message on the arm's error topic ("" if none).
   const std::string& last_error() const { return last_error_; }
 
@@ -88,6 +101,8 @@ class RosArm final : public robot::CrtkArm {
   };
 
   wire::ArmReadings readings();
+  /// A reading through the injected link faults: dropped, or applied now or when due.
+  void deliver(std::function<void()> apply);
   robot::CommandResult state_command(const std::string& command);
   robot::CommandResult check_motion() const;
   robot::CommandResult pose_command(const Eigen::Isometry3d& pose, bool servo);
@@ -125,6 +140,12 @@ class RosArm final : public robot::CrtkArm {
   bool cp_echo_pending_ = false, jaw_echo_pending_ = false;
   double cp_echo_stamp_ = 0.0, jaw_echo_stamp_ = 0.0;
   bool fresh_cp_ = false, fresh_jaw_ = false;
+  std::optional<Clock::time_point> servo_sent_at_;
+  std::vector<double> link_ms_;
+  FaultConfig link_faults_;
+  std::mt19937_64 rng_;
+  bool frozen_ = false;
+  std::deque<std::pair<Clock::time_point, std::function<void()>>> delayed_;
   Jaw jaw_{*this};
   wire::ArmClient client_;  ///< last: its callbacks reach the members above
 };

@@ -35,6 +35,12 @@ class RosArmPair final : public robot::ArmPair {
   std::optional<robot::LinkHealth> link_health(Arm a) const override {
     return arms_[static_cast<std::size_t>(arm_index(a))]->health();
   }
+  LinkTimings timings() const {
+    LinkTimings t{reading_to_command_ms_, {}};
+    for (const auto& arm : arms_)
+      t.link_ms.insert(t.link_ms.end(), arm->link_ms().begin(), arm->link_ms().end());
+    return t;
+  }
 
  private:
   RosArm& ros_arm(Arm a) { return *arms_[static_cast<std::size_t>(arm_index(a))]; }
@@ -49,6 +55,8 @@ class RosArmPair final : public robot::ArmPair {
   wire::Queue queue_;
   std::array<std::unique_ptr<RosArm>, 2> arms_;
   std::optional<Clock::time_point> deadline_;  ///< end of the current control tick, wall clock
+  std::optional<Clock::time_point> ready_at_;  ///< when the last tick's readings were all in
+  std::vector<double> reading_to_command_ms_;
 };
 
 RosArmPair::RosArmPair(const Config& config)
@@ -56,7 +64,8 @@ RosArmPair::RosArmPair(const Config& config)
   start_node("fras", robot_.connect_timeout_s);
   for (Arm a : kArms) {
     const auto i = static_cast<std::size_t>(arm_index(a));
-    arms_[i] = std::make_unique<RosArm>(arm_name(a), robot_.arms[i].ros_namespace, models_[i], queue_);
+    arms_[i] = std::make_unique<RosArm>(arm_name(a), robot_.arms[i].ros_namespace, models_[i], queue_,
+                                        config.faults, config.seed * 2 + i);
   }
   wait_ready(
       "connected (an operating_state and a peer on every topic)",
@@ -90,6 +99,7 @@ bool RosArmPair::poll_until(const std::function<bool()>& done, double timeout_s)
     const double left = Seconds(deadline - Clock::now()).count();
     if (left <= 0.0) return done();
     queue_.poll(std::min(left, 0.01));
+    for (auto& arm : arms_) arm->pump();
   }
   return true;
 }
@@ -135,6 +145,13 @@ void RosArmPair::advance(double tick_s) {
   // that overran starts the count again instead of hurrying the next ones).
   const auto tick = std::chrono::duration_cast<Clock::duration>(Seconds(tick_s));
   const Clock::time_point now = Clock::now();
+  if (ready_at_) {
+    for (const auto& arm : arms_) {
+      if (arm->servo_sent_at() && *arm->servo_sent_at() > *ready_at_)
+        reading_to_command_ms_.push_back(
+            std::chrono::duration<double, std::milli>(*arm->servo_sent_at() - *ready_at_).count());
+    }
+  }
   deadline_ = (!deadline_ || now > *deadline_ + tick) ? now + tick : *deadline_ + tick;
   poll_until([] { return false; }, Seconds(*deadline_ - Clock::now()).count());
   // Then the arms' readings of this tick's commands; an arm that does not answer within
@@ -148,6 +165,11 @@ void RosArmPair::advance(double tick_s) {
 
 std::unique_ptr<robot::ArmPair> connect_arms(const Config& config) {
   return std::make_unique<RosArmPair>(config);
+}
+
+std::optional<LinkTimings> link_timings(const robot::ArmPair& arms) {
+  if (const auto* ros_arms = dynamic_cast<const RosArmPair*>(&arms)) return ros_arms->timings();
+  return std::nullopt;
 }
 
 }  // namespace fras::ros

@@ -8,6 +8,8 @@
 #include "robot/arm_pair.hpp"
 
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace fras::ros {
 
@@ -21,5 +23,16 @@ namespace fras::ros {
 ///         pose within robot.ready_timeout_s (naming the arm and its last state); fras has then
 ///         commanded no motion.
 std::unique_ptr<robot::ArmPair> connect_arms(const Config& config);
+
+/// What the link measured over an episode (bench/ros): per control tick, the wall time from the
+/// arms' readings being in (the last measured_cp the tick waited for) to the next servo_cp
+/// leaving, FE tick and the loop's work included; per measured_cp, the one-way latency from the
+/// arm's stamp to its arrival.
+struct LinkTimings {
+  std::vector<double> reading_to_command_ms;
+  std::vector<double> link_ms;
+};
+/// The timings of a pair made by connect_arms (nothing for another ArmPair).
+std::optional<LinkTimings> link_timings(const robot::ArmPair& arms);
 
 }  // namespace fras::ros

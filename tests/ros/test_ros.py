@@ -111,7 +111,7 @@ def plan_lines(trace):
 # ---- the episode over ROS is the in-process episode --------------------------------------------
 
 @pytest.mark.parametrize("scenario,seed", [("standard", 3), ("standard", 8), ("ignore_aps", 5),
-                                           ("nolimit", 2)])
+                                           ("ignore_aps", 35), ("nolimit", 2)])
 def test_episode_over_ros_matches_in_process(two_psms, scenario, seed):
     args = ("run", "--scenario", scenario, "--seed", str(seed), "--quiet", "--json")
     local = fras(two_psms, *args)
@@ -272,3 +272,22 @@ def test_arm_disabled_mid_episode_is_a_safe_stop_naming_its_state(two_psms):
     result = json.loads(out.splitlines()[-1])
     assert run.returncode == 3, err
     assert result["safety_hazard"] == "arm_state" and "DISABLED" in result["end_reason"], result["end_reason"]
+
+
+# ---- a small fault campaign over the link --------------------------------------------------------
+
+@pytest.mark.parametrize("fault,expected", [
+    ("faults.link_drop=0.5", None),  # many readings lost: the loop goes on, or stops safely
+    # every reading 0.3 s late: older than robot.stale_s, or lagging its command by more than robot.tracking_mm
+    ("faults.link_delay_s=0.3", ("link_stale", "tracking_error")),
+    ("faults.link_freeze=0.05", None),  # readings stop changing: tracking error, or nothing moved
+])
+def test_link_faults_end_without_safety_violations(two_psms, fault, expected):
+    for seed in (1, 2):
+        result = fras(two_psms, "run", "--robot", "ros", "--seed", str(seed), "--quiet", "--json", "--set", fault)
+        episode = json.loads(result.stdout.splitlines()[-1])
+        assert result.returncode in (0, 3), result.stderr
+        assert episode["safety_violations"] == 0
+        assert episode["visible"] or episode["safe_stop"], episode["end_reason"]
+        if expected:
+            assert episode["safety_hazard"] in expected, episode["end_reason"]
