@@ -42,7 +42,7 @@ wire::ArmReadings RosArm::readings() {
   wire::ArmReadings r;
   r.operating_state = [this](const wire::OperatingState& m) { on_state(m); };
   r.measured_cp = [this](const wire::Pose& m) {
-    link_ms_.push_back(1e3 * (wire::now_s() - m.header.stamp_s));
+    if (measure_link_) link_ms_.push_back(1e3 * (wire::now_s() - m.header.stamp_s));
     deliver([this, m] { on_measured_cp(m); });
   };
   r.setpoint_cp = [this](const wire::Pose& m) { on_setpoint_cp(m); };

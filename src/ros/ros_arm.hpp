@@ -84,6 +84,8 @@ class RosArm final : public robot::CrtkArm {
   const std::optional<Clock::time_point>& servo_sent_at() const { return servo_sent_at_; }
   /// One-way link latency of each measured_cp, arm stamp to arrival, ms (the benchmark's).
   const std::vector<double>& link_ms() const { return link_ms_; }
+  /// Whether arriving readings count for link_ms() (only while the pair is listening).
+  void measure_link(bool on) { measure_link_ = on; }
   /// The last message on the arm's error topic ("" if none).
   const std::string& last_error() const { return last_error_; }
 
@@ -142,6 +144,7 @@ class RosArm final : public robot::CrtkArm {
   bool fresh_cp_ = false, fresh_jaw_ = false;
   std::optional<Clock::time_point> servo_sent_at_;
   std::vector<double> link_ms_;
+  bool measure_link_ = false;
   FaultConfig link_faults_;
   std::mt19937_64 rng_;
   bool frozen_ = false;

@@ -153,12 +153,20 @@ void RosArmPair::advance(double tick_s) {
     }
   }
   deadline_ = (!deadline_ || now > *deadline_ + tick) ? now + tick : *deadline_ + tick;
+  // The readings that queued while the loop worked are taken first; the link's latency is
+  // measured only on those that arrive while the pair listens.
+  queue_.poll(0.0);
+  for (auto& arm : arms_) arm->measure_link(true);
   poll_until([] { return false; }, Seconds(*deadline_ - Clock::now()).count());
   // Then the arms' readings of this tick's commands; an arm that does not answer within
   // robot.reading_timeout_s keeps its last reading, which the safety monitor finds stale.
   poll_until([this] { return arms_[0]->tick_complete() && arms_[1]->tick_complete(); },
              robot_.reading_timeout_s);
-  for (auto& arm : arms_) arm->mark_tick();
+  ready_at_ = Clock::now();
+  for (auto& arm : arms_) {
+    arm->measure_link(false);
+    arm->mark_tick();
+  }
 }
 
 }  // namespace
