@@ -2,7 +2,8 @@
 # Reproduces the paper's §IV with fras (EXPERIMENTS.md): for each profile (configs/paper.yaml, the
 # paper's strategy; configs/robust.yaml, fras's own) 100 episodes each of standard, ignore_aps and
 # nolimit at N = 7, ε = 0.5 N, δ = 70% on the same seeds (1–100), Table I with `fras plan-bench` for
-# both encodings, and the figures (gnuplot PNGs) made from the JSON.
+# both encodings, the strategies table (paper, robust, predictive and the oracle) and the figures
+# (gnuplot PNGs) made from the JSON.
 # Usage: bash scripts/reproduce.sh [OUT_DIR]   (default out/reproduce, one folder per profile;
 # figures in docs/figures). FRAS_PROFILES="paper robust" chooses the profiles.
 set -euo pipefail
@@ -35,6 +36,21 @@ for profile in $profiles; do
       --episodes "$episodes" --seed0 1 --jobs "$jobs" --out "$out/$profile/episodes_$scenario.jsonl" --json
   done
 done
+# The strategies table (EXPERIMENTS.md, first table): the paper's strategy, fras's robust one and the
+# predictive one on the paper's environments (the ROI anywhere) and the robust ones (10 mm clear of
+# the APs), standard scenario, and the oracle of the physical limit on the first FRAS_ORACLE_EPISODES
+# seeds (on the episode's own mesh it costs minutes per environment: BENCHMARKS.md).
+mkdir -p "$out/strategies"
+for env in 0 10; do
+  for profile in paper robust predictive; do
+    timed "strategies/${profile}_env$env" "$fras" campaign --config "configs/$profile.yaml" --scenario standard \
+      --episodes "$episodes" --seed0 1 --jobs "$jobs" --out "$out/strategies/${profile}_env$env.jsonl" --json \
+      --set roi.attachment_clearance_mm=$env
+  done
+  "$fras" oracle --config configs/paper.yaml --episodes "${FRAS_ORACLE_EPISODES:-5}" --seed0 1 --jobs "$jobs" --json \
+    --set roi.attachment_clearance_mm=$env > "$out/strategies/oracle_env$env.json"
+done
+python3 scripts/strategies_table.py "$out" | tee "$out/strategies/table.md"
 timed plan_bench_fras "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" --encoding fras --json
 # The paper's encoding on its own decision problem (objective paper); a 10 x 10 plan takes seconds,
 # so the default 1 s deadline would cut it.

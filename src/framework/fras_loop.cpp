@@ -55,12 +55,7 @@ Episode::Episode(const Config& config, const EpisodeOptions& options)
   if (!options.vtk_dir.empty()) vtk_ = std::make_unique<sim::VtkSeriesWriter>(options.vtk_dir);
   if (options.observer) observer_ = options.observer;
   if (options.control) control_ = options.control;
-  if (config_.reasoner.strategy == Strategy::predictive) {
-    std::vector<sim::AttachmentDisc> discs;
-    for (const AttachmentPatch& p : environment_.attachments) discs.push_back({p.centre_mm, p.radius_mm});
-    lookahead_ = std::make_unique<prediction::Lookahead>(
-        prediction::make_lookahead_world(config_, std::move(discs), environment_.roi_mm, false));
-  }
+  if (config_.reasoner.strategy == Strategy::predictive) make_lookahead();
   observer_->on_start(config_, options_.scenario, environment_, world_.tissue().mesh().node_count(),
                       world_.tissue().mesh().tet_count());
 }
@@ -125,6 +120,26 @@ RobotState Episode::observed_robot() const {
   return robot;
 }
 
+void Episode::make_lookahead() {
+  std::vector<sim::AttachmentDisc> discs;
+  for (const AttachmentPatch& p : environment_.attachments) discs.push_back({p.centre_mm, p.radius_mm});
+  lookahead_ = std::make_unique<prediction::Lookahead>(
+      prediction::make_lookahead_world(config_, std::move(discs), environment_.roi_mm, false));
+}
+
+prediction::Outcome Episode::predict(BlockId block, PullTrajectory trajectory) {
+  const Context context = sense();
+  if (block.i < 1 || block.j < 1 || block.i > context.grid || block.j > context.grid)
+    throw InputError(fmt::format("predict: block {} outside the {} × {} grid", block_label(block),
+                                 context.grid, context.grid));
+  const BlockFacts& facts = context.block(block);
+  if (!facts.reachable_by)
+    throw InputError(
+        fmt::format("predict: no arm reaches block {}: {}", block_label(block), facts.unreachable_reason));
+  if (!lookahead_) make_lookahead();
+  return prediction::simulate_candidate(lookahead_->world(), {*facts.reachable_by, block, trajectory}, false);
+}
+
 void Episode::add_predictions(Context& context) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<BlockId> ranked = ranked_grasp_points(reasoner_, context, config_.reasoner.lookahead_k);
@@ -148,7 +163,8 @@ void Episode::check_prediction(const Action& pull, const Context& after) {
 
 Plan Episode::plan(const std::string& trigger) {
   last_context_ = sense();
-  if (lookahead_ && needs_lookahead(last_context_)) add_predictions(last_context_);
+  if (config_.reasoner.strategy == Strategy::predictive && needs_lookahead(last_context_))
+    add_predictions(last_context_);
   deadline_missed_ = faults_.deadline_missed();
   Plan plan;
   if (deadline_missed_) {

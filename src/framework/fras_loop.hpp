@@ -94,6 +94,13 @@ class Episode {
   /// Ends the episode: final visibility, timings, observers' on_end. Call once.
   EpisodeResult finish(const std::string& end_reason);
 
+  /// The look-ahead's prediction for grasping `block` and pulling it along `trajectory` from rest
+  /// (prediction/candidate.hpp), on the predictive strategy's look-ahead mesh and tick (those of
+  /// reasoner.lookahead_*, the episode's own where unset), with the arm situation awareness
+  /// assigns the block. For comparing a policy with the predictive strategy and the oracle.
+  /// @throws InputError for a block outside the grid or one no arm can reach.
+  prediction::Outcome predict(BlockId block, PullTrajectory trajectory);
+
   bool aborted() const { return aborted_; }
   /// Why the safety monitor stopped the episode ("" while it has not).
   const std::string& safe_stop_reason() const { return safe_stop_; }
@@ -110,6 +117,7 @@ class Episode {
   /// The predictive strategy: the look-ahead's predictions of the k best grasp points join the
   /// context (framework/predictive.hpp), when the decision commits a new grasp.
   void add_predictions(Context& context);
+  void make_lookahead();
   /// After a pull the look-ahead predicted: what it predicted against what happened.
   void check_prediction(const Action& pull, const Context& after);
   /// The world's observation and robot state as the loop sees them: the fault injector's readings.

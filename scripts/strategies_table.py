@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""The strategies table of EXPERIMENTS.md from the campaign and oracle outputs of reproduce.sh.
+
+Usage: strategies_table.py OUT_DIR
+Reads OUT_DIR/strategies/{paper,robust,predictive}_env{0,10}.jsonl (one episode per line, `fras
+campaign --out`) and OUT_DIR/strategies/oracle_env{0,10}.json (`fras oracle --episodes K --json`,
+last line) where present, and prints one markdown table: per strategy and environment set, success,
+visibility mean ± std, episodes with a lateral re-plan (B) and a re-grasp (C), max tool force (mean,
+peak), decision time (the plan's median, the look-ahead's median and max), the prediction's error (mean absolute,
+visibility points and N), and the oracle's limits on the seeds it ran.
+"""
+import json
+import statistics
+import sys
+from pathlib import Path
+
+ENVS = {0: "paper's environments (ROI anywhere)", 10: "robust environments (ROI 10 mm clear)"}
+
+
+def episodes(path):
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def mean_std(values):
+    if not values:
+        return float("nan"), float("nan")
+    return statistics.mean(values), statistics.stdev(values) if len(values) > 1 else 0.0
+
+
+def strategy_row(name, env, rows):
+    vis = [100 * r["visibility"] for r in rows]
+    m, s = mean_std(vis)
+    b = sum(any(p["kind"] == "lateral" for p in r["replans"]) for r in rows)
+    c = sum(any(p["kind"] == "regrasp" for p in r["replans"]) for r in rows)
+    replans = sum(len(r["replans"]) for r in rows)
+    forces = [r["max_tool_force_N"] for r in rows]
+    plans = [ms for r in rows for ms in r["plan_ms"]]
+    looks = [ms for r in rows for ms in r.get("lookahead_ms", [])]
+    decision = f"plan {statistics.median(plans):.1f} ms"
+    if looks:
+        decision += f"; look-ahead {statistics.median(looks):.0f} / {max(looks):.0f} ms"
+    checks = [c for r in rows for c in r.get("prediction_checks", [])]
+    if checks:
+        vis_err = statistics.mean(abs(c["predicted_visibility"] - c["executed_visibility"]) * 100 for c in checks)
+        f_err = statistics.mean(abs(c["predicted_force_N"] - c["executed_force_N"]) for c in checks)
+        err = f"{vis_err:.1f} pts / {f_err:.3f} N (n = {len(checks)})"
+    else:
+        err = "–"
+    success = 100 * sum(r["visible"] for r in rows) / len(rows)
+    return (f"| {name} | {ENVS[env]} | {len(rows)} | {success:.0f} % | {m:.1f} % ± {s:.1f} % | {b} / {c} ({replans}) | "
+            f"{statistics.mean(forces):.2f} / {max(forces):.2f} N | "
+            f"{decision} | {err} |")
+
+
+def oracle_row(env, path):
+    text = [line for line in path.read_text().splitlines() if line.startswith("{")]
+    summary = json.loads(text[-1])
+    per = summary["per_environment"]
+    under = [100 * e["best_under_limit"] for e in per]
+    anyf = [100 * e["best_any"] for e in per]
+    mu, su = mean_std(under)
+    ma, sa = mean_std(anyf)
+    exposable = 100 * sum(e["exposable_under_limit"] for e in per) / len(per)
+    seeds = f"{per[0]['seed']}–{per[-1]['seed']}"
+    return (f"| oracle, under ε (at any force) | {ENVS[env]} | {len(per)} (seeds {seeds}) | {exposable:.0f} % exposable | "
+            f"{mu:.1f} % ± {su:.1f} % ({ma:.1f} % ± {sa:.1f} %) | – | – | "
+            f"{summary['wall_s_mean']:.0f} s per environment | – |")
+
+
+def main():
+    out = Path(sys.argv[1]) / "strategies"
+    print("| strategy | environments | episodes | success | visibility mean ± std | re-plans B / C (all) | "
+          "max tool force mean / peak | decision (median; look-ahead median / max) | prediction error (visibility, force) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for env in ENVS:
+        for name in ("paper", "robust", "predictive"):
+            path = out / f"{name}_env{env}.jsonl"
+            if path.exists():
+                print(strategy_row(f"`configs/{name}.yaml`", env, episodes(path)))
+        oracle = out / f"oracle_env{env}.json"
+        if oracle.exists():
+            print(oracle_row(env, oracle))
+
+
+if __name__ == "__main__":
+    main()

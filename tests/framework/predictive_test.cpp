@@ -1,0 +1,61 @@
+// The predictive strategy (configs/predictive.yaml, asp/predictive.lp) and the oracle end to end.
+// The suite whose name ends in Slow runs in the Release pass only.
+
+#include "framework/fras_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/config.hpp"
+#include "core/errors.hpp"
+#include "experiments/oracle.hpp"
+
+namespace fras::framework {
+namespace {
+
+EpisodeResult run_profile(const std::string& profile, std::uint64_t seed,
+                          const std::vector<std::string>& overrides) {
+  Config config = load_config(FRAS_SOURCE_DIR "/configs/" + profile + ".yaml", overrides);
+  config.solver.threads = 1;
+  EpisodeOptions options;
+  options.seed = seed;
+  return run_episode(config, options);
+}
+
+// The oracle's limit under ε is at least what each strategy reaches, on a coarse mesh and tick so
+// that the whole family of candidates stays cheap (the same mesh and tick for the episodes).
+TEST(PredictiveSlow, TheOraclesLimitIsAtLeastEveryStrategysResult) {
+  const std::vector<std::string> coarse{"tissue.element_mm=10", "motion.tick_s=0.25"};
+  for (std::uint64_t seed : {1u, 2u}) {
+    Config config = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml", coarse);
+    const experiments::OracleEnvironment oracle = experiments::oracle_environment(config, seed, 2);
+    for (const std::string profile : {"paper", "predictive"}) {
+      std::vector<std::string> overrides = coarse;
+      overrides.emplace_back("reasoner.lookahead_element_mm=10");
+      const EpisodeResult r = run_profile(profile, seed, overrides);
+      EXPECT_GE(oracle.result.best_under_limit + 1e-9, r.visibility) << profile << " seed " << seed;
+    }
+  }
+}
+
+TEST(EpisodePredict, PredictsACandidateAndRefusesABlockOutsideTheGrid) {
+  Config config = load_config(FRAS_SOURCE_DIR "/configs/robust.yaml",
+                              {"reasoner.lookahead_element_mm=10", "reasoner.lookahead_tick_s=0.25"});
+  config.solver.threads = 1;
+  EpisodeOptions options;
+  options.seed = 3;
+  Episode episode(config, options);
+  const prediction::Outcome o = episode.predict(BlockId{4, 4}, PullTrajectory::tilt20);
+  EXPECT_TRUE(o.error.empty()) << o.error;
+  EXPECT_GE(o.visibility, 0.0);
+  EXPECT_LE(o.visibility, 1.0);
+  EXPECT_GT(o.ticks, 0);
+  EXPECT_EQ(o.candidate.trajectory, PullTrajectory::tilt20);
+  EXPECT_THROW(episode.predict(BlockId{0, 4}, PullTrajectory::vertical), InputError);
+  // Asking for a prediction does not make the paper's strategy predictive.
+  const Plan plan = episode.plan("initial plan");
+  EXPECT_TRUE(episode.finish("test").lookahead_ms.empty());
+  EXPECT_EQ(plan.status, PlanStatus::found);
+}
+
+}  // namespace
+}  // namespace fras::framework
