@@ -55,6 +55,7 @@ std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64
   if (mpi && mpi->enabled()) lines = mpi->gather(lines);
   if (rank != 0) return {};
   std::vector<OracleEnvironment> environments;
+  environments.reserve(lines.size());
   for (const std::string& line : lines) environments.push_back(oracle_from_json(line));
   std::sort(environments.begin(), environments.end(),
             [](const OracleEnvironment& a, const OracleEnvironment& b) { return a.seed < b.seed; });
