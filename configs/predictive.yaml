@@ -67,6 +67,8 @@ solver:
   dynamic: false
   dt_s: 0.05
   threads: 0                 # 0 = all cores
+  tick_budget_newton_iterations: 3000  # a tick past this many Newton iterations fails (no equilibrium within the budget): a safe stop, never a hang
+  tick_budget_s: 60          # ... or past this wall time, s (depends on the machine; the iteration budget binds first)
 safety:                      # the independent safety monitor (README, Safety)
   react: true                # false: shadow mode, hazards only counted (safety_violations); a failed FE solve stops either way
   force_ticks: 1             # ticks the true tool force may stay above ε before it is a hazard

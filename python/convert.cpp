@@ -50,7 +50,7 @@ Config load_config(const py::object& config, const py::object& overrides) {
     try {
       path = resolve_config(text);
     } catch (const InputError& e) {
-      throw InputError(fmt::format("config: {}", e.what()));
+      throw InputError(fmt::format("config {}", e.what()));
     }
   }
   std::vector<std::string> settings;

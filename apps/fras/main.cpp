@@ -14,20 +14,19 @@
 namespace fras::cli {
 
 Config CommonOptions::load() const {
+  std::filesystem::path path;
   try {
-    return load_config(resolve_config(config_path), overrides);
+    path = resolve_config(config_path);
   } catch (const InputError& e) {
-    // resolve_config names a profile it cannot find without the flag.
-    if (config_path == "paper" || config_path == "robust")
-      throw InputError(fmt::format("--config: {}", e.what()));
-    throw;
+    throw InputError(fmt::format("--config {}", e.what()));
   }
+  return load_config(path, overrides);
 }
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_option("--config", options.config_path,
-                     "A shipped profile (paper | robust) or a YAML config file; default: the built-in "
-                     "defaults (= the robust profile, no file needed)");
+                     "A shipped profile (paper, robust, predictive) or a YAML config file; default: the "
+                     "built-in defaults (= the robust profile, no file needed)");
   command.add_option("--set", options.overrides, "Override a setting: key=value (dotted key)")
       ->take_all()
       ->allow_extra_args(false);

@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
+#include <set>
 #include <system_error>
 
 namespace fras {
@@ -43,13 +44,21 @@ std::optional<std::filesystem::path> find_data_dir(const std::string& name, cons
 
 std::filesystem::path resolve_config(const std::string& text) {
   if (text.empty()) return {};
-  if (text != "paper" && text != "robust") return text;
+  if (text.find_first_of("/.") != std::string::npos) return text;
   const std::string file = text + ".yaml";
-  if (const auto dir = find_data_dir("configs", file)) return *dir / file;
-  throw InputError(fmt::format(
-      "config profile '{}': {} is in neither an installed share/fras/configs nor the source tree's "
-      "configs/ (give a path to a YAML file instead)",
-      text, file));
+  const std::optional<std::filesystem::path> dir = find_data_dir("configs", "robust.yaml");
+  if (dir && holds(*dir, file)) return *dir / file;
+  std::set<std::string> shipped;
+  std::error_code error;
+  if (dir) {
+    for (const auto& entry : std::filesystem::directory_iterator(*dir, error))
+      if (entry.path().extension() == ".yaml") shipped.insert(entry.path().stem().string());
+  }
+  std::string names;
+  for (const std::string& name : shipped) names += (names.empty() ? "" : ", ") + name;
+  throw InputError(
+      fmt::format("'{}': expected a shipped profile ({}) or a path to a YAML file", text,
+                  names.empty() ? "none found: no share/fras/configs or source configs/" : names));
 }
 
 }  // namespace fras

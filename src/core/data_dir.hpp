@@ -16,13 +16,11 @@ namespace fras {
 /// tree's <name>/; CMAKE_INSTALL_PREFIX/share/fras/<name>. nullopt when none holds `probe`.
 std::optional<std::filesystem::path> find_data_dir(const std::string& name, const std::string& probe);
 
-/// The names of the shipped profiles, as `--config NAME` and `config=NAME` take them.
-inline constexpr const char* kProfileNames = "paper, robust";
-
 /// What `--config TEXT` (or Python's `config=`) means: "" = the built-in defaults (returns an
-/// empty path: the robust profile without a file); "paper" or "robust" = that shipped profile in
-/// find_data_dir("configs", ...); anything else = a path to a YAML file.
-/// @throws InputError when a profile name is given but no configs/ folder holds it.
+/// empty path: the robust profile without a file); a bare name (no '/', no '.') = the shipped
+/// profile configs/NAME.yaml in find_data_dir("configs", ...) (paper, robust, predictive);
+/// anything else = a path to a YAML file.
+/// @throws InputError naming the shipped profiles when a bare name is none of them.
 std::filesystem::path resolve_config(const std::string& text);
 
 }  // namespace fras

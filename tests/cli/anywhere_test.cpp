@@ -36,6 +36,12 @@ TEST(CliAnywhere, ProfileNamesFindTheShippedProfiles) {
   EXPECT_NE(paper.out.find("material: corotated"), std::string::npos) << paper.out;
   const CliResult file = run_cli("config --dump --config configs/paper.yaml");
   EXPECT_EQ(paper.out, file.out);
+  EXPECT_EQ(run_cli_in(elsewhere(), "config --config predictive").exit_code, 0);
+  const CliResult bogus = run_cli_in(elsewhere(), "config --config bogus");
+  EXPECT_EQ(bogus.exit_code, 2);
+  EXPECT_EQ(bogus.err,
+            "fras: error: --config 'bogus': expected a shipped profile (paper, predictive, robust) or a "
+            "path to a YAML file\n");
 }
 
 TEST(CliAnywhere, AnythingElseIsAPathRelativeToTheFolder) {

@@ -1,6 +1,6 @@
-// The docs match the tools: every flag each subcommand's --help lists is in README.md's row for
+// The docs match the tools: every flag each subcommand's --help lists is in README.md's rows for
 // that subcommand (the common flags --config, --set, --json in the paragraph above the table,
-// which names the one subcommand that does not take them).
+// which names the subcommands that do not take them).
 
 #include "cli_helpers.hpp"
 
@@ -42,8 +42,10 @@ std::string readme_rows(const std::string& readme, const std::string& command) {
 
 TEST(CliDocs, EveryFlagOfEverySubcommandIsInTheReadmeTable) {
   const std::string readme = slurp(std::string(FRAS_SOURCE_DIR) + "/README.md");
-  const auto common = readme.find("Every subcommand but `fras monitor` takes the common flags");
+  const auto common = readme.find("Every subcommand but ");
   ASSERT_NE(common, std::string::npos);
+  const std::string exceptions =
+      readme.substr(common, readme.find("takes the common flags", common) - common);
   // Every subcommand `fras --help` lists.
   std::vector<std::string> commands;
   std::istringstream top(run_cli("--help").out);
@@ -62,8 +64,9 @@ TEST(CliDocs, EveryFlagOfEverySubcommandIsInTheReadmeTable) {
     EXPECT_FALSE(flags.empty()) << command;
     const std::string rows = readme_rows(readme, command);
     ASSERT_FALSE(rows.empty()) << "no README row for fras " << command;
-    const bool takes_common = command != "monitor";
-    EXPECT_EQ(flags.count("--config") == 1, takes_common) << command;
+    // A subcommand without the common flags is named as one in the paragraph above the table.
+    const bool takes_common = flags.count("--config") == 1;
+    EXPECT_EQ(exceptions.find("`fras " + command + "`") == std::string::npos, takes_common) << command;
     for (const std::string& flag : flags) {
       if (takes_common && (flag == "--config" || flag == "--set" || flag == "--json")) continue;
       EXPECT_NE(rows.find(flag), std::string::npos)

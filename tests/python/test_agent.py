@@ -203,3 +203,5 @@ def test_the_shipped_profiles_by_name():
     robust = fras.RetractionEnv(config="robust")
     assert "material: corotated" in paper.config_yaml
     assert robust.config_yaml == fras.RetractionEnv().config_yaml
+    with pytest.raises(ValueError, match=r"^config 'bogus': expected a shipped profile \(paper, predictive, robust\)"):
+        fras.RetractionEnv(config="bogus")
