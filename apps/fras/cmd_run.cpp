@@ -90,9 +90,9 @@ class ContextExporter final : public framework::EpisodeObserver {
 };
 
 int run(const RunOptions& o) {
-  std::vector<std::string> overrides = o.common.overrides;
-  if (!o.robot.empty()) overrides.push_back("robot.backend=" + o.robot);
-  Config config = load_config(o.common.config_path, overrides);
+  CommonOptions common = o.common;
+  if (!o.robot.empty()) common.overrides.push_back("robot.backend=" + o.robot);
+  Config config = common.load();
   const framework::ScenarioKind scenario = framework::parse_scenario(o.scenario);
   const std::uint64_t seed = o.seed_given ? o.seed : config.seed;
   if (o.monitor_address.empty()) {
