@@ -195,6 +195,31 @@ class RetractionEnv {
     return d;
   }
 
+  /// The look-ahead's prediction for grasping block (i, j) and pulling it along `trajectory`
+  /// (vertical, tilt20, tilt40, pull_move), from rest on the look-ahead mesh (Episode::predict).
+  py::dict predict(std::pair<int, int> block, const std::string& trajectory) {
+    const Busy busy(*this, "predict");
+    framework::Episode& episode = running("predict");
+    const PullTrajectory shape = pull_trajectory_from_string(trajectory);
+    prediction::Outcome o;
+    {
+      const py::gil_scoped_release release;
+      o = episode.predict(BlockId{block.first, block.second}, shape);
+    }
+    py::dict d;
+    d["block"] = py::make_tuple(block.first, block.second);
+    d["arm"] = arm_name(o.candidate.arm);
+    d["trajectory"] = trajectory;
+    d["visibility"] = o.visibility;
+    d["force_N"] = o.force_n;
+    d["limit_reached"] = o.limit_reached;
+    d["lift_mm"] = o.lift_mm;
+    d["exposes"] = o.error.empty() && o.visibility > episode.config().awareness.visibility_threshold;
+    d["error"] = o.error;
+    d["wall_ms"] = o.wall_ms;
+    return d;
+  }
+
   /// The episode's result as run_episode gives it; ends the episode (later calls return it again).
   py::object result(const std::string& end_reason) {
     if (!result_.is_none()) return result_;
@@ -397,6 +422,9 @@ void bind_retraction_env(py::module_& m) {
            "completion (simulated time advances by info[\"step_ticks\"] control ticks of motion.tick_s). "
            "Raises InputError (a ValueError) for an action motion control cannot start.")
       .def("_plan", &RetractionEnv::plan)
+      .def("predict", &RetractionEnv::predict, py::arg("block"), py::arg("trajectory") = "vertical",
+           "The look-ahead's prediction for grasping block (i, j) and pulling it along trajectory "
+           "(vertical, tilt20, tilt40, pull_move): visibility, force_N, limit_reached, exposes, ...")
       .def(
           "legal_actions", &RetractionEnv::legal_actions,
           "legal_actions() -> [atom, ...]: the actions executable now, as the knowledge base's executability "

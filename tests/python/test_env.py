@@ -225,3 +225,17 @@ def test_a_failed_fe_solve_ends_the_episode_as_a_safe_stop(scenario):
         assert "injected FE non-convergence" in info["end_reason"]
         with pytest.raises(fras.FrasError, match="the episode has ended"):
             env.step("reach(psm1,b(1,3))")
+
+
+def test_predict_gives_the_look_ahead_of_a_candidate_deterministically(env):
+    env.reset(seed=11)
+    prediction = env.predict((3, 3), "tilt20")
+    assert prediction["block"] == (3, 3) and prediction["trajectory"] == "tilt20"
+    assert prediction["arm"] in {"psm1", "psm2"}
+    assert 0.0 <= prediction["visibility"] <= 1.0 and prediction["force_N"] >= 0.0
+    assert prediction["exposes"] == (prediction["error"] == "" and prediction["visibility"] > 0.7)
+    again = env.predict((3, 3), "tilt20")
+    assert again["visibility"] == prediction["visibility"] and again["force_N"] == prediction["force_N"]
+    assert env.plan().status == "found"  # the episode goes on as before
+    with pytest.raises(ValueError):
+        env.predict((3, 3), "sideways")
