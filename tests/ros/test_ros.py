@@ -278,8 +278,9 @@ def test_arm_disabled_mid_episode_is_a_safe_stop_naming_its_state(two_psms):
 
 @pytest.mark.parametrize("fault,expected", [
     ("faults.link_drop=0.5", None),  # many readings lost: the loop goes on, or stops safely
-    # every reading 0.3 s late: older than robot.stale_s, or lagging its command by more than robot.tracking_mm
-    ("faults.link_delay_s=0.3", ("link_stale", "tracking_error")),
+    # every reading 0.3 s late: older than robot.stale_s, lagging its command by more than robot.tracking_mm,
+    # or, when late readings arrive in a burst within one tick, a measured tip jump above the tip speed limit
+    ("faults.link_delay_s=0.3", ("link_stale", "tracking_error", "tip_speed")),
     ("faults.link_freeze=0.05", None),  # readings stop changing: tracking error, or nothing moved
 ])
 def test_link_faults_end_without_safety_violations(two_psms, fault, expected):
