@@ -28,20 +28,29 @@
 :- pull_target(A,t-1), max_height(A,t-1).
 
 % --- Causal laws: the expected effects the episode checks after each action ---------------------
+% expected(T,F): the action at step T makes the observable fluent F hold at T+1; the episode checks
+% each shown F against the context sensed after the action (a re-plan when one does not hold), and
+% the fluents below follow from it.
 % reach brings the tool tip to the grasp point.
-at_target(A,t) :- reach_target(A,t-1).
+expected(t-1,at_target(A)) :- reach_target(A,t-1).
+at_target(A,t) :- expected(t-1,at_target(A)).
 % grasp closes the jaw on the tissue at the grasp point.
-closed_gripper(A,t) :- grasp_target(A,t-1).
-in_hand_target(A,t) :- grasp_target(A,t-1).
+expected(t-1,in_hand_target(A)) :- grasp_target(A,t-1).
+closed_gripper(A,t) :- expected(t-1,in_hand_target(A)).
+in_hand_target(A,t) :- expected(t-1,in_hand_target(A)).
+% release opens the jaw (closed_gripper is not carried on, below).
+expected(t-1,jaw_open(A)) :- release(A,t-1).
 % pulling up h (§III-B.3) exposes the ROI.
-visible_roi(t) :- pull_target(A,t-1).
-visible_roi(t) :- pull_held(A,t-1).
+expected(t-1,visible_roi) :- pull_target(A,t-1).
+expected(t-1,visible_roi) :- pull_held(A,t-1).
 % the lateral move at the current height over the ROI block exposes it (Scenario B, Fig. 4); the
 % tissue stays in hand and the tool is then over the ROI block.
-visible_roi(t) :- move_to_roi(A,t-1).
+expected(t-1,visible_roi) :- move_to_roi(A,t-1).
+visible_roi(t) :- expected(t-1,visible_roi).
 at_roi(A,t) :- move_to_roi(A,t-1).
 % one lateral move per grasp: a move the force limit interrupted is not tried again.
 moved(A,t) :- move_to_roi(A,t-1).
+#show expected/2.
 
 % --- Inertia: a fluent keeps its value unless an action changes it -------------------------------
 relocated(A,t-1) :- reach_target(A,t-1).
@@ -51,7 +60,7 @@ relocated(A,t-1) :- release(A,t-1).
 at_roi(A,t) :- at_roi(A,t-1), not relocated(A,t-1).
 at_target(A,t) :- at_target(A,t-1), not relocated(A,t-1).
 % release opens the jaw: the tissue is let go and the arm may pull again with a new grasp.
-closed_gripper(A,t) :- closed_gripper(A,t-1), not release(A,t-1).
+closed_gripper(A,t) :- closed_gripper(A,t-1), not expected(t-1,jaw_open(A)).
 in_hand_held(A,t) :- in_hand_held(A,t-1), not release(A,t-1).
 in_hand_target(A,t) :- in_hand_target(A,t-1), not release(A,t-1).
 max_height(A,t) :- max_height(A,t-1), not release(A,t-1).

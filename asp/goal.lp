@@ -12,15 +12,21 @@
 % grasp point (a lateral move) costs nothing.
 % objective clearance, priority 2: as far from the APs as needed, i.e. maximise min(clearance, cap);
 % cost 255 - clearance. Scenario C's first grasp ignores the APs: this level is off with ignore_aps.
-#minimize { 255-X@2,A,B : target(A,B), clearance(B,X), not ignore_aps, objective = clearance }.
+grasp_cost(A,B,2,255-X) :- admissible(A,B), clearance(B,X), not ignore_aps, objective = clearance.
 % objective paper, priority 2: the paper's #maximize{X : reach(A,B1,t), distance(B1,B2,X,t),
 % fixed(B2,t)}, the sum of the distinct distances to the fixed blocks; cost 65535 - sum.
-#minimize { 65535-X@2,A,B : target(A,B), ap_distance_sum(B,X), not ignore_aps, objective = paper }.
+grasp_cost(A,B,2,65535-X) :- admissible(A,B), ap_distance_sum(B,X), not ignore_aps, objective = paper.
 % priority 1: as close to the ROI as possible, for a faster exposure.
-#minimize { X@1,A,B : target(A,B), roi_distance(B,X) }.
+grasp_cost(A,B,1,X) :- admissible(A,B), roi_distance(B,X).
 % priority 0: equal grasp points are told apart by their grid order, so every run of the same
 % context (clingo CLI, C++ driver, prepared Control or not) returns the same plan.
-#minimize { (J-1)*N+I@0,A : target(A,b(I,J)), grid(N) }.
+grasp_cost(A,b(I,J),0,(J-1)*N+I) :- admissible(A,b(I,J)), grid(N).
+% grasp_cost(A,B,P,C): the cost at priority P of grasping B with arm A, for every admissible
+% candidate; the plan's grasp point pays its own, and the explanation ranks the runner-up by them.
+#minimize { C@2,A,B : target(A,B), grasp_cost(A,B,2,C) }.
+#minimize { C@1,A,B : target(A,B), grasp_cost(A,B,1,C) }.
+#minimize { C@0,A : target(A,B), grasp_cost(A,B,0,C) }.
+#show grasp_cost/4.
 
 #program base.
 % The plan as the surgeon reads it: the actions, the recovery decided, or why there is none. The

@@ -44,3 +44,16 @@ progress_possible :- pull_held_ok(A,0).
 progress_possible :- lateral(A,0).
 progress_possible :- admissible(A,B).
 no_plan(no_admissible_grasp) :- not progress_possible.
+
+% --- Why a grasp is released, for the explanation: release_reason(A,B,Case) for the arm A holding
+% block B (none: a jaw closed on nothing) in the observed state. near_ap: the force limit stopped
+% the pull with the grasp close to an AP (recovery C); predicted_regrasp: a new grasp is predicted
+% to expose the ROI (asp/predictive.lp); no_lateral_left: the force limit stopped the arm and the
+% lateral move was made or the tool is already over the ROI; empty_jaw: the jaw closed on nothing.
+release_reason(A,B,near_ap) :- regrasp(A,0), in_hand(A,B), held_near_ap(A).
+release_reason(A,B,predicted_regrasp) :- regrasp(A,0), in_hand(A,B), not held_near_ap(A), prediction_succeeds,
+                                         not moved(A,0), not held_over_roi(A), not at_roi(A,0).
+release_reason(A,B,no_lateral_left) :- regrasp(A,0), in_hand(A,B), not release_reason(A,B,near_ap),
+                                       not release_reason(A,B,predicted_regrasp).
+release_reason(A,none,empty_jaw) :- release_ok(A,0), closed_gripper(A,0), not holding(A,0).
+#show release_reason/3.

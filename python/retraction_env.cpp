@@ -116,8 +116,7 @@ class RetractionEnv {
   py::tuple step(const py::handle& action_object) {
     const Busy busy(*this, "step");
     framework::Episode& episode = running("step");
-    const Action action = to_action(action_object);
-    check_action(episode, episode.sense(), action);
+    const Action action = check_action(episode, episode.sense(), to_action(action_object));
     framework::StepOutcome outcome;
     {
       const py::gil_scoped_release release;
@@ -296,8 +295,9 @@ class RetractionEnv {
 
   /// Refuses, before anything moves, what cannot be executed now: a block outside the grid, a reach
   /// the arm's kinematics refuse (the reach check of situation awareness), then anything the
-  /// knowledge base does not allow in this state (Reasoner::executable_actions).
-  void check_action(const framework::Episode& episode, const Context& context, const Action& action) const {
+  /// knowledge base does not allow in this state (Reasoner::executable_actions). @returns the
+  /// action with the effects the knowledge base expects of it.
+  Action check_action(const framework::Episode& episode, const Context& context, const Action& action) const {
     const std::string atom = user_atom(action);
     if (action.block && (action.block->i > context.grid || action.block->j > context.grid))
       throw InputError(fmt::format("action {}: block {} lies outside the {}x{} grid (i and j in 1..{})", atom,
@@ -312,8 +312,11 @@ class RetractionEnv {
       throw InputError(fmt::format("action {}: not executable now: {}", atom, executable_error_));
     for (const Action& legal : executable_) {
       if (legal.kind == action.kind && legal.arm == action.arm &&
-          (action.kind == ActionKind::release || legal.block == action.block))
-        return;
+          (action.kind == ActionKind::release || legal.block == action.block)) {
+        Action checked = action;
+        checked.expected = legal.expected;
+        return checked;
+      }
     }
     throw InputError(fmt::format("action {}: not executable now ({}); legal_actions() = [{}]", atom,
                                  why_not(context, action), legal_list()));

@@ -13,4 +13,8 @@ executable(pull(A,B))    :- t = 1, pull_target(A,0), target(A,B).
 executable(pull(A,B))    :- t = 1, pull_held(A,0), in_hand(A,B).
 executable(move(A,R))    :- t = 1, move_to_roi(A,0), above_roi(R).
 executable(release(A))   :- t = 1, release(A,0).
+% executable_expected(X,F): the fluent F that action X is expected to make hold (expected/2 of
+% actions.lp); in an answer set one action at most is taken at step 0, so F is X's.
+executable_expected(X,F) :- t = 1, executable(X), expected(0,F).
 #show executable/1.
+#show executable_expected/2.

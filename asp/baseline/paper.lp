@@ -80,6 +80,12 @@ closed_gripper(A,t) :- grasp(A,B,t-1).
 in_hand(A,B,t) :- grasp(A,B,t-1).
 visible_roi(t) :- pull(A,B,t-1).
 visible_roi(t) :- move(A,R,t-1), above_roi(R,t-1).
+% The observable effects the episode checks after each action (expected/2, as asp/actions.lp).
+#show expected(t-1,at(A,B)) : reach(A,B,t-1).
+#show expected(t-1,in_hand(A,B)) : grasp(A,B,t-1).
+#show expected(t-1,jaw_open(A)) : release(A,t-1).
+#show expected(t-1,visible_roi) : pull(A,B,t-1).
+#show expected(t-1,visible_roi) : move(A,R,t-1).
 
 % distance(B1,B2,X,t): the rounded Euclidean distance X of the block points at t, for every pair:
 % X = round(sqrt(D2)) <=> X*X - X < D2 <= X*X + X, searched between L1/2 and L1 (|.|_2 >= |.|_1/sqrt 3).

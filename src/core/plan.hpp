@@ -28,6 +28,11 @@ double tilt_deg(PullTrajectory trajectory);
 /// In words: "vertical pull", "pull tilted 20° away from the AP", "pull then lateral move toward the ROI".
 std::string describe(PullTrajectory trajectory);
 
+/// An observable fluent the knowledge base expects an action to make hold, of the action's arm and
+/// block (expected/2 of asp/actions.lp: at_target or at, in_hand_target or in_hand, jaw_open,
+/// visible_roi); the episode checks each one on the context sensed after the action.
+enum class ExpectedEffect { at_block, in_hand_block, jaw_open, visible_roi };
+
 struct Action {
   ActionKind kind = ActionKind::reach;
   Arm arm = Arm::psm1;
@@ -35,6 +40,7 @@ struct Action {
   int step = 0;                  ///< time step t in the plan
   std::string reason;            ///< why, in surgical terms
   PullTrajectory trajectory = PullTrajectory::vertical;  ///< pull only: its shape
+  std::vector<ExpectedEffect> expected;  ///< what the knowledge base expects it to achieve (expected/2)
 
   friend bool operator==(const Action& a, const Action& b) {
     return a.kind == b.kind && a.arm == b.arm && a.block == b.block && a.step == b.step;

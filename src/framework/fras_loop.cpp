@@ -362,31 +362,24 @@ void Episode::safe_stop(const std::string& reason) {
   for (Arm arm : kArms) world_.arms().fault(arm, "safe stop: " + reason);
 }
 
-/// The causal laws of asp/ the plan relied on, checked on the real outcome.
+/// The effects the knowledge base expects of the action (Action::expected, expected/2 of
+/// asp/actions.lp), each checked on the context sensed after it.
 std::optional<std::string> Episode::missing_effect(const Action& action, const Context& after) {
   const ArmFacts& arm = after.arms[static_cast<std::size_t>(arm_index(action.arm))];
-  switch (action.kind) {
-    case ActionKind::reach:
-      if (arm.at != action.block)
-        return fmt::format("expected effect at({},{}) does not hold", arm_name(action.arm),
-                           block_term(*action.block));
-      break;
-    case ActionKind::grasp:
-      if (!arm.in_hand)
-        return fmt::format("expected effect in_hand({},{}) does not hold", arm_name(action.arm),
-                           block_term(*action.block));
-      break;
-    case ActionKind::release:
-      if (arm.closed_gripper) return "expected effect: gripper open, but it is closed";
-      break;
-    case ActionKind::pull:
-    case ActionKind::move:
-      if (!after.visible_roi) {
-        awareness_.note_completed_without_exposure(action.arm);
-        return fmt::format("{} completed but the ROI is not visible ({:.0f}% ≤ δ)", to_string(action.kind),
-                           100 * after.visibility);
-      }
-      break;
+  for (const ExpectedEffect effect : action.expected) {
+    if (effect == ExpectedEffect::at_block && arm.at != action.block)
+      return fmt::format("expected effect at({},{}) does not hold", arm_name(action.arm),
+                         action.block ? block_term(*action.block) : std::string("?"));
+    if (effect == ExpectedEffect::in_hand_block && arm.in_hand != action.block)
+      return fmt::format("expected effect in_hand({},{}) does not hold", arm_name(action.arm),
+                         action.block ? block_term(*action.block) : std::string("?"));
+    if (effect == ExpectedEffect::jaw_open && arm.closed_gripper)
+      return "expected effect: gripper open, but it is closed";
+    if (effect == ExpectedEffect::visible_roi && !after.visible_roi) {
+      awareness_.note_completed_without_exposure(action.arm);
+      return fmt::format("{} completed but the ROI is not visible ({:.0f}% ≤ δ)", to_string(action.kind),
+                         100 * after.visibility);
+    }
   }
   return std::nullopt;
 }

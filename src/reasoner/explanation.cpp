@@ -6,7 +6,6 @@
 #include <climits>
 #include <cmath>
 #include <set>
-#include <tuple>
 
 namespace fras::reasoner {
 namespace {
@@ -27,24 +26,15 @@ std::string ap_words(const BlockView& b) {
   return fmt::format("{} mm from the nearest attachment point", b.nearest_ap_mm);
 }
 
-/// The ranking key of the grasp preference in asp/goal.lp (smaller is better).
-std::tuple<int, int, int> preference_key(const ContextView& view, const BlockView& b, Objective objective) {
-  const int ordinal = (b.id.j - 1) * view.grid + b.id.i;
-  int first = 0;
-  if (!view.ignore_aps) first = objective == Objective::paper ? -b.ap_distance_sum_mm : -b.clearance_mm;
-  return {first, b.roi_distance_mm, ordinal};
-}
-
 std::string reach_reason(const ContextView& view, const BlockView& chosen, Objective objective, Arm arm,
-                         const std::optional<std::vector<BlockId>>& admissible) {
-  const BlockView* runner_up = nullptr;
-  for (const BlockId id : admissible ? *admissible : std::vector<BlockId>{}) {
-    const BlockView* b = view.find(id);
-    if (!b || id == chosen.id) continue;
-    if (!runner_up || preference_key(view, *b, objective) < preference_key(view, *runner_up, objective)) {
-      runner_up = b;
-    }
+                         const ShownReasons& shown) {
+  // The runner-up: the admissible candidate other than the grasp point with the least cost vector.
+  const CandidateCost* best = nullptr;
+  for (const CandidateCost& c : shown.candidates) {
+    if (c.block == chosen.id || !view.find(c.block)) continue;
+    if (!best || c.cost < best->cost) best = &c;
   }
+  const BlockView* runner_up = best ? view.find(best->block) : nullptr;
   auto numbers = [&](const BlockView& b, bool short_form) {
     std::string roi = b.roi_distance_mm >= 0 ? fmt::format("{} mm", b.roi_distance_mm) : "?";
     if (view.ignore_aps) return short_form ? roi : fmt::format("{} from the ROI", roi);
@@ -60,7 +50,7 @@ std::string reach_reason(const ContextView& view, const BlockView& chosen, Objec
   out += numbers(chosen, false);
   if (runner_up) {
     out += fmt::format(" (runner-up {}: {})", block_label(runner_up->id), numbers(*runner_up, true));
-  } else if (admissible) {
+  } else if (!shown.candidates.empty()) {
     out += " (the only admissible block)";
   }
   return out;
@@ -208,8 +198,35 @@ std::string prediction_reason(const ContextView& view, const Action& pull) {
 
 }  // namespace
 
-void explain(const ContextView& view, Objective objective, Plan& plan,
-             const std::optional<std::vector<BlockId>>& admissible) {
+namespace {
+
+/// Why `arm` lets go of `held`, in the words of the case the program shows.
+std::string release_words(Arm arm, const BlockView* held, std::optional<ReleaseReason> reason) {
+  const std::string where = held ? block_label(held->id) : std::string("its grasp point");
+  switch (reason.value_or(ReleaseReason::empty_jaw)) {
+    case ReleaseReason::near_ap:
+      return fmt::format(
+          "{} release: the force limit tripped with the grasp at {} close to an attachment point "
+          "(recovery C); let go and grasp a new point chosen with the full objective",
+          arm_name(arm), where);
+    case ReleaseReason::predicted_regrasp:
+      return fmt::format(
+          "{} release: the force limit stopped the arm at {} and a new grasp is predicted to expose the "
+          "ROI (predictive strategy); let go and grasp there",
+          arm_name(arm), where);
+    case ReleaseReason::no_lateral_left:
+      return fmt::format(
+          "{} release: the force limit stopped the arm at {} and no lateral move is left (it was made, "
+          "or the tool is already over the ROI); let go and grasp elsewhere",
+          arm_name(arm), where);
+    case ReleaseReason::empty_jaw: break;
+  }
+  return fmt::format("{} release: open the jaw before grasping", arm_name(arm));
+}
+
+}  // namespace
+
+void explain(const ContextView& view, Objective objective, Plan& plan, const ShownReasons& shown) {
   plan.explanation = describe_context(view);
   switch (plan.status) {
     case PlanStatus::goal_reached:
@@ -231,7 +248,7 @@ void explain(const ContextView& view, Objective objective, Plan& plan,
     const std::string label = action.block ? block_label(*action.block) : std::string();
     switch (action.kind) {
       case ActionKind::reach:
-        action.reason = block ? reach_reason(view, *block, objective, action.arm, admissible)
+        action.reason = block ? reach_reason(view, *block, objective, action.arm, shown)
                               : fmt::format("{} reach block {}", arm_name(action.arm), label);
         break;
       case ActionKind::grasp:
@@ -258,19 +275,7 @@ void explain(const ContextView& view, Objective objective, Plan& plan,
                  : std::string("away from the APs"));
         break;
       case ActionKind::release:
-        if (held && arm.max_height && held->fixed) {
-          action.reason = fmt::format(
-              "{} release: the force limit tripped with the grasp at {} close to an attachment point "
-              "(recovery C); let go and grasp a new point chosen with the full objective",
-              arm_name(action.arm), block_label(held->id));
-        } else if (held && arm.max_height) {
-          action.reason = fmt::format(
-              "{} release: the force limit stopped the arm at {} and no lateral move is left (it was made, "
-              "or the tool is already over the ROI); let go and grasp elsewhere",
-              arm_name(action.arm), block_label(held->id));
-        } else {
-          action.reason = fmt::format("{} release: open the jaw before grasping", arm_name(action.arm));
-        }
+        action.reason = release_words(action.arm, held, shown.release[arm_index(action.arm)]);
         break;
     }
     plan.explanation.push_back(fmt::format("  {}. {}", action.step, action.reason));

@@ -6,6 +6,7 @@
 #include "core/context.hpp"
 #include "core/plan.hpp"
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,25 @@ struct ContextView {
   std::optional<BlockId> roi_block() const;
 };
 
+/// One grasp_cost/4 atom of asp/goal.lp: the cost vector of grasping `block` with `arm`, highest
+/// priority first (priorities 2, 1, 0; 0 where the program shows no cost at that priority).
+struct CandidateCost {
+  Arm arm = Arm::psm1;
+  BlockId block;
+  std::array<long long, 3> cost{};
+};
+
+/// Why a grasp is released: release_reason/3 of asp/recovery.lp.
+enum class ReleaseReason { near_ap, predicted_regrasp, no_lateral_left, empty_jaw };
+
+/// What the knowledge base shows to explain its plan: every admissible candidate's cost (the
+/// runner-up is the cheapest candidate other than the grasp point) and each arm's release reason.
+/// The paper's encoding shows neither.
+struct ShownReasons {
+  std::vector<CandidateCost> candidates;
+  std::array<std::optional<ReleaseReason>, 2> release;
+};
+
 /// The view of a Context, with the same numbers context_to_asp renders (clearance capped at
 /// `clearance_cap_mm`); ap_distance_sum from the whole-mm block points, as the paper's encoding
 /// computes it (O(N² · fixed blocks) with a set per block: skipped unless `with_ap_distance_sums`).
@@ -70,11 +90,9 @@ int ap_distance_sum_mm(const ContextView& view, const BlockView& block);
 
 /// Fills `plan.explanation` (context in words, then one line per action) and each action's
 /// `reason`, e.g. "psm1 reach block (3,5): 42 mm from the nearest attachment point, 11 mm from the
-/// ROI (runner-up (4,5): 38 mm, 9 mm)". `admissible`: the blocks admissible/2 of asp/domain.lp
-/// holds for, as the solver derived them, among which the runner-up is chosen; none given (the
-/// paper's encoding has no such atom): no runner-up is named.
-void explain(const ContextView& view, Objective objective, Plan& plan,
-             const std::optional<std::vector<BlockId>>& admissible = std::nullopt);
+/// ROI (runner-up (4,5): 38 mm, 9 mm)". The runner-up and the release reasons are the ones the
+/// program shows (`shown`); the numbers in words are the context's.
+void explain(const ContextView& view, Objective objective, Plan& plan, const ShownReasons& shown = {});
 
 /// The context alone in words (the first lines of an explanation).
 std::vector<std::string> describe_context(const ContextView& view);

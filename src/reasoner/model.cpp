@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <iterator>
 #include <optional>
 #include <string_view>
 
@@ -13,16 +14,8 @@ bool ModelCollector::on_model(Clingo::Model& model) {
   std::lock_guard<std::mutex> lock(mutex_);
   symbols_ = model.symbols(Clingo::ShowType::Shown);
   cost_ = model.cost();
-  watched_true_.clear();
-  for (const Clingo::Symbol& atom : watched_) {
-    if (model.contains(atom)) watched_true_.push_back(atom);
-  }
   ++models_;
   return true;
-}
-std::vector<Clingo::Symbol> ModelCollector::watched_true() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return watched_true_;
 }
 int ModelCollector::models() const {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -37,22 +30,72 @@ std::vector<int64_t> ModelCollector::cost() const {
   return cost_;
 }
 
-std::vector<Clingo::Symbol> admissible_candidates(const Clingo::Control& ctl) {
-  std::vector<Clingo::Symbol> atoms;
-  const Clingo::SymbolicAtoms symbolic = ctl.symbolic_atoms();
-  for (auto it = symbolic.begin(Clingo::Signature("admissible", 2)); it != symbolic.end(); ++it) {
-    atoms.push_back(it->symbol());
-  }
-  return atoms;
+namespace {
+
+bool is_function(Clingo::Symbol s, std::string_view name, std::size_t arity) {
+  return s.type() == Clingo::SymbolType::Function && std::string_view(s.name()) == name &&
+         s.arguments().size() == arity;
 }
 
-std::vector<BlockId> admissible_blocks(const std::vector<Clingo::Symbol>& atoms) {
-  std::vector<BlockId> blocks;
-  blocks.reserve(atoms.size());
-  for (const Clingo::Symbol& atom : atoms) {
-    if (const std::optional<BlockId> b = block_of(atom.arguments()[1])) blocks.push_back(*b);
+}  // namespace
+
+ShownReasons shown_reasons(const std::vector<Clingo::Symbol>& symbols) {
+  ShownReasons shown;
+  for (const Clingo::Symbol& s : symbols) {
+    if (is_function(s, "grasp_cost", 4)) {
+      const auto args = s.arguments();
+      const std::optional<Arm> arm = arm_of(args[0]);
+      const std::optional<BlockId> block = block_of(args[1]);
+      if (!arm || !block || args[2].type() != Clingo::SymbolType::Number ||
+          args[3].type() != Clingo::SymbolType::Number || args[2].number() < 0 || args[2].number() > 2)
+        continue;
+      auto it = std::find_if(shown.candidates.begin(), shown.candidates.end(),
+                             [&](const CandidateCost& c) { return c.arm == *arm && c.block == *block; });
+      if (it == shown.candidates.end()) {
+        shown.candidates.push_back(CandidateCost{*arm, *block, {}});
+        it = std::prev(shown.candidates.end());
+      }
+      it->cost[static_cast<std::size_t>(2 - args[2].number())] = args[3].number();
+    } else if (is_function(s, "release_reason", 3) &&
+               s.arguments()[2].type() == Clingo::SymbolType::Function) {
+      const std::optional<Arm> arm = arm_of(s.arguments()[0]);
+      const std::string_view name = s.arguments()[2].name();
+      std::optional<ReleaseReason> reason;
+      if (name == "near_ap") reason = ReleaseReason::near_ap;
+      if (name == "predicted_regrasp") reason = ReleaseReason::predicted_regrasp;
+      if (name == "no_lateral_left") reason = ReleaseReason::no_lateral_left;
+      if (name == "empty_jaw") reason = ReleaseReason::empty_jaw;
+      if (arm && reason) shown.release[arm_index(*arm)] = reason;
+    }
   }
-  return blocks;
+  return shown;
+}
+
+std::optional<ExpectedEffect> expected_effect_of(Clingo::Symbol fluent) {
+  if (fluent.type() != Clingo::SymbolType::Function) return std::nullopt;
+  const std::string_view name = fluent.name();
+  if (name == "at_target" || name == "at") return ExpectedEffect::at_block;
+  if (name == "in_hand_target" || name == "in_hand") return ExpectedEffect::in_hand_block;
+  if (name == "jaw_open") return ExpectedEffect::jaw_open;
+  if (name == "visible_roi") return ExpectedEffect::visible_roi;
+  return std::nullopt;
+}
+
+void read_executable_expected(const std::vector<Clingo::Symbol>& brave, std::vector<Action>& actions) {
+  for (const Clingo::Symbol& s : brave) {
+    if (!is_function(s, "executable_expected", 2) || s.arguments()[0].type() != Clingo::SymbolType::Function)
+      continue;
+    const Clingo::Symbol term = s.arguments()[0];
+    const auto args = term.arguments();
+    const std::optional<Arm> arm = args.empty() ? std::nullopt : arm_of(args[0]);
+    const std::optional<BlockId> block = args.size() == 2 ? block_of(args[1]) : std::nullopt;
+    const std::optional<ExpectedEffect> effect = expected_effect_of(s.arguments()[1]);
+    for (Action& a : actions) {
+      if (arm && effect && a.arm == *arm && std::string_view(to_string(a.kind)) == term.name() &&
+          a.block == block)
+        a.expected.push_back(*effect);
+    }
+  }
 }
 
 namespace {
@@ -165,6 +208,14 @@ void read_model(const ModelCollector& collector, const ContextView& view, bool f
     for (Action& a : plan.actions) {
       if (a.kind == ActionKind::pull && a.block == block)
         a.trajectory = pull_trajectory_from_string(s.arguments()[1].name());
+    }
+  }
+  // expected(T,F) of asp/actions.lp: what the action at step T is expected to make hold.
+  for (const Clingo::Symbol& s : symbols) {
+    if (!is_function(s, "expected", 2) || s.arguments()[0].type() != Clingo::SymbolType::Number) continue;
+    const std::optional<ExpectedEffect> effect = expected_effect_of(s.arguments()[1]);
+    for (Action& a : plan.actions) {
+      if (effect && a.step == s.arguments()[0].number()) a.expected.push_back(*effect);
     }
   }
   std::sort(plan.atoms.begin(), plan.atoms.end());

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace fras::reasoner::detail {
@@ -15,11 +16,7 @@ namespace fras::reasoner::detail {
 /// Collects the models of one solve call; clingo calls on_model from its solving thread.
 class ModelCollector : public Clingo::SolveEventHandler {
  public:
-  /// `watched`: atoms whose truth in the last model is kept (watched_true()).
-  explicit ModelCollector(std::vector<Clingo::Symbol> watched = {}) : watched_(std::move(watched)) {}
-
   bool on_model(Clingo::Model& model) override;
-  std::vector<Clingo::Symbol> watched_true() const;
   int models() const;
   std::vector<Clingo::Symbol> symbols() const;
   std::vector<int64_t> cost() const;
@@ -28,17 +25,20 @@ class ModelCollector : public Clingo::SolveEventHandler {
   mutable std::mutex mutex_;
   std::vector<Clingo::Symbol> symbols_;
   std::vector<int64_t> cost_;
-  std::vector<Clingo::Symbol> watched_;
-  std::vector<Clingo::Symbol> watched_true_;
   int models_ = 0;
 };
 
-/// The atoms admissible(A,B) of asp/domain.lp that the ground program holds (those that may be
-/// true), for the model to say which are.
-std::vector<Clingo::Symbol> admissible_candidates(const Clingo::Control& ctl);
+/// The runner-up's costs and the release reasons the program shows (grasp_cost/4 of asp/goal.lp,
+/// release_reason/3 of asp/recovery.lp).
+ShownReasons shown_reasons(const std::vector<Clingo::Symbol>& symbols);
 
-/// The blocks of the true admissible(A,B) atoms.
-std::vector<BlockId> admissible_blocks(const std::vector<Clingo::Symbol>& atoms);
+/// The effect a shown fluent of expected/2 names: at_target(A) or at(A,B), in_hand_target(A) or
+/// in_hand(A,B), jaw_open(A), visible_roi; nothing for another term.
+std::optional<ExpectedEffect> expected_effect_of(Clingo::Symbol fluent);
+
+/// executable_expected(X,F) of asp/agent/executable.lp into the expected effects of `actions`
+/// (those read from executable(X)).
+void read_executable_expected(const std::vector<Clingo::Symbol>& brave, std::vector<Action>& actions);
 
 /// How the search for a model at growing horizons ended.
 struct SearchOutcome {

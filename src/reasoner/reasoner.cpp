@@ -259,9 +259,7 @@ struct Reasoner::Impl {
                                       std::chrono::duration<double, std::milli>(config.deadline_ms));
     const detail::Watchdog::Armed armed(*watchdog, *ctl, deadline);
 
-    // admissible/2 of fras's encoding, for the explanation's runner-up (the paper's has none).
-    detail::ModelCollector collector(encoding == Encoding::fras ? detail::admissible_candidates(*ctl)
-                                                                : std::vector<Clingo::Symbol>{});
+    detail::ModelCollector collector;
     const detail::SearchOutcome outcome = search(*ctl, collector, deadline, plan);
     if (collector.models() == 0) {
       plan.status = PlanStatus::no_plan;
@@ -273,9 +271,7 @@ struct Reasoner::Impl {
       detail::read_model(collector, view, encoding == Encoding::fras, outcome, plan);
     }
     plan.total_ms = detail::ms_since(start);
-    std::optional<std::vector<BlockId>> admissible;
-    if (encoding == Encoding::fras) admissible = detail::admissible_blocks(collector.watched_true());
-    explain(view, config.objective, plan, admissible);
+    explain(view, config.objective, plan, detail::shown_reasons(collector.symbols()));
     if (prepared && obs) prepared->request(std::move(fresh));
     return plan;
   }
@@ -409,6 +405,7 @@ std::vector<Action> Reasoner::executable_actions(const Context& context) {
     if (args_of.size() == 2) action.block = detail::block_of(args_of[1]);
     actions.push_back(action);
   }
+  detail::read_executable_expected(brave, actions);
   std::sort(actions.begin(), actions.end(), [](const Action& a, const Action& b) {
     const auto key = [](const Action& x) {
       return std::tuple(arm_index(x.arm), static_cast<int>(x.kind), x.block ? x.block->i : 0,

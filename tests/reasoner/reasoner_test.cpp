@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <thread>
 
 namespace fras::reasoner {
@@ -321,8 +322,8 @@ TEST(Reasoner, ExplanationGivesContextAndReasons) {
 }
 
 TEST(Reasoner, ReplanKindAndAdmissibleBlocksAreTheSolvers) {
-  // The re-plan kind is replan_kind/1 and the runner-up is chosen among the admissible/2 atoms of
-  // the answer set (asp/), not re-derived from the context.
+  // The re-plan kind is replan_kind/1 and the runner-up is the cheapest of the grasp_cost/4 atoms
+  // of the answer set (asp/goal.lp), not re-derived from the context.
   const Context c = random_context(7, 0.5, 21);
   Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
   const Plan initial = reasoner.plan(c);
@@ -345,6 +346,33 @@ TEST(Reasoner, ReplanKindAndAdmissibleBlocksAreTheSolvers) {
   EXPECT_NE(only.actions[0].reason.find("(the only admissible block)"), std::string::npos)
       << only.actions[0].reason;
   EXPECT_EQ(only.actions[0].reason.find("runner-up"), std::string::npos) << only.actions[0].reason;
+}
+
+TEST(Reasoner, ActionsCarryTheEffectsTheProgramExpects) {
+  // expected/2 of asp/actions.lp: reach → at the grasp point, grasp → tissue in hand, pull → ROI
+  // visible; after a grasp the force limit stopped near an AP: release → jaw open.
+  const Context c = random_context(7, 0.3, 9);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
+  const Plan plan = reasoner.plan(c);
+  ASSERT_EQ(plan.status, PlanStatus::found);
+  const std::map<ActionKind, std::vector<ExpectedEffect>> wanted{
+      {ActionKind::reach, {ExpectedEffect::at_block}},
+      {ActionKind::grasp, {ExpectedEffect::in_hand_block}},
+      {ActionKind::pull, {ExpectedEffect::visible_roi}},
+      {ActionKind::release, {ExpectedEffect::jaw_open}}};
+  for (const Action& a : plan.actions) EXPECT_EQ(a.expected, wanted.at(a.kind)) << action_atom(a);
+  Context empty_jaw = c;
+  empty_jaw.arms[arm_index(plan.actions[0].arm)].closed_gripper = true;
+  const Plan regrasp = reasoner.plan(empty_jaw);
+  ASSERT_EQ(regrasp.actions.front().kind, ActionKind::release);
+  EXPECT_EQ(regrasp.actions.front().expected, wanted.at(ActionKind::release));
+  EXPECT_NE(regrasp.actions.front().reason.find("open the jaw"), std::string::npos);
+  // The executable actions of a caller that chooses (asp/agent/executable.lp) carry them too.
+  for (const Action& a : reasoner.executable_actions(c))
+    EXPECT_EQ(a.expected, wanted.at(a.kind)) << action_atom(a);
+  // The paper's encoding shows them for its own actions.
+  Reasoner paper(testing::test_config(), Encoding::paper, asp_dir());
+  for (const Action& a : paper.plan(c).actions) EXPECT_EQ(a.expected, wanted.at(a.kind)) << action_atom(a);
 }
 
 TEST(Reasoner, ExportedContextPlansLikeTheContext) {
