@@ -40,7 +40,7 @@ struct Action {
   int step = 0;                  ///< time step t in the plan
   std::string reason;            ///< why, in surgical terms
   PullTrajectory trajectory = PullTrajectory::vertical;  ///< pull only: its shape
-  std::vector<ExpectedEffect> expected;  ///< what the knowledge base expects it to achieve (expected/2)
+  std::vector<ExpectedEffect> expected{};  ///< what the knowledge base expects it to achieve (expected/2)
 
   friend bool operator==(const Action& a, const Action& b) {
     return a.kind == b.kind && a.arm == b.arm && a.block == b.block && a.step == b.step;
