@@ -104,6 +104,11 @@ distance(B1,B2,X,t-1) :- position(B1,X1,Y1,Z1,t-1), position(B2,X2,Y2,Z2,t-1),
 :- query(t), not visible_roi(t).
 
 #program base.
+% Why a grasp the force limit stopped is released, for the explanation (release_reason/3 as in
+% asp/recovery.lp): close to an AP (recovery C), or away from the APs with no lateral move left.
+release_reason(A,B,near_ap) :- in_hand(A,B), max_height(A), fixed(B).
+release_reason(A,B,no_lateral_left) :- in_hand(A,B), max_height(A), not fixed(B).
+#show release_reason/3.
 #show reach/3.
 #show grasp/3.
 #show pull/3.
