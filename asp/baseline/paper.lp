@@ -80,6 +80,12 @@ closed_gripper(A,t) :- grasp(A,B,t-1).
 in_hand(A,B,t) :- grasp(A,B,t-1).
 visible_roi(t) :- pull(A,B,t-1).
 visible_roi(t) :- move(A,R,t-1), above_roi(R,t-1).
+% The observable effects the episode checks after each action (expected/2, as asp/actions.lp).
+#show expected(t-1,at(A,B)) : reach(A,B,t-1).
+#show expected(t-1,in_hand(A,B)) : grasp(A,B,t-1).
+#show expected(t-1,jaw_open(A)) : release(A,t-1).
+#show expected(t-1,visible_roi) : pull(A,B,t-1).
+#show expected(t-1,visible_roi) : move(A,R,t-1).
 
 % distance(B1,B2,X,t): the rounded Euclidean distance X of the block points at t, for every pair:
 % X = round(sqrt(D2)) <=> X*X - X < D2 <= X*X + X, searched between L1/2 and L1 (|.|_2 >= |.|_1/sqrt 3).
@@ -98,6 +104,11 @@ distance(B1,B2,X,t-1) :- position(B1,X1,Y1,Z1,t-1), position(B2,X2,Y2,Z2,t-1),
 :- query(t), not visible_roi(t).
 
 #program base.
+% Why a grasp the force limit stopped is released, for the explanation (release_reason/3 as in
+% asp/recovery.lp): close to an AP (recovery C), or away from the APs with no lateral move left.
+release_reason(A,B,near_ap) :- in_hand(A,B), max_height(A), fixed(B).
+release_reason(A,B,no_lateral_left) :- in_hand(A,B), max_height(A), not fixed(B).
+#show release_reason/3.
 #show reach/3.
 #show grasp/3.
 #show pull/3.
