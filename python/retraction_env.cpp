@@ -121,18 +121,19 @@ class RetractionEnv {
     framework::StepOutcome outcome;
     {
       const py::gil_scoped_release release;
-      try {
-        outcome = episode.step(action);
-      } catch (const SimulationError& e) {
-        outcome.failure = framework::safe_stop_end(e.what()).reason;
-        outcome.end = framework::safe_stop_end(e.what());
-      }
+      outcome = episode.step(action);
     }
     ++steps_;
     trigger_ = outcome.failure.value_or("plan completed");
     const Context after = episode.sense();
     py::dict obs = observation(episode, after);
-    end_ = episode_end(outcome, after);
+    end_ = framework::agent_step_end(
+        outcome, after.visible_roi,
+        [this] {
+          refresh_executable();
+          return !executable_.empty();
+        },
+        steps_, max_steps_);
     const bool success = end_ && end_->success();
     py::dict info = context_info(after);
     info["action"] = user_atom(action);
@@ -157,7 +158,7 @@ class RetractionEnv {
     visibility_ = after.visibility;
     last_obs_ = obs;
     const bool truncated = end_ && end_->truncated();
-    const bool terminated = end_ && !truncated;
+    const bool terminated = end_ && end_->terminated();
     return py::make_tuple(obs, reward, terminated, truncated, info);
   }
 
@@ -225,14 +226,14 @@ class RetractionEnv {
     if (!result_.is_none()) return result_;
     const Busy busy(*this, "result");
     framework::Episode& episode = running("result");
-    const std::string reason = !end_reason.empty() ? end_reason : end_ ? end_->reason : "ended by the caller";
+    const std::string reason = !end_reason.empty() ? end_reason : end_ ? end_->reason : "";
     std::string json;
     {
       const py::gil_scoped_release release;
-      json = framework::to_json(episode.finish(reason), false);
+      json = framework::to_json(episode.finish(framework::ended_by_caller(reason).reason), false);
     }
     result_ = from_json(json);
-    if (!end_) end_ = framework::EpisodeEnd{framework::EndKind::aborted, reason};
+    if (!end_) end_ = framework::ended_by_caller(reason);
     return result_;
   }
 
@@ -358,19 +359,6 @@ class RetractionEnv {
       executable_.clear();
       executable_error_ = fmt::format("the knowledge base cannot read this context ({})", e.what());
     }
-  }
-
-  /// How the step ended the episode, if it did: the step's own end (a safe stop, the time limit),
-  /// the ROI exposed, nothing executable left, or the step limit (framework/step.hpp).
-  std::optional<framework::EpisodeEnd> episode_end(const framework::StepOutcome& outcome,
-                                                   const Context& after) {
-    if (outcome.end && outcome.end->kind == framework::EndKind::safe_stop) return outcome.end;
-    if (after.visible_roi) return framework::roi_exposed();
-    if (outcome.end) return outcome.end;
-    refresh_executable();
-    if (executable_.empty()) return framework::no_executable_action();
-    if (steps_ >= max_steps_) return framework::step_limit(max_steps_);
-    return std::nullopt;
   }
 
   py::dict context_info(const Context& context) const {

@@ -22,7 +22,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   gnuplot-nox clang-format clang-tidy dpkg-dev
   libpugixml-dev zlib1g-dev libcpp-httplib-dev
-  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-mypy
   clang libclang-rt-14-dev
   chromium nodejs libjs-three
   jq curl

@@ -16,9 +16,12 @@ Units are in the names: ``_mm`` millimetres (tissue frame: x-y centred on the ti
 its bottom face), ``_N`` newtons, ``_deg`` degrees, ``_s`` seconds.
 """
 
-import numpy as _np
+from typing import Any, Literal, Optional, Tuple
 
-from . import spaces  # noqa: F401  (re-exported)
+import numpy as _np
+import numpy.typing as _npt
+
+from . import _fras, spaces  # noqa: F401  (re-exported; _fras for the type names of _fras.pyi)
 from ._fras import (  # noqa: F401  (re-exported)
     FrasError,
     InputError,
@@ -59,11 +62,20 @@ class Plan(list):
     "plan completed").
     """
 
-    def __init__(self, fields):
+    status: str
+    reason: str
+    explanation: list[str]
+    optimal: bool
+    objective: list[int]
+    horizon: int
+    plan_ms: float
+    trigger: str
+
+    def __init__(self, fields: dict[str, Any]) -> None:
         super().__init__(fields.pop("actions"))
         self.__dict__.update(fields)
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Plan(status={self.status!r}, actions={list.__repr__(self)})"
 
 
@@ -152,16 +164,17 @@ class RetractionEnv(_RetractionEnv):
     (overrides, seeds, blocks, action indices).
     """
 
-    metadata = {"render_modes": []}
-    render_mode = None
+    metadata: dict[str, list[str]] = {"render_modes": []}
+    render_mode: Optional[str] = None
 
-    def __init__(self, config=None, overrides=None, scenario="standard", reward=None, force_penalty=0.5,
-                 step_cost=0.01, max_steps=100, max_episode_s=600.0):
+    def __init__(self, config: "_fras.ConfigPath" = None, overrides: "_fras.Overrides" = None,
+                 scenario: str = "standard", reward: "Optional[_fras.Reward]" = None, force_penalty: float = 0.5,
+                 step_cost: float = 0.01, max_steps: int = 100, max_episode_s: float = 600.0) -> None:
         super().__init__(config=config, overrides=overrides, scenario=scenario, reward=reward,
                          force_penalty=force_penalty, step_cost=step_cost, max_steps=max_steps,
                          max_episode_s=max_episode_s)
         n = self.grid
-        self.actions = []
+        self.actions: list[str] = []
         for arm in ("psm1", "psm2"):
             for kind in ("reach", "grasp", "pull", "move"):
                 self.actions += [f"{kind}({arm},b({i},{j}))" for i in range(1, n + 1) for j in range(1, n + 1)]
@@ -170,7 +183,7 @@ class RetractionEnv(_RetractionEnv):
         self.action_space = spaces.Discrete(len(self.actions))
         self.observation_space = spaces.observation_space(n, self.tissue_point_count, self.attachment_count)
 
-    def step(self, action):
+    def step(self, action: "_fras.Action") -> "Tuple[_fras.Observation, float, bool, bool, _fras.Info]":
         """step(action) -> (obs, reward, terminated, truncated, info): runs one high-level action to
         completion (simulated time advances by info["step_ticks"] control ticks of motion.tick_s).
         ``action``: an index into ``env.actions``, an atom or a dict. Raises ValueError (InputError)
@@ -181,14 +194,14 @@ class RetractionEnv(_RetractionEnv):
             action = self.actions[int(action)]
         return super().step(action)
 
-    def action_mask(self):
+    def action_mask(self) -> "_npt.NDArray[_np.bool_]":
         """A bool array over ``env.actions``: True where the action is executable now."""
         mask = _np.zeros(len(self.actions), dtype=bool)
         for atom in self.legal_actions():
             mask[self._index[atom]] = True
         return mask
 
-    def action_index(self, action):
+    def action_index(self, action: "str | dict[str, Any]") -> int:
         """The index in ``env.actions`` of an atom or an action dict."""
         atom = action if isinstance(action, str) else _atom(parse_action_dict(action))
         try:
@@ -196,27 +209,27 @@ class RetractionEnv(_RetractionEnv):
         except KeyError:
             raise InputError(f"action: {atom!r} is not in env.actions (the {self.grid}x{self.grid} grid)") from None
 
-    def plan(self):
+    def plan(self) -> Plan:
         """The FRAS reasoner's plan for the current context (see ``Plan``)."""
         return Plan(self._plan())
 
-    def render(self):
+    def render(self) -> None:
         """No rendering (``render_mode`` is None); write VTU files with ``fras run --vtk`` instead."""
         return None
 
     @property
-    def unwrapped(self):
+    def unwrapped(self) -> "RetractionEnv":
         return self
 
-    def __enter__(self):
+    def __enter__(self) -> "RetractionEnv":
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self.close()
         return False
 
 
-def parse_action_dict(action):
+def parse_action_dict(action: Any) -> "_fras.ActionDict":
     """An action dict as step takes it, checked as step checks it (kind, arm, block)."""
     if not isinstance(action, dict):
         raise InputError(f"action: expected a dict, an atom or an index, got {action!r}")
@@ -225,6 +238,6 @@ def parse_action_dict(action):
     return parse_action(text)
 
 
-def _atom(action):
+def _atom(action: "dict[str, Any]") -> str:
     block = action["block"]
     return f"{action['kind']}({action['arm']}" + (f",b({block[0]},{block[1]}))" if block is not None else ")")

@@ -4,7 +4,7 @@
 //              with what the context must remember (max_height, moved, failed blocks)
 //   plan()     task reasoner: context → plan, with its explanation (ASP, clingo); the supervisor
 //              may approve or veto it
-//   execute()  motion control → simulated PSMs → FE simulation, tick by tick, with the failure
+//   step()     motion control → simulated PSMs → FE simulation, tick by tick, with the failure
 //              check of Alg. 1 (the force limit during pulls and, for safety, lateral moves)
 //
 // The reasoner is called for the initial plan and again whenever an action fails (force limit,
@@ -189,6 +189,19 @@ std::vector<Action> Episode::executable_actions() {
 }
 
 StepOutcome Episode::step(const Action& action) {
+  try {
+    return run_action(action);
+  } catch (const SimulationError& e) {
+    // As run() ends on one: the action's motion stopped, the episode ends in a safe stop.
+    StepOutcome outcome;
+    outcome.end = safe_stop_end(e.what());
+    outcome.failure = outcome.end->reason;
+    outcome.outcome = outcome.end->reason;
+    return outcome;
+  }
+}
+
+StepOutcome Episode::run_action(const Action& action) {
   const Context before = sense();
   const RobotState robot = observed_robot();
   const auto arm = static_cast<std::size_t>(arm_index(action.arm));
@@ -288,13 +301,13 @@ Episode::ActionTick Episode::action_tick(const Action& action, motion::Primitive
     // reading: such a tick only advances the clock, and the end reason names the reading.
     primitive.interrupt();
     if (readings_finite(observation, lift)) {
-      record_tick(action, primitive.progress(), observation, lift);
+      report_tick(action, primitive.progress(), observation, lift);
     } else {
-      count_tick();
+      advance_clock();
     }
     return ActionTick::stop("safe stop: " + *stop);
   }
-  const double visibility = record_tick(action, primitive.progress(), observation, lift);
+  const double visibility = report_tick(action, primitive.progress(), observation, lift);
   if (slipped_) {
     primitive.interrupt();
     ActionTick end =
@@ -391,15 +404,24 @@ std::optional<std::string> Episode::missing_effect(const Action& action, const C
   return std::nullopt;
 }
 
-/// Records one tick for the observers. @returns the ROI visibility (Alg. 2 lines 4–6).
-void Episode::count_tick() {
+void Episode::advance_clock() {
   ++ticks_;
   t_s_ += config_.motion.tick_s;
 }
 
+bool Episode::readings_finite(const TissueObservation& observation, double lift_mm) {
+  return std::isfinite(observation.tool_force_n[0]) && std::isfinite(observation.tool_force_n[1]) &&
+         std::isfinite(observation.max_node_force_n) && std::isfinite(observation.ap_reaction_n) &&
+         std::isfinite(lift_mm);
+}
+
 double Episode::report_tick(const Action& action, double progress, const TissueObservation& observation,
                             double lift_mm) {
-  count_tick();
+  const double force = awareness_.measured_force_n(observation, action.arm);
+  result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
+  action_force_max_n_ = std::max(action_force_max_n_, force);
+  if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift_mm, force});
+  advance_clock();
   const sim::TickResult& tick = world_.last_tick();
   if (tick.solved) {
     ++solved_ticks_;
@@ -414,6 +436,7 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
   record.jaw_deg = robot.jaw_deg;
   record.tool_force_n = observation.tool_force_n;
   record.max_node_force_n = observation.max_node_force_n;
+  // Alg. 2 lines 4–6: |P_v| / |P_close|.
   const auto [visible, close] = awareness_.visible_count(observation);
   record.visibility = close > 0 ? static_cast<double>(visible) / static_cast<double>(close) : 0.0;
   record.action = action_atom(action);
@@ -424,21 +447,6 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
   record.context_id = plans_ - 1;
   observer_->on_tick(record);
   return record.visibility;
-}
-
-bool Episode::readings_finite(const TissueObservation& observation, double lift_mm) {
-  return std::isfinite(observation.tool_force_n[0]) && std::isfinite(observation.tool_force_n[1]) &&
-         std::isfinite(observation.max_node_force_n) && std::isfinite(observation.ap_reaction_n) &&
-         std::isfinite(lift_mm);
-}
-
-double Episode::record_tick(const Action& action, double progress, const TissueObservation& observation,
-                            double lift_mm) {
-  const double force = awareness_.measured_force_n(observation, action.arm);
-  result_.max_tool_force_n = std::max(result_.max_tool_force_n, force);
-  action_force_max_n_ = std::max(action_force_max_n_, force);
-  if (action.kind == ActionKind::pull) result_.force_curve.push_back({lift_mm, force});
-  return report_tick(action, progress, observation, lift_mm);
 }
 
 EpisodeResult Episode::finish(const std::string& end_reason) {

@@ -60,7 +60,7 @@ struct EpisodeOptions {
   std::function<std::unique_ptr<robot::ArmPair>(const Config&)> make_arms;
 };
 
-/// One episode as an object. run() is the Fig. 2 loop; sense(), plan() and execute() are its
+/// One episode as an object. run() is the Fig. 2 loop; sense(), plan() and step() are its
 /// steps, public so that a caller (the Python environment, a test) can drive the loop itself.
 /// The result is a function of (config, scenario, seed) and the actions executed.
 class Episode {
@@ -80,14 +80,14 @@ class Episode {
   Context sense() const;
   /// The task reasoner on the current context; reported to the observers with `trigger`.
   Plan plan(const std::string& trigger);
-  /// Motion control runs the action's primitive tick by tick on the simulated PSMs and tissue,
-  /// with the failure check of Alg. 1.
-  /// @returns why a re-plan is needed (force limit, refused target, missing expected effect,
-  ///          abort), or nothing when the action had its expected effect.
-  std::optional<std::string> execute(const Action& action) { return step(action).failure; }
-  /// execute() with what a caller that chooses the actions needs: the outcome, the force the
-  /// action caused, and the episode's end when the step ended it (a safe stop, an abort, the time
-  /// limit). The loop (run()), the Python environment and the console run this one step.
+  /// One action: motion control runs the action's primitive tick by tick on the PSMs and the
+  /// tissue, with the failure check of Alg. 1, then checks the action's expected effect. Returns
+  /// what a caller that chooses the actions needs: the failure (why a re-plan is needed: force
+  /// limit, refused target, missing expected effect, abort; none when the action had its expected
+  /// effect), the outcome, the force the action caused, and the episode's end when the step ended
+  /// it (a safe stop, an abort, the time limit). The loop (run()), the console (through run()) and
+  /// the Python environment run this one step.
+  /// A simulation error inside the step ends the episode with a safe stop (StepOutcome::end).
   StepOutcome step(const Action& action);
   /// The actions the knowledge base allows now (Reasoner::executable_actions on sense()).
   std::vector<Action> executable_actions();
@@ -114,6 +114,8 @@ class Episode {
 
  private:
   std::optional<std::string> missing_effect(const Action& action, const Context& after);
+  /// step() without its guard: a SimulationError propagates.
+  StepOutcome run_action(const Action& action);
   /// The predictive strategy: the look-ahead's predictions of the k best grasp points join the
   /// context (framework/predictive.hpp), when the decision commits a new grasp.
   void add_predictions(Context& context);
@@ -129,14 +131,14 @@ class Episode {
   /// The safe stop: motion halts (the caller breaks out of the tick loop), both arms hold their
   /// pose in the CRTK operating state FAULT with the reason.
   void safe_stop(const std::string& reason);
-  /// One tick the loop has read: the measured force (max force, the pull's force curve) and the
-  /// record line. @returns the tick's visibility.
-  double record_tick(const Action& action, double progress, const TissueObservation& observation,
-                     double lift_mm);
+  /// One tick the loop has read: the clock advanced (advance_clock), the measured force kept (the
+  /// episode's and the action's max force, the pull's force curve) and the tick reported to the
+  /// observers (the record line, the VTU frame). @returns the tick's visibility.
   double report_tick(const Action& action, double progress, const TissueObservation& observation,
                      double lift_mm);
-  /// The episode's clock: one control tick more (every world tick, written to the record or not).
-  void count_tick();
+  /// The episode's clock alone: one control tick more, for a tick whose readings cannot be
+  /// reported (a non-finite reading that starts a safe stop).
+  void advance_clock();
   /// Whether every reading the loop could act on is a number (a record line holds no NaN).
   static bool readings_finite(const TissueObservation& observation, double lift_mm);
   /// How one tick of an action's motion ended: on (not stopped), or stopped with the primitive
@@ -148,7 +150,7 @@ class Episode {
     static ActionTick stop(std::string why) { return {true, std::move(why), std::nullopt}; }
     static ActionTick done_early(std::string outcome) { return {true, std::nullopt, std::move(outcome)}; }
   };
-  /// One tick of execute(): the supervisor's and the episode's limits, the injected faults, the
+  /// One tick of step(): the supervisor's and the episode's limits, the injected faults, the
   /// world's tick, the monitor, the readings, and the checks that end the motion early.
   ActionTick action_tick(const Action& action, motion::Primitive& primitive, double start_z);
 

@@ -29,4 +29,19 @@ EpisodeEnd step_limit(int max_steps) {
   return {EndKind::step_limit, fmt::format("step limit: {} steps reached", max_steps)};
 }
 
+EpisodeEnd ended_by_caller(const std::string& why) {
+  return {EndKind::aborted, why.empty() ? std::string("ended by the caller") : why};
+}
+
+std::optional<EpisodeEnd> agent_step_end(const StepOutcome& outcome, bool roi_visible,
+                                         const std::function<bool()>& any_executable, int steps,
+                                         int max_steps) {
+  if (outcome.end && outcome.end->kind == EndKind::safe_stop) return outcome.end;
+  if (roi_visible) return roi_exposed();
+  if (outcome.end) return outcome.end;
+  if (!any_executable()) return no_executable_action();
+  if (steps >= max_steps) return step_limit(max_steps);
+  return std::nullopt;
+}
+
 }  // namespace fras::framework

@@ -5,6 +5,7 @@
 
 #include "core/plan.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -29,6 +30,8 @@ struct EpisodeEnd {
   bool success() const { return kind == EndKind::roi_exposed; }
   /// Cut short by a limit rather than ended in a terminal state (Gymnasium's truncated).
   bool truncated() const { return kind == EndKind::time_limit || kind == EndKind::step_limit; }
+  /// Ended in a terminal state (Gymnasium's terminated): success or a failure that is no limit.
+  bool terminated() const { return !truncated(); }
 };
 
 /// The end reasons, in the words of the trace, the record and `fras run --json`.
@@ -40,6 +43,9 @@ EpisodeEnd safe_stop_end(const std::string& why);
 EpisodeEnd aborted_end();
 EpisodeEnd time_limit(double max_episode_s);
 EpisodeEnd step_limit(int max_steps);
+/// An episode its caller ends (RetractionEnv.result() before the episode ended): `why`, or
+/// "ended by the caller".
+EpisodeEnd ended_by_caller(const std::string& why);
 
 /// What one action did (Episode::step).
 struct StepOutcome {
@@ -58,5 +64,14 @@ struct StepOutcome {
   /// decided here: the loop asks the reasoner (an empty plan), an agent reads the context.
   std::optional<EpisodeEnd> end;
 };
+
+/// How an agent's step ended the episode, if it did: the step's safe stop, else the ROI exposed
+/// (`roi_visible`: situation awareness after the step), else the step's own end (an abort, the
+/// time limit), else nothing executable left (`any_executable`, asked only then), else the step
+/// limit (`steps` taken of `max_steps`). An agent (the Python environment) chooses the actions
+/// itself; the loop (Episode::run) instead ends when the reasoner finds the goal reached.
+std::optional<EpisodeEnd> agent_step_end(const StepOutcome& outcome, bool roi_visible,
+                                         const std::function<bool()>& any_executable, int steps,
+                                         int max_steps);
 
 }  // namespace fras::framework

@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -103,14 +105,41 @@ bool host_allowed(const Request& request, const std::string& bound_host, int por
   return is_ip_literal(host) || host == "localhost" || host == lower_case(bound_host);
 }
 
+namespace {
+
+/// The MIME type of a file of the page by its extension; nullopt: not a file the page uses.
+std::optional<std::string> content_type(const std::filesystem::path& file) {
+  static const std::map<std::string, std::string> types = {{".html", "text/html; charset=utf-8"},
+                                                           {".js", "text/javascript; charset=utf-8"},
+                                                           {".mjs", "text/javascript; charset=utf-8"},
+                                                           {".css", "text/css; charset=utf-8"},
+                                                           {".json", "application/json"},
+                                                           {".svg", "image/svg+xml"},
+                                                           {".png", "image/png"},
+                                                           {".txt", "text/plain; charset=utf-8"}};
+  if (const auto it = types.find(file.extension().string()); it != types.end()) return it->second;
+  return std::nullopt;
+}
+
+}  // namespace
+
 WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir) {
   const std::string ours = "it is in the web/ folder of the fras source";
   const std::string debian = "Debian's libjs-three installs it: bash scripts/setup.sh";
   WebFiles files;
   const std::filesystem::path web(web_dir), three(three_dir);
   files["/"] = {"text/html; charset=utf-8", read_file(web / "index.html", ours)};
-  files["/console.js"] = {"text/javascript; charset=utf-8", read_file(web / "console.js", ours)};
-  files["/console.css"] = {"text/css; charset=utf-8", read_file(web / "console.css", ours)};
+  // Every file under web/ at its path (the page's ES modules import each other by relative path);
+  // a module script needs a JavaScript MIME type, so a file of a type not listed is not served.
+  std::error_code error;
+  for (std::filesystem::recursive_directory_iterator it(web, error), end; !error && it != end;
+       it.increment(error)) {
+    if (!it->is_regular_file()) continue;
+    const std::optional<std::string> type = content_type(it->path());
+    if (!type) continue;
+    files["/" + std::filesystem::relative(it->path(), web).generic_string()] = {*type,
+                                                                                read_file(it->path(), ours)};
+  }
   files["/vendor/three.min.js"] = {"text/javascript; charset=utf-8",
                                    read_file(three / "build/three.min.js", debian)};
   files["/vendor/OrbitControls.js"] = {"text/javascript; charset=utf-8",

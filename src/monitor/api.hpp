@@ -42,8 +42,9 @@ struct StaticFile {
 /// URL path ("/", "/console.js", "/vendor/three.min.js", ...) → file.
 using WebFiles = std::map<std::string, StaticFile>;
 
-/// Loads the page's files: index.html, console.js and console.css from `web_dir`, three.min.js and
-/// OrbitControls.js from `three_dir` (Debian's libjs-three).
+/// Loads the page's files: every file under `web_dir` of a type the page uses (HTML, JavaScript
+/// modules, CSS, JSON, SVG, PNG, text; "/" is index.html), three.min.js and OrbitControls.js from
+/// `three_dir` (Debian's libjs-three) as /vendor/.
 /// @throws InputError naming a missing file and what installs it.
 WebFiles load_web_files(const std::string& web_dir, const std::string& three_dir);
 /// The folders load_web_files needs: FRAS_WEB_DIR / FRAS_THREE_DIR in the environment, else the

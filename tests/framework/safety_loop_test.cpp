@@ -166,7 +166,7 @@ TEST(SafetyLoop, MonitorSeesNoHazardInANominalEpisodeStart) {
   Episode episode(config, seeded(1));
   const Plan plan = episode.plan("initial plan");
   ASSERT_FALSE(plan.actions.empty());
-  EXPECT_FALSE(episode.execute(plan.actions.front()));
+  EXPECT_FALSE(episode.step(plan.actions.front()).failure);
   EXPECT_GT(episode.monitor().summary().ticks, 0);
   EXPECT_EQ(episode.monitor().summary().hazard_ticks, 0);
   EXPECT_TRUE(episode.safe_stop_reason().empty());

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -131,6 +133,40 @@ TEST(Token, IsThirtyTwoHexDigitsAndDiffers) {
 
 TEST(Token, EmptyTokenAuthorizesNothing) {
   EXPECT_FALSE(authorized(Request{.headers = {{"authorization", "Bearer "}}}, ""));
+}
+
+}  // namespace
+}  // namespace fras::monitor
+
+namespace fras::monitor {
+namespace {
+
+// The page is ES modules importing each other by relative path: every file under web/ must be
+// served at its path with a type the browser accepts, and every import must name a served file.
+TEST(WebFiles, EveryFileOfThePageIsServedAndEveryModuleImportResolves) {
+  const std::filesystem::path web = default_web_dir();
+  const WebFiles files = load_web_files(web.string(), default_three_dir());
+  int modules = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(web)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string path = "/" + std::filesystem::relative(entry.path(), web).generic_string();
+    ASSERT_TRUE(files.contains(path)) << path;
+    if (entry.path().extension() != ".js") continue;
+    ++modules;
+    EXPECT_EQ(files.at(path).content_type, "text/javascript; charset=utf-8") << path;
+    const std::string& text = files.at(path).body;
+    const std::regex import(R"(from '\./([\w./-]+)')");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), import); it != std::sregex_iterator();
+         ++it) {
+      const std::string target =
+          (std::filesystem::path(path).parent_path() / (*it)[1].str()).lexically_normal().generic_string();
+      EXPECT_TRUE(files.contains(target)) << path << " imports " << target;
+    }
+  }
+  EXPECT_GE(modules, 2);
+  EXPECT_EQ(files.at("/").body, files.at("/index.html").body);
+  EXPECT_TRUE(files.at("/").body.find(R"(<script type="module" src="console.js">)") != std::string::npos);
+  EXPECT_TRUE(files.contains("/vendor/three.min.js"));
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 if(NOT FRAS_WITH_PYTHON)
   return()
 endif()
-foreach(name run env agent install)
+foreach(name run env agent install typing)
   add_test(NAME Python.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(

@@ -16,6 +16,9 @@ def test_installed_package_imports_and_runs(tmp_path):
     prefix = tmp_path / "prefix"
     subprocess.run(["cmake", "--install", build, "--prefix", str(prefix)], check=True, capture_output=True)
     assert (prefix / site / "fras" / "__init__.py").exists()
+    # The types install with the package (PEP 561): the extension's stub and the marker.
+    assert (prefix / site / "fras" / "_fras.pyi").exists()
+    assert (prefix / site / "fras" / "py.typed").exists()
     env = {"PATH": os.environ.get("PATH", ""), "PYTHONPATH": str(prefix / site)}
     prefix = prefix.resolve()
     script = (
