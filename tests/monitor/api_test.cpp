@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -146,7 +145,7 @@ namespace {
 TEST(WebFiles, EveryFileOfThePageIsServedAndEveryModuleImportResolves) {
   const std::filesystem::path web = default_web_dir();
   const WebFiles files = load_web_files(web.string(), default_three_dir());
-  int modules = 0;
+  int modules = 0, imports = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(web)) {
     if (!entry.is_regular_file()) continue;
     const std::string path = "/" + std::filesystem::relative(entry.path(), web).generic_string();
@@ -155,15 +154,22 @@ TEST(WebFiles, EveryFileOfThePageIsServedAndEveryModuleImportResolves) {
     ++modules;
     EXPECT_EQ(files.at(path).content_type, "text/javascript; charset=utf-8") << path;
     const std::string& text = files.at(path).body;
-    const std::regex import(R"(from '\./([\w./-]+)')");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), import); it != std::sregex_iterator();
-         ++it) {
-      const std::string target =
-          (std::filesystem::path(path).parent_path() / (*it)[1].str()).lexically_normal().generic_string();
+    // Every `from './x.js'` of the module (found by hand: GCC 12's std::regex trips
+    // -Wmaybe-uninitialized in the sanitizer build).
+    const std::string marker = "from './";
+    for (std::size_t at = text.find(marker); at != std::string::npos; at = text.find(marker, at + 1)) {
+      const std::size_t begin = at + marker.size();
+      const std::size_t end = text.find('\'', begin);
+      ASSERT_NE(end, std::string::npos) << path << ": an import without its closing quote";
+      const std::string target = (std::filesystem::path(path).parent_path() / text.substr(begin, end - begin))
+                                     .lexically_normal()
+                                     .generic_string();
       EXPECT_TRUE(files.contains(target)) << path << " imports " << target;
+      ++imports;
     }
   }
   EXPECT_GE(modules, 2);
+  EXPECT_GE(imports, 1);
   EXPECT_EQ(files.at("/").body, files.at("/index.html").body);
   EXPECT_TRUE(files.at("/").body.find(R"(<script type="module" src="console.js">)") != std::string::npos);
   EXPECT_TRUE(files.contains("/vendor/three.min.js"));
