@@ -56,8 +56,13 @@ std::unique_ptr<Monitor> Monitor::replay(std::vector<std::string> record_lines) 
     } else if (type == "plan") {
       monitor->state_plan_ = line;
     } else if (type == "end" && j.contains("result") && j["result"].is_object()) {
-      monitor->end_reason_ = j["result"].value("end_reason", "");
-      monitor->end_wall_s_ = j["result"].value("wall_s", 0.0);
+      // The record reader checks the lines' types, not the result's fields: read them only as
+      // what they must be, so that a foreign record cannot throw here.
+      const nlohmann::json& result = j["result"];
+      if (result.contains("end_reason") && result["end_reason"].is_string())
+        monitor->end_reason_ = result["end_reason"].get<std::string>();
+      if (result.contains("wall_s") && result["wall_s"].is_number())
+        monitor->end_wall_s_ = result["wall_s"].get<double>();
     }
   }
   for (std::string& line : record_lines) monitor->append_locked(std::move(line));
