@@ -15,7 +15,7 @@ add_library(fras_fuzz_parsers STATIC
             ${src}/sim/mesh/vtk_legacy_reader.cpp ${src}/sim/mesh/vtu_reader.cpp ${src}/sim/mesh/mesh_writers.cpp
             ${src}/reasoner/reasoner.cpp ${src}/reasoner/program.cpp ${src}/reasoner/context_facts.cpp
             ${src}/reasoner/model.cpp ${src}/reasoner/explanation.cpp
-            ${src}/framework/episode.cpp)
+            ${src}/framework/scenario.cpp ${src}/framework/episode_result.cpp)
 target_include_directories(fras_fuzz_parsers PUBLIC ${src})
 target_link_libraries(fras_fuzz_parsers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                                                fras_clingo pugixml::pugixml ZLIB::ZLIB Threads::Threads

@@ -3,7 +3,7 @@
 // and read again to the same episode.
 
 #include "core/errors.hpp"
-#include "framework/episode.hpp"
+#include "framework/episode_result.hpp"
 
 #include <cstdint>
 #include <cstdlib>

@@ -4,7 +4,7 @@
 /// number of threads or MPI ranks.
 
 #include "core/config.hpp"
-#include "framework/episode.hpp"
+#include "framework/episode_result.hpp"
 
 #include <cstdint>
 #include <functional>

@@ -4,7 +4,7 @@
 
 #include "awareness/situation_awareness.hpp"
 #include "core/config.hpp"
-#include "framework/episode.hpp"
+#include "framework/episode_result.hpp"
 #include "framework/safety_bridge.hpp"
 #include "framework/scenario.hpp"
 #include "framework/step.hpp"

@@ -96,4 +96,35 @@ std::string describe(const Environment& environment) {
   return out;
 }
 
+const char* to_string(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::standard: return "standard";
+    case ScenarioKind::ignore_aps: return "ignore_aps";
+    case ScenarioKind::nolimit: return "nolimit";
+  }
+  return "?";
+}
+
+ScenarioKind parse_scenario(const std::string& name, const std::string& argument) {
+  for (ScenarioKind kind : {ScenarioKind::standard, ScenarioKind::ignore_aps, ScenarioKind::nolimit}) {
+    if (name == to_string(kind)) return kind;
+  }
+  throw InputError(
+      fmt::format("{}: expected one of standard, ignore_aps, nolimit, got '{}'", argument, name));
+}
+
+Config scenario_config(Config config, ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::standard: break;
+    case ScenarioKind::ignore_aps: config.reasoner.ignore_aps_first_grasp = true; break;
+    case ScenarioKind::nolimit:
+      // ε = ∞ shows the forces that would have been applied; for the same reason the safety
+      // monitor only counts there (shadow mode) instead of stopping the pull.
+      config.force.limit_n = 0.0;
+      config.safety.react = false;
+      break;
+  }
+  return config;
+}
+
 }  // namespace fras::framework

@@ -1,5 +1,6 @@
 #pragma once
-/// Random environments of the paper's evaluation (§IV; docs/architecture.md, "Modelling choices"):
+/// The scenarios of the paper's evaluation (§IV-A: standard, ignore_aps, nolimit) and its random
+/// environments (§IV; docs/architecture.md, "Modelling choices"):
 /// per seed, a fraction f of the N×N blocks each holds one attachment-point disc at a random
 /// point, and the ROI lies on the support under the tissue, at least `roi.margin_mm` inside the
 /// edges and `roi.attachment_clearance_mm` clear of every disc (default: the P_close radius, so
@@ -15,6 +16,19 @@
 #include <vector>
 
 namespace fras::framework {
+
+/// The three evaluation settings of §IV-A.
+enum class ScenarioKind {
+  standard,    ///< A/B: grasp away from APs; lateral move if the force limit stops the pull
+  ignore_aps,  ///< C: first grasp ignores APs; re-grasp when the force limit trips
+  nolimit,     ///< A with ε = ∞: the forces that would have been applied
+};
+const char* to_string(ScenarioKind kind);
+/// @throws InputError for an unknown name, naming `argument` (the CLI flag or the Python argument).
+ScenarioKind parse_scenario(const std::string& name, const std::string& argument = "--scenario");
+/// The config an episode of this scenario runs with (ignore_aps sets the first-grasp flag,
+/// nolimit sets force.limit_n = 0 and puts the safety monitor in shadow mode).
+Config scenario_config(Config config, ScenarioKind kind);
 
 /// One attachment point: a disc on the tissue's bottom face (z = 0), tissue frame, mm.
 struct AttachmentPatch {

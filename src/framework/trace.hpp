@@ -5,7 +5,7 @@
 
 #include "core/context.hpp"
 #include "core/plan.hpp"
-#include "framework/episode.hpp"
+#include "framework/episode_result.hpp"
 #include "framework/scenario.hpp"
 
 #include <array>

@@ -7,6 +7,15 @@
 namespace fras::framework {
 namespace {
 
+TEST(Scenario, ParseAndConfig) {
+  EXPECT_EQ(parse_scenario("nolimit"), ScenarioKind::nolimit);
+  EXPECT_THROW(parse_scenario("fast"), InputError);
+  const Config base;
+  EXPECT_TRUE(scenario_config(base, ScenarioKind::ignore_aps).reasoner.ignore_aps_first_grasp);
+  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::nolimit).force.limit_n, 0.0);
+  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::standard).force.limit_n, 0.5);
+}
+
 TEST(Environment, SameSeedSameEnvironment) {
   const Config config;
   const Environment a = make_environment(config, 42), b = make_environment(config, 42);

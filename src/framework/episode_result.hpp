@@ -1,10 +1,10 @@
 #pragma once
-/// One tissue-retraction episode: its scenario, the result that `fras run` and campaigns report
-/// (docs/architecture.md, "Episode JSON"), and the observer through which the loop shows what it does.
+/// The result of one tissue-retraction episode, what `fras run` and campaigns report
+/// (docs/architecture.md, "Episode JSON"), and its JSON form.
 
-#include "core/config.hpp"
 #include "core/context.hpp"
 #include "core/plan.hpp"
+#include "framework/scenario.hpp"
 
 #include <array>
 #include <cstdint>
@@ -14,19 +14,6 @@
 #include <vector>
 
 namespace fras::framework {
-
-/// The three evaluation settings of §IV-A.
-enum class ScenarioKind {
-  standard,    ///< A/B: grasp away from APs; lateral move if the force limit stops the pull
-  ignore_aps,  ///< C: first grasp ignores APs; re-grasp when the force limit trips
-  nolimit,     ///< A with ε = ∞: the forces that would have been applied
-};
-const char* to_string(ScenarioKind kind);
-/// @throws InputError for an unknown name, naming `argument` (the CLI flag or the Python argument).
-ScenarioKind parse_scenario(const std::string& name, const std::string& argument = "--scenario");
-/// The config an episode of this scenario runs with (ignore_aps sets the first-grasp flag,
-/// nolimit sets force.limit_n = 0 and puts the safety monitor in shadow mode).
-Config scenario_config(Config config, ScenarioKind kind);
 
 /// How a re-plan recovers: the plan's replan_kind (core/plan.hpp), read from the knowledge base.
 using fras::ReplanKind;

@@ -1,4 +1,4 @@
-#include "framework/episode.hpp"
+#include "framework/episode_result.hpp"
 
 #include "core/errors.hpp"
 
@@ -71,15 +71,6 @@ TEST(EpisodeResult, IntegerFieldsRejectFloatsNegativesAndOverflow) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "episode JSON: \"ticks\" must be an integer in [0, 2147483647], found 1e+300");
   }
-}
-
-TEST(Scenario, ParseAndConfig) {
-  EXPECT_EQ(parse_scenario("nolimit"), ScenarioKind::nolimit);
-  EXPECT_THROW(parse_scenario("fast"), InputError);
-  const Config base;
-  EXPECT_TRUE(scenario_config(base, ScenarioKind::ignore_aps).reasoner.ignore_aps_first_grasp);
-  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::nolimit).force.limit_n, 0.0);
-  EXPECT_DOUBLE_EQ(scenario_config(base, ScenarioKind::standard).force.limit_n, 0.5);
 }
 
 }  // namespace
