@@ -5,7 +5,7 @@
 #include "convert.hpp"
 #include "core/errors.hpp"
 #include "experiments/campaign.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "reasoner/reasoner.hpp"
 #include "retraction_env.hpp"
 

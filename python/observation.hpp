@@ -3,7 +3,7 @@
 /// arrays of fixed shapes for a given config (the layout is documented in python/fras/__init__.py
 /// and given as data by RetractionEnv.observation_space).
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 
 #include <pybind11/pybind11.h>
 

@@ -10,7 +10,7 @@
 #include "convert.hpp"
 #include "core/context.hpp"
 #include "core/errors.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "observation.hpp"
 #include "sim/mesh/mesh.hpp"
 #include "sim/mesh/mesh_io.hpp"

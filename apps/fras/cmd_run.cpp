@@ -3,7 +3,7 @@
 
 #include "command.hpp"
 #include "core/errors.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "framework/trace.hpp"
 #include "monitor/monitor.hpp"
 #include "monitor/server.hpp"

@@ -3,7 +3,7 @@
 // the first predictive decision (Episode::plan: ranking by the reasoner, every candidate
 // simulated, the plan), REPEATS times each; min and median in ms. Overrides as `--set` takes them.
 #include "core/config.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "prediction/candidate.hpp"
 
 #include <fmt/format.h>

@@ -7,7 +7,7 @@
 //   ros_link_bench [--scenario standard] [--seed S]   (ROS_MASTER_URI and two fras psm nodes up)
 
 #include "core/config.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "ros/ros_arm_pair.hpp"
 #include "ros/ros_link.hpp"
 

@@ -3,7 +3,7 @@
 #include "core/errors.hpp"
 #include "experiments/distributed.hpp"
 #include "experiments/statistics.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "safety/fault_classes.hpp"
 
 #include <fmt/format.h>

@@ -12,7 +12,7 @@
 /// The loop calls the observer and control methods on its thread; the server calls the rest on
 /// its threads; all of them are safe to call concurrently.
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "framework/record.hpp"
 #include "framework/trace.hpp"
 

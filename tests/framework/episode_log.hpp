@@ -2,7 +2,7 @@
 // What an end-to-end test reads of an episode: every planning call (trigger, context, plan) and
 // every action the loop started, in order.
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 
 #include <string>
 #include <vector>

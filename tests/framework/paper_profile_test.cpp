@@ -4,7 +4,7 @@
 // change of the physics, the knowledge base or the loop that loses the scenario fails the test.
 // Release pass only (suite name ends in Slow).
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The predictive strategy (configs/predictive.yaml, asp/predictive.lp) and the oracle end to end.
 // The suite whose name ends in Slow runs in the Release pass only.
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 
 #include <gtest/gtest.h>
 

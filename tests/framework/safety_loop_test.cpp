@@ -3,7 +3,7 @@
 // counts the violations the monitor would have prevented. Faults that strike at the first tick
 // keep these episodes short (a settle, one plan, one tick).
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "framework/record.hpp"
 #include "framework/trace.hpp"
 #include "test_temp.hpp"

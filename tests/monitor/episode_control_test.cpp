@@ -3,7 +3,7 @@
 // rejected plan makes the reasoner re-plan with the supervisor's veto as the trigger.
 
 #include "core/config.hpp"
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "monitor/server.hpp"
 
 #include <gtest/gtest.h>

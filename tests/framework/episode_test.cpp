@@ -3,7 +3,7 @@
 // the test; the assertions check that behaviour, so a change in the physics, the knowledge
 // base or the loop that loses it makes the test fail. Suites end in "Slow": Release pass only.
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 #include "experiments/campaign.hpp"
 
 #include "episode_log.hpp"

@@ -12,7 +12,7 @@
 // it completes. Recovery decisions (lateral move, re-grasp) are rules in asp/, not branches
 // here: this loop only reports what happened through the context.
 
-#include "framework/fras_loop.hpp"
+#include "framework/episode.hpp"
 
 #include "core/errors.hpp"
 #include "framework/predictive.hpp"
