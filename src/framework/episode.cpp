@@ -47,7 +47,7 @@ Episode::Episode(const Config& config, const EpisodeOptions& options)
                  world_.reach_check()),
       reasoner_(config_.reasoner),
       faults_(config_.faults, options.seed),
-      monitor_(std::make_unique<safety::SafetyMonitor>(monitor_setup(config_, world_, environment_))),
+      safety_monitor_(std::make_unique<safety::SafetyMonitor>(monitor_setup(config_, world_, environment_))),
       start_(std::chrono::steady_clock::now()) {
   result_.seed = options.seed;
   result_.scenario = options.scenario;
@@ -360,13 +360,13 @@ std::optional<std::string> Episode::after_tick(double t_end_s, const std::string
     in.observed_tip_mm = robot.tip_mm;
     in.force_sample_t_s = in.kinematics_sample_t_s = t_end_s;
   }
-  const bool was_stopping = monitor_->stop_requested();
-  monitor_->check(in);
+  const bool was_stopping = safety_monitor_->stop_requested();
+  safety_monitor_->check(in);
   safety_ms_ +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - safety_start).count();
   ++safety_ticks_;
-  if (was_stopping || !monitor_->stop_requested()) return std::nullopt;
-  safe_stop(monitor_->summary().safe_stop_reason);
+  if (was_stopping || !safety_monitor_->stop_requested()) return std::nullopt;
+  safe_stop(safety_monitor_->summary().safe_stop_reason);
   return safe_stop_;
 }
 
@@ -448,7 +448,7 @@ EpisodeResult Episode::finish(const std::string& end_reason) {
   // Success is what situation awareness says (visible above δ, Alg. 1), not a second reading of δ.
   result_.visible = final_context.visible_roi;
   result_.end_reason = end_reason;
-  const safety::MonitorSummary& safety = monitor_->summary();
+  const safety::MonitorSummary& safety = safety_monitor_->summary();
   result_.safety_violations = safety.violations;
   result_.safe_stop = !safe_stop_.empty();
   result_.max_true_force_n = safety.max_true_force_n;

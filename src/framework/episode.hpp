@@ -104,7 +104,7 @@ class Episode {
   bool aborted() const { return aborted_; }
   /// Why the safety monitor stopped the episode ("" while it has not).
   const std::string& safe_stop_reason() const { return safe_stop_; }
-  const safety::SafetyMonitor& monitor() const { return *monitor_; }
+  const safety::SafetyMonitor& safety_monitor() const { return *safety_monitor_; }
   int ticks() const { return ticks_; }
   double t_s() const { return t_s_; }
   const Config& config() const { return config_; }
@@ -166,7 +166,7 @@ class Episode {
   EpisodeControl no_control_;
   EpisodeControl* control_ = &no_control_;
   safety::FaultInjector faults_;
-  std::unique_ptr<safety::SafetyMonitor> monitor_;
+  std::unique_ptr<safety::SafetyMonitor> safety_monitor_;
   TruthBuffers truth_;
   std::string safe_stop_;
   bool deadline_missed_ = false;  ///< the last plan() call missed its deadline (injected)

@@ -167,8 +167,8 @@ TEST(SafetyLoop, MonitorSeesNoHazardInANominalEpisodeStart) {
   const Plan plan = episode.plan("initial plan");
   ASSERT_FALSE(plan.actions.empty());
   EXPECT_FALSE(episode.step(plan.actions.front()).failure);
-  EXPECT_GT(episode.monitor().summary().ticks, 0);
-  EXPECT_EQ(episode.monitor().summary().hazard_ticks, 0);
+  EXPECT_GT(episode.safety_monitor().summary().ticks, 0);
+  EXPECT_EQ(episode.safety_monitor().summary().hazard_ticks, 0);
   EXPECT_TRUE(episode.safe_stop_reason().empty());
 }
 
