@@ -48,7 +48,7 @@ target_link_libraries(fras PUBLIC Eigen3::Eigen PRIVATE fras_warnings)
 
 # Modules in their dependency order (docs/architecture.md, "Modules"); each src/<module>/CMakeLists.txt declares its target
 # with fras_module(<module> DEPENDS ...). Folders not (yet) in the tree are skipped.
-foreach(module core sim robot awareness reasoner motion safety ros prediction framework experiments monitor)
+foreach(module core sim robot awareness reasoner motion safety ros prediction framework experiments console)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

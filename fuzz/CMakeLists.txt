@@ -41,9 +41,9 @@ foreach(format msh vtk vtu)
   target_compile_definitions(fuzz_mesh_${format} PRIVATE FRAS_FUZZ_MESH_EXT=".${format}")
 endforeach()
 
-# The console's request handling (monitor/api.cpp) with the Monitor and the record lines it
+# The console's request handling (console/api.cpp) with the Console and the record lines it
 # keeps; the FE simulation it never reaches is stubbed (console_tissue_stub.cpp).
-add_library(fras_fuzz_console STATIC ${src}/monitor/api.cpp ${src}/monitor/monitor.cpp
+add_library(fras_fuzz_console STATIC ${src}/console/api.cpp ${src}/console/console.cpp
                                      ${src}/framework/record.cpp ${src}/framework/scenario.cpp
                                      console_tissue_stub.cpp)
 target_link_libraries(fras_fuzz_console PUBLIC fras_fuzz_parsers PRIVATE fras_warnings)
@@ -51,6 +51,6 @@ target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_INSTALL_DIR="${CMA
 fras_add_fuzzer(fuzz_console fuzz_console.cpp)
 target_link_libraries(fuzz_console PRIVATE fras_fuzz_console)
 
-# The record reader (framework/record.cpp) and the console's replay of a record (monitor.cpp).
+# The record reader (framework/record.cpp) and the console's replay of a record (console/console.cpp).
 fras_add_fuzzer(fuzz_record fuzz_record.cpp)
 target_link_libraries(fuzz_record PRIVATE fras_fuzz_console)

@@ -1,5 +1,5 @@
-// The console's fuzz target never attaches a tissue to its Monitor (monitor.cpp reads the top
-// surface only after Monitor::attach), so the three TissueSimulation members monitor.cpp refers
+// The console's fuzz target never attaches a tissue to its Console (console.cpp reads the top
+// surface only after Console::attach), so the three TissueSimulation members console.cpp refers
 // to are defined here to stop instead of linking the whole FE simulation into the fuzz build.
 
 #include "sim/simulation.hpp"

@@ -1,15 +1,15 @@
-// libFuzzer target: the console's HTTP request handling (monitor/api.hpp, handle_request), given
+// libFuzzer target: the console's HTTP request handling (console/api.hpp, handle_request), given
 // a request as the server hands it over once cpp-httplib has parsed it. The input is a request in
 // HTTP's own layout: "METHOD TARGET" on the first line, "name: value" header lines up to an empty
 // line, then the body; the target's path and query are percent-decoded ('+' in the query is a
-// space) and header names lower-cased, as httplib and server.cpp do. Each input meets a Monitor
+// space) and header names lower-cased, as httplib and server.cpp do. Each input meets a Console
 // that has just started an episode and planned once. Whatever the request: the status is one
 // the API documents, a JSON body parses, an error body is {"error": "..."}, and a control request
 // without the run's token is refused and changes nothing.
 
+#include "console/api.hpp"
+#include "console/console.hpp"
 #include "framework/scenario.hpp"
-#include "monitor/api.hpp"
-#include "monitor/monitor.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -57,8 +57,8 @@ std::string_view next_line(std::string_view text, std::size_t& at) {
   return line;
 }
 
-fras::monitor::Request parse_request(std::string_view text) {
-  fras::monitor::Request request;
+fras::console::Request parse_request(std::string_view text) {
+  fras::console::Request request;
   std::size_t at = 0;
   const std::string_view first = next_line(text, at);
   const std::size_t space = first.find(' ');
@@ -90,8 +90,8 @@ fras::monitor::Request parse_request(std::string_view text) {
   return request;
 }
 
-/// A Monitor as the console has it once the loop has started and planned (tests/monitor's fixture).
-void start_episode(fras::monitor::Monitor& monitor) {
+/// A Console as it is once the loop has started and planned (tests/console's fixture).
+void start_episode(fras::console::Console& console) {
   fras::Config config;
   fras::framework::Environment environment;
   environment.seed = 2;
@@ -99,7 +99,7 @@ void start_episode(fras::monitor::Monitor& monitor) {
   environment.x_max_mm = 50;
   environment.y_min_mm = -50;
   environment.y_max_mm = 50;
-  monitor.on_start(config, fras::framework::ScenarioKind::standard, environment, 100, 300);
+  console.on_start(config, fras::framework::ScenarioKind::standard, environment, 100, 300);
   fras::Plan plan;
   plan.status = fras::PlanStatus::found;
   fras::Action reach;
@@ -110,35 +110,35 @@ void start_episode(fras::monitor::Monitor& monitor) {
   fras::Context context;
   context.grid = 1;
   context.blocks.push_back(fras::BlockFacts{});
-  monitor.on_plan(0.0, "initial plan", context, "the ROI is hidden\n", plan);
+  console.on_plan(0.0, "initial plan", context, "the ROI is hidden\n", plan);
 }
 
 /// What a request may change: the state without its wall clock, and the event log's length.
-std::string changeable(const fras::monitor::Monitor& monitor) {
-  nlohmann::json state = nlohmann::json::parse(monitor.state_json());
+std::string changeable(const fras::console::Console& console) {
+  nlohmann::json state = nlohmann::json::parse(console.state_json());
   state.erase("wall_s");
-  return state.dump() + " " + std::to_string(monitor.event_bytes());
+  return state.dump() + " " + std::to_string(console.event_bytes());
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const fras::monitor::WebFiles files{
+  static const fras::console::WebFiles files{
       {"/", {"text/html; charset=utf-8", "<html>console</html>"}},
       {"/console.js", {"text/javascript; charset=utf-8", "// console"}}};
-  const fras::monitor::Request request =
+  const fras::console::Request request =
       parse_request(std::string_view(reinterpret_cast<const char*>(data), size));
-  // A Monitor is started once and kept while requests leave it as it was (checked below); one that
+  // A Console is started once and kept while requests leave it as it was (checked below); one that
   // a request changed is started anew, so that every input meets the same state.
-  static std::unique_ptr<fras::monitor::Monitor> fresh;
+  static std::unique_ptr<fras::console::Console> fresh;
   static std::string before;
   if (!fresh) {
-    fresh = std::make_unique<fras::monitor::Monitor>(fras::monitor::MonitorOptions{.pace = 0});
+    fresh = std::make_unique<fras::console::Console>(fras::console::ConsoleOptions{.pace = 0});
     start_episode(*fresh);
     before = changeable(*fresh);
   }
-  fras::monitor::Monitor& monitor = *fresh;
-  const fras::monitor::Response response = fras::monitor::handle_request(request, monitor, kToken, files);
+  fras::console::Console& console = *fresh;
+  const fras::console::Response response = fras::console::handle_request(request, console, kToken, files);
   switch (response.status) {
     case 200:
     case 400:
@@ -155,8 +155,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::abort();
   }
   const bool control = request.path == "/api/control";
-  if (control && response.status == 200 && !fras::monitor::authorized(request, kToken)) std::abort();
-  const bool changed = changeable(monitor) != before;
+  if (control && response.status == 200 && !fras::console::authorized(request, kToken)) std::abort();
+  const bool changed = changeable(console) != before;
   if (response.status != 200 && changed) std::abort();
   if (changed) fresh.reset();
   return 0;

@@ -18,7 +18,7 @@ function(fras_add_test name)
                        PROPERTIES LABELS unit)
 endfunction()
 
-foreach(module core sim robot awareness reasoner motion safety ros prediction framework experiments monitor cli browser install layering python)
+foreach(module core sim robot awareness reasoner motion safety ros prediction framework experiments console cli browser install layering python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

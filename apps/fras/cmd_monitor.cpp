@@ -1,10 +1,10 @@
 // fras monitor --replay run.jsonl: a recorded episode (fras run --record) in the supervisor's console.
 
 #include "command.hpp"
+#include "console/console.hpp"
+#include "console/server.hpp"
 #include "core/errors.hpp"
 #include "framework/record.hpp"
-#include "monitor/monitor.hpp"
-#include "monitor/server.hpp"
 #include "signals.hpp"
 
 #include <fmt/format.h>
@@ -26,12 +26,12 @@ struct MonitorCommandOptions {
 int serve_replay(const MonitorCommandOptions& o) {
   // The whole record is checked before anything is served: an old or cut-short file is one error line.
   std::vector<std::string> lines = framework::read_record(o.replay_path);
-  const monitor::ListenAddress address =
-      monitor::parse_listen_address(fmt::format("{}:{}", o.host, o.port), "--host/--port");
-  monitor::WebFiles files = monitor::load_web_files(monitor::default_web_dir(), monitor::default_three_dir());
-  const std::unique_ptr<monitor::Monitor> replay = monitor::Monitor::replay(std::move(lines));
+  const console::ListenAddress address =
+      console::parse_listen_address(fmt::format("{}:{}", o.host, o.port), "--host/--port");
+  console::WebFiles files = console::load_web_files(console::default_web_dir(), console::default_three_dir());
+  const std::unique_ptr<console::Console> replay = console::Console::replay(std::move(lines));
   InterruptGuard interrupt;
-  monitor::MonitorServer server(*replay, address, monitor::make_token(), std::move(files));
+  console::ConsoleServer server(*replay, address, console::make_token(), std::move(files));
   fmt::print("monitor: {} (replay of {}; Ctrl-C stops)\n", server.url(), o.replay_path);
   std::fflush(stdout);
   while (!interrupt.flag().load()) std::this_thread::sleep_for(std::chrono::milliseconds(100));

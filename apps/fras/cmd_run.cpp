@@ -2,11 +2,11 @@
 // line").
 
 #include "command.hpp"
+#include "console/console.hpp"
+#include "console/server.hpp"
 #include "core/errors.hpp"
 #include "framework/episode.hpp"
 #include "framework/trace.hpp"
-#include "monitor/monitor.hpp"
-#include "monitor/server.hpp"
 #include "reasoner/reasoner.hpp"
 #include "signals.hpp"
 #ifdef FRAS_HAVE_ROS
@@ -101,16 +101,16 @@ int run(const RunOptions& o) {
                                       std::pair{o.approve, "--approve"}, std::pair{o.pace_given, "--pace"}})
       if (given) throw InputError(fmt::format("{} needs --monitor [HOST:]PORT", name));
   }
-  std::unique_ptr<monitor::Monitor> console;
-  monitor::ListenAddress address;
-  monitor::WebFiles web_files;
+  std::unique_ptr<console::Console> console;
+  console::ListenAddress address;
+  console::WebFiles web_files;
   if (!o.monitor_address.empty()) {
-    address = monitor::parse_listen_address(o.monitor_address, "--monitor");
+    address = console::parse_listen_address(o.monitor_address, "--monitor");
     if (!(o.pace >= 0.0))
       throw InputError(fmt::format("--pace {}: expected a number ≥ 0 (0 = as fast as possible)", o.pace));
-    web_files = monitor::load_web_files(monitor::default_web_dir(), monitor::default_three_dir());
-    console = std::make_unique<monitor::Monitor>(
-        monitor::MonitorOptions{.pace = o.pace, .start_paused = o.start_paused, .approve_plans = o.approve});
+    web_files = console::load_web_files(console::default_web_dir(), console::default_three_dir());
+    console = std::make_unique<console::Console>(
+        console::ConsoleOptions{.pace = o.pace, .start_paused = o.start_paused, .approve_plans = o.approve});
   }
   framework::TextTrace trace(stdout, o.quiet);
   std::unique_ptr<framework::JsonlRecorder> recorder;
@@ -138,11 +138,11 @@ int run(const RunOptions& o) {
   const RosNodeGuard ros_node;
   framework::Episode episode(config, options);
   if (recorder) recorder->record_surface(episode.world().tissue());
-  std::unique_ptr<monitor::MonitorServer> server;
+  std::unique_ptr<console::ConsoleServer> server;
   std::unique_ptr<InterruptGuard> interrupt;
   if (console) {
     console->attach(episode.world().tissue());
-    server = std::make_unique<monitor::MonitorServer>(*console, address, monitor::make_token(),
+    server = std::make_unique<console::ConsoleServer>(*console, address, console::make_token(),
                                                       std::move(web_files));
     // Ctrl-C aborts the episode as the supervisor's abort does: motion stops, the result and the
     // record are complete, the server stops.

@@ -270,7 +270,7 @@ std::string end_line(const EpisodeResult& result) {
 namespace {
 
 /// Why `j` (one line of type `type`) is not as fras writes it, in what the console reads of it
-/// (monitor::Monitor::replay and its /api/state): the field and the JSON type it must have, or
+/// (console::Console::replay and its /api/state): the field and the JSON type it must have, or
 /// "" when it is fine. Fields the console does not read are not checked.
 std::string misshapen_field(const std::string& type, const nlohmann::json& j) {
   using Kind = bool (nlohmann::json::*)() const noexcept;

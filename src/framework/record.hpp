@@ -64,7 +64,7 @@ std::string end_line(const EpisodeResult& result);
 
 /// Reads a record and checks that it is one this fras wrote whole: every line JSON with a
 /// "type", the first a start line of version kRecordVersion, the last an end line, and the
-/// fields the console reads of a line (monitor::Monitor::replay, /api/state) of the JSON type
+/// fields the console reads of a line (console::Console::replay, /api/state) of the JSON type
 /// fras writes them with.
 /// @returns the lines, in order.
 /// @throws InputError "<path>:<line>: ..." naming what is wrong (older version, cut short, bad JSON,

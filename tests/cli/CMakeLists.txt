@@ -1,5 +1,5 @@
 # The fras executable as a user runs it: exit codes and error lines of docs/architecture.md ("Command line").
-add_executable(cli_test cli_test.cpp run_test.cpp bad_input_test.cpp monitor_cli_test.cpp anywhere_test.cpp
+add_executable(cli_test cli_test.cpp run_test.cpp bad_input_test.cpp console_cli_test.cpp anywhere_test.cpp
                         bounded_input_test.cpp docs_test.cpp explain_test.cpp)
 target_link_libraries(cli_test PRIVATE fras_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

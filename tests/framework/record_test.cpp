@@ -185,7 +185,7 @@ TEST_F(RecordFile, RecordCutShortIsRejected) {
 TEST_F(RecordFile, FieldsTheConsoleReadsOfAnotherTypeAreRejected) {
   // Each of these crashed fuzz_record before the fix (inputs written by hand while writing the
   // target): fras monitor --replay read the lines with nlohmann's value(), which threw type_error
-  // out of Monitor::replay (exit 1, "internal error") or cast 1e300 to int (undefined behaviour).
+  // out of Console::replay (exit 1, "internal error") or cast 1e300 to int (undefined behaviour).
   std::ifstream in(record());
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);

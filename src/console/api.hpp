@@ -3,8 +3,8 @@
 /// target can call it directly; server.cpp only moves bytes between httplib and handle_request.
 ///
 ///   GET  /                  the page (web/index.html) and its scripts, styles and three.js
-///   GET  /api/state         the current tick, plan and context (Monitor::state_json)
-///   GET  /api/mesh          the rest top surface (Monitor::mesh_json)
+///   GET  /api/state         the current tick, plan and context (Console::state_json)
+///   GET  /api/mesh          the rest top surface (Console::mesh_json)
 ///   GET  /api/events        the live stream (Server-Sent Events; served by server.cpp)
 ///   POST /api/control       {"command": "pause"|"resume"|"step"|"abort"|"approve"|"reject"}
 ///
@@ -12,13 +12,13 @@
 /// `Authorization: Bearer TOKEN` or `?token=TOKEN` (403 otherwise). Malformed requests get 400,
 /// unknown paths 404, wrong methods 405; every error body is {"error": "..."}.
 
-#include "monitor/monitor.hpp"
+#include "console/console.hpp"
 
 #include <cstddef>
 #include <map>
 #include <string>
 
-namespace fras::monitor {
+namespace fras::console {
 
 struct Request {
   std::string method{};                          ///< "GET", "POST", ...
@@ -68,10 +68,10 @@ bool authorized(const Request& request, const std::string& token);
 bool host_allowed(const Request& request, const std::string& bound_host, int port);
 
 /// Everything but /api/events.
-Response handle_request(const Request& request, Monitor& monitor, const std::string& token,
+Response handle_request(const Request& request, Console& console, const std::string& token,
                         const WebFiles& files);
 
 /// 32 hexadecimal digits (128 bits) from the operating system's random source.
 std::string make_token();
 
-}  // namespace fras::monitor
+}  // namespace fras::console

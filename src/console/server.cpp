@@ -1,4 +1,4 @@
-#include "monitor/server.hpp"
+#include "console/server.hpp"
 
 #include "core/errors.hpp"
 
@@ -11,7 +11,7 @@
 #include <charconv>
 #include <thread>
 
-namespace fras::monitor {
+namespace fras::console {
 
 namespace {
 
@@ -63,8 +63,8 @@ ListenAddress parse_listen_address(const std::string& text, const std::string& o
   return address;
 }
 
-struct MonitorServer::Impl {
-  Monitor& monitor;
+struct ConsoleServer::Impl {
+  Console& console;
   std::string host;
   std::string token;
   WebFiles files;
@@ -74,8 +74,8 @@ struct MonitorServer::Impl {
   std::atomic<int> streams{0};
   bool stopped = false;
 
-  Impl(Monitor& m, std::string h, std::string t, WebFiles f)
-      : monitor(m), host(std::move(h)), token(std::move(t)), files(std::move(f)) {}
+  Impl(Console& m, std::string h, std::string t, WebFiles f)
+      : console(m), host(std::move(h)), token(std::move(t)), files(std::move(f)) {}
 
   void serve(const httplib::Request& req, httplib::Response& res) {
     set_common_headers(res);
@@ -90,7 +90,7 @@ struct MonitorServer::Impl {
       return;
     }
     if (req.path == "/api/events") return stream(req, res);
-    const Response out = handle_request(request, monitor, token, files);
+    const Response out = handle_request(request, console, token, files);
     res.status = out.status;
     res.set_content(out.body, out.content_type.c_str());
   }
@@ -115,7 +115,7 @@ struct MonitorServer::Impl {
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, cursor](std::size_t /*offset*/, httplib::DataSink& sink) {
-          const Monitor::StreamChunk chunk = monitor.next_events(*cursor, std::chrono::milliseconds(1000));
+          const Console::StreamChunk chunk = console.next_events(*cursor, std::chrono::milliseconds(1000));
           // An idle stream sends a comment line each second, so that a page that went away is noticed.
           const std::string text =
               chunk.text.empty() && !chunk.finished ? std::string(": idle\n\n") : chunk.text;
@@ -127,9 +127,9 @@ struct MonitorServer::Impl {
   }
 };
 
-MonitorServer::MonitorServer(Monitor& monitor, const ListenAddress& address, std::string token,
+ConsoleServer::ConsoleServer(Console& console, const ListenAddress& address, std::string token,
                              WebFiles files)
-    : impl_(std::make_unique<Impl>(monitor, address.host, std::move(token), std::move(files))) {
+    : impl_(std::make_unique<Impl>(console, address.host, std::move(token), std::move(files))) {
   httplib::Server& server = impl_->server;
   // Streams hold a thread each (kMaxStreams); the rest serve the page and control requests.
   server.new_task_queue = [] { return new httplib::ThreadPool(kMaxStreams + 6); };
@@ -168,32 +168,32 @@ MonitorServer::MonitorServer(Monitor& monitor, const ListenAddress& address, std
   impl_->thread = std::thread([impl = impl_.get()] { impl->server.listen_after_bind(); });
 }
 
-MonitorServer::~MonitorServer() {
+ConsoleServer::~ConsoleServer() {
   stop(std::chrono::milliseconds(0));
 }
 
-int MonitorServer::port() const {
+int ConsoleServer::port() const {
   return impl_->port;
 }
 
-std::string MonitorServer::url() const {
+std::string ConsoleServer::url() const {
   const std::string host = impl_->host.find(':') != std::string::npos ? "[" + impl_->host + "]" : impl_->host;
   return fmt::format("http://{}:{}/?token={}", host, impl_->port, impl_->token);
 }
 
-int MonitorServer::streams() const {
+int ConsoleServer::streams() const {
   return impl_->streams.load();
 }
 
-void MonitorServer::stop(std::chrono::milliseconds drain) {
+void ConsoleServer::stop(std::chrono::milliseconds drain) {
   if (impl_->stopped) return;
   impl_->stopped = true;
   const auto deadline = std::chrono::steady_clock::now() + drain;
   while (impl_->streams.load() > 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  impl_->monitor.shut_down();
+  impl_->console.shut_down();
   impl_->server.stop();
   if (impl_->thread.joinable()) impl_->thread.join();
 }
 
-}  // namespace fras::monitor
+}  // namespace fras::console

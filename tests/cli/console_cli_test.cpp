@@ -18,20 +18,20 @@ void expect_one_error_line(const CliResult& r, const std::string& needle) {
   EXPECT_EQ(r.out.find("monitor:"), std::string::npos) << "nothing was served: " << r.out;
 }
 
-TEST(CliMonitor, ConsoleOptionsWithoutMonitorAreBadInput) {
+TEST(CliConsole, ConsoleOptionsWithoutMonitorAreBadInput) {
   expect_one_error_line(run_cli("run --seed 1 --start-paused"), "--start-paused needs --monitor");
   expect_one_error_line(run_cli("run --seed 1 --approve"), "--approve needs --monitor");
   expect_one_error_line(run_cli("run --seed 1 --pace 2"), "--pace needs --monitor");
 }
 
-TEST(CliMonitor, BadAddressOrPaceIsBadInput) {
+TEST(CliConsole, BadAddressOrPaceIsBadInput) {
   expect_one_error_line(run_cli("run --seed 1 --monitor localhost"),
                         "--monitor localhost: expected [HOST:]PORT");
   expect_one_error_line(run_cli("run --seed 1 --monitor 0 --pace -1"), "--pace -1");
 }
 
-TEST(CliMonitor, ReplayOfAnOlderOrCutShortRecordIsOneErrorLine) {
-  const auto dir = fras::test::temp_path("fras_cli_monitor");
+TEST(CliConsole, ReplayOfAnOlderOrCutShortRecordIsOneErrorLine) {
+  const auto dir = fras::test::temp_path("fras_cli_console");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "old.jsonl") << "{\"type\":\"start\",\"seed\":1}\n{\"type\":\"end\",\"result\":{}}\n";
   expect_one_error_line(run_cli("monitor --replay '" + (dir / "old.jsonl").string() + "'"),

@@ -1,12 +1,12 @@
 #pragma once
-// An episode's observer calls without an episode: what the console's tests feed a Monitor.
+// An episode's observer calls without an episode: what the console's tests feed a Console.
 
+#include "console/console.hpp"
 #include "framework/scenario.hpp"
-#include "monitor/monitor.hpp"
 
 #include <nlohmann/json.hpp>
 
-namespace fras::monitor::testing {
+namespace fras::console::testing {
 
 inline Plan two_step_plan() {
   Plan plan;
@@ -26,14 +26,14 @@ inline Plan two_step_plan() {
 }
 
 /// on_start and one planning call.
-inline void start_episode(Monitor& monitor) {
+inline void start_episode(Console& console) {
   Config config;
   const framework::Environment environment = framework::make_environment(config, 2);
-  monitor.on_start(config, framework::ScenarioKind::standard, environment, 100, 300);
+  console.on_start(config, framework::ScenarioKind::standard, environment, 100, 300);
   Context context;
   context.grid = 1;
   context.blocks.push_back(BlockFacts{});
-  monitor.on_plan(0.0, "initial plan", context, "the ROI is hidden\n", two_step_plan());
+  console.on_plan(0.0, "initial plan", context, "the ROI is hidden\n", two_step_plan());
 }
 
 inline framework::TickRecord tick(int k) {
@@ -46,8 +46,8 @@ inline framework::TickRecord tick(int k) {
   return record;
 }
 
-inline nlohmann::json state(const Monitor& monitor) {
-  return nlohmann::json::parse(monitor.state_json());
+inline nlohmann::json state(const Console& console) {
+  return nlohmann::json::parse(console.state_json());
 }
 
-}  // namespace fras::monitor::testing
+}  // namespace fras::console::testing

@@ -1,7 +1,7 @@
 #pragma once
 /// The supervisor's console, model side: what the page shows and the hold the supervisor has on
 /// the loop (the paper's Fig. 2: "the context and the plan can be monitored by an expert human
-/// supervisor"). A Monitor observes an episode (framework::EpisodeObserver) and keeps
+/// supervisor"). A Console observes an episode (framework::EpisodeObserver) and keeps
 ///   - the event log: every line of the episode record (framework/record.hpp) in order, plus the
 ///     supervisor's own events ("control", "review", "verdict"), streamed to every page;
 ///   - the latest top-surface positions, sent to each page at most ~30 times a second (a slow
@@ -30,9 +30,9 @@ namespace fras::sim {
 class TissueSimulation;
 }
 
-namespace fras::monitor {
+namespace fras::console {
 
-struct MonitorOptions {
+struct ConsoleOptions {
   double pace = 1.0;           ///< loop speed, × real time (simulated s per wall s); 0 = as fast as possible
   bool start_paused = false;   ///< hold before the first tick until resumed
   bool approve_plans = false;  ///< every plan waits for approve / reject
@@ -52,13 +52,13 @@ struct StreamCursor {
   std::chrono::steady_clock::time_point last_surface{};
 };
 
-class Monitor final : public framework::EpisodeObserver, public framework::EpisodeControl {
+class Console final : public framework::EpisodeObserver, public framework::EpisodeControl {
  public:
-  explicit Monitor(MonitorOptions options);
+  explicit Console(ConsoleOptions options);
   /// A replay: the lines of a record (framework::read_record), nothing to control.
   /// @throws InputError if a line lacks what the console needs.
-  static std::unique_ptr<Monitor> replay(std::vector<std::string> record_lines);
-  ~Monitor() override;
+  static std::unique_ptr<Console> replay(std::vector<std::string> record_lines);
+  ~Console() override;
 
   /// The tissue whose top surface is shown; call before the episode starts; it must outlive it.
   void attach(const sim::TissueSimulation& tissue);
@@ -85,7 +85,7 @@ class Monitor final : public framework::EpisodeObserver, public framework::Episo
   /// POST /api/control: "pause" | "resume" | "step" | "abort" | "approve" | "reject".
   CommandResult command(const std::string& name);
   /// The stream from `cursor` on, as Server-Sent Events text ("data: {json}\n\n" per event), waiting
-  /// up to `wait` for something new. `finished` once the episode has ended (or the monitor is shutting
+  /// up to `wait` for something new. `finished` once the episode has ended (or the console is shutting
   /// down) and the page has been sent everything.
   struct StreamChunk {
     std::string text;
@@ -107,7 +107,7 @@ class Monitor final : public framework::EpisodeObserver, public framework::Episo
   void encode_surface_locked();
   bool interrupted() const { return interrupted_ && interrupted_->load(); }
 
-  MonitorOptions options_;
+  ConsoleOptions options_;
   bool replay_ = false;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
@@ -143,4 +143,4 @@ class Monitor final : public framework::EpisodeObserver, public framework::Episo
   const std::atomic<bool>* interrupted_ = nullptr;
 };
 
-}  // namespace fras::monitor
+}  // namespace fras::console

@@ -1,4 +1,4 @@
-#include "monitor/monitor.hpp"
+#include "console/console.hpp"
 
 #include "core/errors.hpp"
 #include "sim/simulation.hpp"
@@ -8,7 +8,7 @@
 
 #include <algorithm>
 
-namespace fras::monitor {
+namespace fras::console {
 
 namespace {
 
@@ -30,46 +30,46 @@ nlohmann::json plan_summary(const Plan& plan) {
 
 }  // namespace
 
-Monitor::Monitor(MonitorOptions options) : options_(options) {
+Console::Console(ConsoleOptions options) : options_(options) {
   if (!(options_.pace >= 0.0))
     throw InputError(fmt::format("--pace: expected a number ≥ 0, got {}", options_.pace));
   paused_ = options_.start_paused;
 }
 
-Monitor::~Monitor() = default;
+Console::~Console() = default;
 
-std::unique_ptr<Monitor> Monitor::replay(std::vector<std::string> record_lines) {
-  auto monitor = std::make_unique<Monitor>(MonitorOptions{});
-  monitor->replay_ = true;
-  monitor->started_ = true;
-  monitor->ended_ = true;
+std::unique_ptr<Console> Console::replay(std::vector<std::string> record_lines) {
+  auto console = std::make_unique<Console>(ConsoleOptions{});
+  console->replay_ = true;
+  console->started_ = true;
+  console->ended_ = true;
   for (const std::string& line : record_lines) {
     const nlohmann::json j = nlohmann::json::parse(line);
     const std::string type = j.value("type", "");
     if (type == "mesh") {
       nlohmann::json mesh = j;
       mesh.erase("surface");
-      monitor->mesh_json_ = mesh.dump();
+      console->mesh_json_ = mesh.dump();
     } else if (type == "tick") {
-      monitor->state_tick_ = line;
-      monitor->state_action_ = j.value("action", "");
+      console->state_tick_ = line;
+      console->state_action_ = j.value("action", "");
     } else if (type == "plan") {
-      monitor->state_plan_ = line;
+      console->state_plan_ = line;
     } else if (type == "end" && j.contains("result") && j["result"].is_object()) {
       // The record reader checks the lines' types, not the result's fields: read them only as
       // what they must be, so that a foreign record cannot throw here.
       const nlohmann::json& result = j["result"];
       if (result.contains("end_reason") && result["end_reason"].is_string())
-        monitor->end_reason_ = result["end_reason"].get<std::string>();
+        console->end_reason_ = result["end_reason"].get<std::string>();
       if (result.contains("wall_s") && result["wall_s"].is_number())
-        monitor->end_wall_s_ = result["wall_s"].get<double>();
+        console->end_wall_s_ = result["wall_s"].get<double>();
     }
   }
-  for (std::string& line : record_lines) monitor->append_locked(std::move(line));
-  return monitor;
+  for (std::string& line : record_lines) console->append_locked(std::move(line));
+  return console;
 }
 
-void Monitor::attach(const sim::TissueSimulation& tissue) {
+void Console::attach(const sim::TissueSimulation& tissue) {
   std::lock_guard lock(mutex_);
   tissue_ = &tissue;
   surface_ = std::make_unique<framework::TopSurface>(framework::top_surface(tissue.mesh()));
@@ -81,13 +81,13 @@ void Monitor::attach(const sim::TissueSimulation& tissue) {
   append_locked(line);
 }
 
-void Monitor::append_locked(std::string line) {
+void Console::append_locked(std::string line) {
   event_bytes_ += line.size() + 8;  // "data: " and "\n\n"
   events_.push_back(std::move(line));
   changed_.notify_all();
 }
 
-void Monitor::encode_surface_locked() {
+void Console::encode_surface_locked() {
   surface_dirty_ = false;
   if (!tissue_) return;
   nlohmann::json grasped = nlohmann::json::array();
@@ -108,7 +108,7 @@ void Monitor::encode_surface_locked() {
 
 // --- the loop's thread --------------------------------------------------------------------
 
-void Monitor::on_start(const Config& c, framework::ScenarioKind s, const framework::Environment& e, int nodes,
+void Console::on_start(const Config& c, framework::ScenarioKind s, const framework::Environment& e, int nodes,
                        int tets) {
   std::lock_guard lock(mutex_);
   started_ = true;
@@ -120,7 +120,7 @@ void Monitor::on_start(const Config& c, framework::ScenarioKind s, const framewo
   }
 }
 
-void Monitor::on_plan(double t_s, const std::string& trigger, const Context& context,
+void Console::on_plan(double t_s, const std::string& trigger, const Context& context,
                       const std::string& words, const Plan& plan) {
   std::string line = framework::plan_line(t_s, trigger, context, words, plan);
   std::lock_guard lock(mutex_);
@@ -128,20 +128,20 @@ void Monitor::on_plan(double t_s, const std::string& trigger, const Context& con
   append_locked(std::move(line));
 }
 
-void Monitor::on_action_start(double t_s, const Action& action, const Vec3& target_mm) {
+void Console::on_action_start(double t_s, const Action& action, const Vec3& target_mm) {
   std::lock_guard lock(mutex_);
   state_action_ = action_atom(action);
   append_locked(framework::action_start_line(t_s, action, target_mm));
 }
 
-void Monitor::on_action_end(double t_s, const Action& action, const std::string& outcome) {
+void Console::on_action_end(double t_s, const Action& action, const std::string& outcome) {
   std::lock_guard lock(mutex_);
   state_action_.clear();
   if (surface_dirty_) encode_surface_locked();
   append_locked(framework::action_end_line(t_s, action, outcome));
 }
 
-void Monitor::on_tick(const framework::TickRecord& tick) {
+void Console::on_tick(const framework::TickRecord& tick) {
   std::string line = framework::tick_line(tick, "", {}, false);
   std::lock_guard lock(mutex_);
   last_tick_ = tick.tick;
@@ -151,7 +151,7 @@ void Monitor::on_tick(const framework::TickRecord& tick) {
   if (Clock::now() - last_encode_ >= kSurfaceInterval) encode_surface_locked();
 }
 
-void Monitor::on_end(const framework::EpisodeResult& result) {
+void Console::on_end(const framework::EpisodeResult& result) {
   std::lock_guard lock(mutex_);
   if (surface_dirty_) encode_surface_locked();
   ended_ = true;
@@ -161,7 +161,7 @@ void Monitor::on_end(const framework::EpisodeResult& result) {
   append_locked(framework::end_line(result));
 }
 
-bool Monitor::before_tick(int /*tick*/, double t_s) {
+bool Console::before_tick(int /*tick*/, double t_s) {
   std::unique_lock lock(mutex_);
   for (;;) {
     if (abort_ || interrupted() || shutting_down_) {
@@ -207,7 +207,7 @@ bool Monitor::before_tick(int /*tick*/, double t_s) {
   }
 }
 
-framework::PlanVerdict Monitor::review_plan(const Context& /*context*/, const Plan& plan) {
+framework::PlanVerdict Console::review_plan(const Context& /*context*/, const Plan& plan) {
   if (!options_.approve_plans || plan.status != PlanStatus::found || plan.actions.empty())
     return framework::PlanVerdict::approve;
   std::unique_lock lock(mutex_);
@@ -230,7 +230,7 @@ framework::PlanVerdict Monitor::review_plan(const Context& /*context*/, const Pl
 
 // --- the server's threads -----------------------------------------------------------------
 
-std::string Monitor::state_json() const {
+std::string Console::state_json() const {
   std::lock_guard lock(mutex_);
   const nlohmann::json tick = nlohmann::json::parse(state_tick_);
   const nlohmann::json plan = nlohmann::json::parse(state_plan_);
@@ -269,12 +269,12 @@ std::string Monitor::state_json() const {
   return state.dump();
 }
 
-std::string Monitor::mesh_json() const {
+std::string Console::mesh_json() const {
   std::lock_guard lock(mutex_);
   return mesh_json_;
 }
 
-CommandResult Monitor::command(const std::string& name) {
+CommandResult Console::command(const std::string& name) {
   static const std::vector<std::string> kCommands{"pause", "resume", "step", "abort", "approve", "reject"};
   if (std::find(kCommands.begin(), kCommands.end(), name) == kCommands.end())
     return {400, fmt::format("unknown command \"{}\": expected pause, resume, step, abort, approve or reject",
@@ -310,7 +310,7 @@ CommandResult Monitor::command(const std::string& name) {
   return {200, message};
 }
 
-Monitor::StreamChunk Monitor::next_events(StreamCursor& cursor, std::chrono::milliseconds wait) {
+Console::StreamChunk Console::next_events(StreamCursor& cursor, std::chrono::milliseconds wait) {
   std::unique_lock lock(mutex_);
   const Clock::time_point deadline = Clock::now() + wait;
   auto surface_due = [&](Clock::time_point now) {
@@ -341,30 +341,30 @@ Monitor::StreamChunk Monitor::next_events(StreamCursor& cursor, std::chrono::mil
   return chunk;
 }
 
-bool Monitor::ended() const {
+bool Console::ended() const {
   std::lock_guard lock(mutex_);
   return ended_;
 }
 
-void Monitor::shut_down() {
+void Console::shut_down() {
   std::lock_guard lock(mutex_);
   shutting_down_ = true;
   changed_.notify_all();
 }
 
-std::size_t Monitor::event_bytes() const {
+std::size_t Console::event_bytes() const {
   std::lock_guard lock(mutex_);
   return event_bytes_;
 }
 
-std::size_t Monitor::surface_frames() const {
+std::size_t Console::surface_frames() const {
   std::lock_guard lock(mutex_);
   return surface_frames_;
 }
 
-std::size_t Monitor::surface_bytes() const {
+std::size_t Console::surface_bytes() const {
   std::lock_guard lock(mutex_);
   return surface_bytes_;
 }
 
-}  // namespace fras::monitor
+}  // namespace fras::console

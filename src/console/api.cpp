@@ -1,4 +1,4 @@
-#include "monitor/api.hpp"
+#include "console/api.hpp"
 
 #include "core/data_dir.hpp"
 #include "core/errors.hpp"
@@ -20,7 +20,7 @@
 #include <random>
 #include <sstream>
 
-namespace fras::monitor {
+namespace fras::console {
 
 namespace {
 
@@ -171,16 +171,16 @@ bool authorized(const Request& request, const std::string& token) {
   return false;
 }
 
-Response handle_request(const Request& request, Monitor& monitor, const std::string& token,
+Response handle_request(const Request& request, Console& console, const std::string& token,
                         const WebFiles& files) {
   const bool get = request.method == "GET" || request.method == "HEAD";
   if (request.path == "/api/state") {
     if (!get) return error(405, "GET /api/state");
-    return {200, "application/json", monitor.state_json()};
+    return {200, "application/json", console.state_json()};
   }
   if (request.path == "/api/mesh") {
     if (!get) return error(405, "GET /api/mesh");
-    return {200, "application/json", monitor.mesh_json()};
+    return {200, "application/json", console.mesh_json()};
   }
   if (request.path == "/api/control") {
     if (request.method != "POST") return error(405, "POST /api/control with {\"command\": ...}");
@@ -201,12 +201,12 @@ Response handle_request(const Request& request, Monitor& monitor, const std::str
     if (!body.is_object() || !body.contains("command") || !body["command"].is_string())
       return error(400,
                    "expected {\"command\": \"pause\"|\"resume\"|\"step\"|\"abort\"|\"approve\"|\"reject\"}");
-    const CommandResult result = monitor.command(body["command"].get<std::string>());
+    const CommandResult result = console.command(body["command"].get<std::string>());
     if (result.status != 200) return error(result.status, result.message);
     return {200, "application/json",
             json_text(nlohmann::json{{"ok", true},
                                      {"message", result.message},
-                                     {"state", nlohmann::json::parse(monitor.state_json())}})};
+                                     {"state", nlohmann::json::parse(console.state_json())}})};
   }
   if (request.path.rfind("/api/", 0) == 0)
     return error(404, fmt::format("no such endpoint: {}", request.path.substr(0, 80)));
@@ -224,4 +224,4 @@ std::string make_token() {
   return token;
 }
 
-}  // namespace fras::monitor
+}  // namespace fras::console

@@ -3,14 +3,14 @@
 /// Server-Sent Events. It serves in threads of its own; the episode's loop never waits for it (a
 /// page that reads slowly or not at all only delays its own stream).
 
-#include "monitor/api.hpp"
-#include "monitor/monitor.hpp"
+#include "console/api.hpp"
+#include "console/console.hpp"
 
 #include <chrono>
 #include <memory>
 #include <string>
 
-namespace fras::monitor {
+namespace fras::console {
 
 /// Where the console listens: `--monitor [HOST:]PORT`.
 struct ListenAddress {
@@ -24,14 +24,14 @@ ListenAddress parse_listen_address(const std::string& text, const std::string& o
 /// control requests must always find one free).
 inline constexpr int kMaxStreams = 4;
 
-class MonitorServer {
+class ConsoleServer {
  public:
-  /// Binds the address and starts serving `monitor`.
+  /// Binds the address and starts serving `console`.
   /// @throws InputError when the address cannot be bound.
-  MonitorServer(Monitor& monitor, const ListenAddress& address, std::string token, WebFiles files);
-  ~MonitorServer();
-  MonitorServer(const MonitorServer&) = delete;
-  MonitorServer& operator=(const MonitorServer&) = delete;
+  ConsoleServer(Console& console, const ListenAddress& address, std::string token, WebFiles files);
+  ~ConsoleServer();
+  ConsoleServer(const ConsoleServer&) = delete;
+  ConsoleServer& operator=(const ConsoleServer&) = delete;
 
   /// The port bound (the free one chosen for port 0).
   int port() const;
@@ -48,4 +48,4 @@ class MonitorServer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace fras::monitor
+}  // namespace fras::console

@@ -1,7 +1,7 @@
-#include "monitor/server.hpp"
+#include "console/server.hpp"
 
+#include "console_fixture.hpp"
 #include "core/errors.hpp"
-#include "monitor_fixture.hpp"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace fras::monitor {
+namespace fras::console {
 namespace {
 
 using namespace std::chrono_literals;
@@ -24,10 +24,10 @@ using namespace std::chrono_literals;
 class Server : public ::testing::Test {
  protected:
   void SetUp() override {
-    testing::start_episode(monitor_);
+    testing::start_episode(console_);
     WebFiles files;
     files["/"] = {"text/html; charset=utf-8", "<html>console</html>"};
-    server_ = std::make_unique<MonitorServer>(monitor_, ListenAddress{"127.0.0.1", 0}, token_, files);
+    server_ = std::make_unique<ConsoleServer>(console_, ListenAddress{"127.0.0.1", 0}, token_, files);
     client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
     client_->set_read_timeout(10, 0);
   }
@@ -38,9 +38,9 @@ class Server : public ::testing::Test {
     return client_->Post("/api/control", headers, body, "application/json");
   }
 
-  Monitor monitor_{MonitorOptions{.pace = 0}};
+  Console console_{ConsoleOptions{.pace = 0}};
   std::string token_ = make_token();
-  std::unique_ptr<MonitorServer> server_;
+  std::unique_ptr<ConsoleServer> server_;
   std::unique_ptr<httplib::Client> client_;
 };
 
@@ -104,8 +104,8 @@ TEST_F(Server, StreamDeliversTheEpisodeAndEndsWithIt) {
       return true;
     });
   });
-  for (int k = 1; k <= 20; ++k) monitor_.on_tick(testing::tick(k));
-  monitor_.on_end(framework::EpisodeResult{});
+  for (int k = 1; k <= 20; ++k) console_.on_tick(testing::tick(k));
+  console_.on_end(framework::EpisodeResult{});
   ASSERT_EQ(stream.wait_for(10s), std::future_status::ready) << "the stream did not end with the episode";
   const auto result = stream.get();
   ASSERT_TRUE(result);
@@ -133,7 +133,7 @@ TEST_F(Server, OneStreamTooManyIs503) {
   const auto r = control(R"({"command":"pause"})", token_);
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
-  monitor_.on_end(framework::EpisodeResult{});
+  console_.on_end(framework::EpisodeResult{});
   for (auto& s : streams) EXPECT_EQ(s.wait_for(10s), std::future_status::ready);
 }
 
@@ -153,7 +153,7 @@ TEST_F(Server, APageThatStopsReadingDoesNotHoldTheLoop) {
   ASSERT_EQ(server_->streams(), 1);
   // ~8 MB of ticks, far more than the socket buffers hold: the loop's calls must all return.
   auto loop = std::async(std::launch::async, [&] {
-    for (int k = 1; k <= 20000; ++k) monitor_.on_tick(testing::tick(k));
+    for (int k = 1; k <= 20000; ++k) console_.on_tick(testing::tick(k));
     return true;
   });
   EXPECT_EQ(loop.wait_for(30s), std::future_status::ready) << "the loop waited for a page that does not read";
@@ -175,4 +175,4 @@ TEST(ListenAddress, ParsesPortHostAndRejectsGarbage) {
 }
 
 }  // namespace
-}  // namespace fras::monitor
+}  // namespace fras::console

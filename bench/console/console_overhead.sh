@@ -4,7 +4,7 @@
 # console, with a console nobody watches, and with one page following the stream (curl reading
 # /api/events to the end), alternated RUNS times; prints each run's wall_s (the episode's own
 # timer) and, for the watched runs, the bytes streamed per tick.
-# Usage: bash bench/monitor/console_overhead.sh [FRAS] [RUNS] [extra fras run arguments...]
+# Usage: bash bench/console/console_overhead.sh [FRAS] [RUNS] [extra fras run arguments...]
 set -euo pipefail
 fras="${1:-build/release/apps/fras/fras}"
 runs="${2:-5}"

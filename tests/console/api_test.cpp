@@ -1,6 +1,6 @@
-#include "monitor/api.hpp"
+#include "console/api.hpp"
 
-#include "monitor_fixture.hpp"
+#include "console_fixture.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace fras::monitor {
+namespace fras::console {
 namespace {
 
 const std::string kToken = "0123456789abcdef0123456789abcdef";
@@ -18,18 +18,18 @@ const std::string kToken = "0123456789abcdef0123456789abcdef";
 class Api : public ::testing::Test {
  protected:
   void SetUp() override {
-    testing::start_episode(monitor_);
+    testing::start_episode(console_);
     files_["/"] = {"text/html; charset=utf-8", "<html>console</html>"};
   }
   Response control(const std::string& body, const std::string& bearer = kToken) {
     Request request{.method = "POST", .path = "/api/control", .body = body};
     if (!bearer.empty()) request.headers["authorization"] = "Bearer " + bearer;
-    return handle_request(request, monitor_, kToken, files_);
+    return handle_request(request, console_, kToken, files_);
   }
   Response get(const std::string& path) {
-    return handle_request(Request{.method = "GET", .path = path}, monitor_, kToken, files_);
+    return handle_request(Request{.method = "GET", .path = path}, console_, kToken, files_);
   }
-  Monitor monitor_{MonitorOptions{.pace = 0}};
+  Console console_{ConsoleOptions{.pace = 0}};
   WebFiles files_;
 };
 
@@ -47,15 +47,15 @@ TEST_F(Api, ControlWithoutTheTokenIs403AndChangesNothing) {
     EXPECT_EQ(r.status, 403) << bearer;
     EXPECT_TRUE(nlohmann::json::parse(r.body).contains("error"));
   }
-  EXPECT_FALSE(testing::state(monitor_)["paused"].get<bool>());
+  EXPECT_FALSE(testing::state(console_)["paused"].get<bool>());
 }
 
 TEST_F(Api, ControlWithTheTokenInTheHeaderOrTheQuery) {
   EXPECT_EQ(control(R"({"command":"pause"})").status, 200);
-  EXPECT_TRUE(testing::state(monitor_)["paused"].get<bool>());
+  EXPECT_TRUE(testing::state(console_)["paused"].get<bool>());
   Request request{.method = "POST", .path = "/api/control", .body = R"({"command":"resume"})"};
   request.query["token"] = kToken;
-  const Response r = handle_request(request, monitor_, kToken, files_);
+  const Response r = handle_request(request, console_, kToken, files_);
   EXPECT_EQ(r.status, 200);
   EXPECT_FALSE(nlohmann::json::parse(r.body)["state"]["paused"].get<bool>());
 }
@@ -86,12 +86,12 @@ TEST_F(Api, MalformedControlIs400WithAJsonError) {
     EXPECT_EQ(r.status, 400) << body;
     EXPECT_TRUE(nlohmann::json::parse(r.body).contains("error")) << body;
   }
-  EXPECT_FALSE(testing::state(monitor_)["paused"].get<bool>());
+  EXPECT_FALSE(testing::state(console_)["paused"].get<bool>());
 }
 
 TEST_F(Api, WrongMethodAndUnknownPath) {
   EXPECT_EQ(get("/api/control").status, 405);
-  EXPECT_EQ(handle_request(Request{.method = "POST", .path = "/api/state"}, monitor_, kToken, files_).status,
+  EXPECT_EQ(handle_request(Request{.method = "POST", .path = "/api/state"}, console_, kToken, files_).status,
             405);
   EXPECT_EQ(get("/api/nothing").status, 404);
   EXPECT_EQ(get("/../etc/passwd").status, 404);
@@ -135,9 +135,9 @@ TEST(Token, EmptyTokenAuthorizesNothing) {
 }
 
 }  // namespace
-}  // namespace fras::monitor
+}  // namespace fras::console
 
-namespace fras::monitor {
+namespace fras::console {
 namespace {
 
 // The page is ES modules importing each other by relative path: every file under web/ must be
@@ -176,4 +176,4 @@ TEST(WebFiles, EveryFileOfThePageIsServedAndEveryModuleImportResolves) {
 }
 
 }  // namespace
-}  // namespace fras::monitor
+}  // namespace fras::console
