@@ -44,7 +44,7 @@ endforeach()
 # The console's request handling (console/api.cpp) with the Console and the record lines it
 # keeps; the FE simulation it never reaches is stubbed (console_tissue_stub.cpp).
 add_library(fras_fuzz_console STATIC ${src}/console/api.cpp ${src}/console/console.cpp
-                                     ${src}/framework/record.cpp ${src}/framework/scenario.cpp
+                                     ${src}/framework/record.cpp
                                      console_tissue_stub.cpp)
 target_link_libraries(fras_fuzz_console PUBLIC fras_fuzz_parsers PRIVATE fras_warnings)
 target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
