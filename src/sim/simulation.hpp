@@ -11,9 +11,10 @@
 ///
 /// The units, each in its folder of src/sim: material/ (Ψ of the hyperelastic laws), contact/
 /// (the support plane z = 0 as an IPC barrier b, SupportBarrier), assembly/ (E, its gradient and
-/// Newton matrix: IncrementalPotential), linalg/ (the node-block matrix, PCG, sparse Cholesky),
-/// solver/ (projected Newton, NewtonSolver; the tick's load continuation and dynamic relaxation,
-/// load_stepping.cpp). This class holds the tissue: its nodes, what holds them, the reactions.
+/// Newton matrix: IncrementalPotential, a NewtonProblem), linalg/ (the node-block matrix, PCG,
+/// sparse Cholesky, the NewtonProblem interface), solver/ (projected Newton, NewtonSolver). This
+/// class holds the tissue: its nodes, what holds them, the reactions (simulation.cpp); its tick,
+/// the load continuation and dynamic relaxation, is simulation_tick.cpp.
 
 #include "core/config.hpp"
 #include "core/observation.hpp"

@@ -1,6 +1,7 @@
 #pragma once
-/// TissueSimulation's state, shared by its two source files: the tissue and its holds
-/// (simulation.cpp) and the tick's load stepping (solver/load_stepping.cpp). Private to src/sim.
+/// TissueSimulation's state, shared by its source files: the tissue and its holds
+/// (simulation.cpp) and the tick's load stepping (simulation_tick.cpp), the probes (simulation_probes.cpp).
+/// Private to src/sim.
 
 #include "sim/assembly/incremental_potential.hpp"
 #include "sim/simulation.hpp"
@@ -103,7 +104,7 @@ struct TissueSimulation::Impl {
     return newton->solve(*potential, x, state_energy, iterations, residual);
   }
 
-  // solver/load_stepping.cpp: the tick.
+  // simulation_tick.cpp: the tick.
   struct Tick;
   TickResult step(const std::array<Vec3, 2>& tip_mm);
   void solve_tick(Tick& t, double& residual);

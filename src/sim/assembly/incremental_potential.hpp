@@ -8,8 +8,8 @@
 
 #include "sim/assembly/element_assembly.hpp"
 #include "sim/contact/support_barrier.hpp"
+#include "sim/linalg/newton_problem.hpp"
 #include "sim/linalg/node_block_matrix.hpp"
-#include "sim/solver/newton.hpp"
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// The four-lane helpers shared by the materials' lane kernels (material.cpp,
-/// neo_hookean_corotated.cpp): the lanes as one vector, loads and stores, F and det F of every
+/// st_venant_kirchhoff.cpp, corotated_linear.cpp): the lanes as one vector, loads and stores, F and det F of every
 /// lane. Private to src/sim/material.
 
 #include "sim/material/material.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// Tensor helpers shared by the material laws (material.cpp, neo_hookean_corotated.cpp): polar
+/// Tensor helpers shared by the material laws (material.cpp and one file per law): polar
 /// decomposition, cofactor and determinant derivatives, vec(), and the collapse barrier of
 /// StVenantKirchhoff's doc. Private to src/sim/material.
 
