@@ -2,6 +2,7 @@
 // per scenario like §IV-A.
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "core/errors.hpp"
 #include "experiments/campaign.hpp"
 #include "experiments/distributed.hpp"

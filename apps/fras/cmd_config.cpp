@@ -1,6 +1,7 @@
 // fras config --dump: the effective configuration as YAML.
 
 #include "command.hpp"
+#include "common_options.hpp"
 
 #include <fmt/format.h>
 

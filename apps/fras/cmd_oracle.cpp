@@ -3,6 +3,7 @@
 // over many seeds, under mpirun like fras campaign.
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "experiments/distributed.hpp"
 #include "experiments/oracle.hpp"
 

@@ -2,6 +2,7 @@
 // context (docs/architecture.md, "Command line"). The same files plan alike with `clingo asp/*.lp FILE.lp`.
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "core/errors.hpp"
 #include "reasoner/reasoner.hpp"
 

@@ -2,6 +2,7 @@
 // planning benchmark of §IV-B and Table I on the task reasoner alone (src/experiments/plan_bench).
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "core/allocator.hpp"
 #include "core/errors.hpp"
 #include "experiments/plan_bench.hpp"

@@ -2,6 +2,7 @@
 // line").
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "console/console.hpp"
 #include "console/server.hpp"
 #include "core/errors.hpp"

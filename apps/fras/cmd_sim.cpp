@@ -2,6 +2,7 @@
 // tool force per step (docs/architecture.md, "Command line").
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "core/errors.hpp"
 #include "sim/mesh/mesh.hpp"
 #include "sim/mesh/mesh_io.hpp"
