@@ -24,7 +24,7 @@ import numpy  # noqa: F401  (imported in both modes: the env's observations need
 import fras
 
 
-def fras_loop(env, seed, max_replans=5):
+def episode_loop(env, seed, max_replans=5):
     """run()'s loop from Python: plan, run the plan until an action fails, re-plan."""
     env.reset(seed=seed)
     for replans in range(max_replans + 2):
@@ -44,7 +44,7 @@ def episode(args):
     t0 = time.perf_counter()
     if args.mode == "env":
         with fras.RetractionEnv(overrides=args.set) as env:
-            result = fras_loop(env, args.seed)
+            result = episode_loop(env, args.seed)
     else:
         result = fras.run_episode(seed=args.seed, overrides=args.set)
     print(f"{args.mode} seed {args.seed}: {result['ticks']} ticks, wall_s {result['wall_s']:.3f}, "
@@ -62,7 +62,7 @@ def compare(args):
             for mode in ("cpp", "env"):
                 t0, c0 = time.perf_counter(), time.process_time()
                 if mode == "env":
-                    result = fras_loop(env, seed)
+                    result = episode_loop(env, seed)
                     env.close()  # as run_episode's return: the episode freed, its reasoner's threads joined
                 else:
                     result = fras.run_episode(seed=seed, overrides=args.set)

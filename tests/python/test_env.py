@@ -42,7 +42,7 @@ def test_reset_gives_numpy_observations_in_mm_and_newtons(env):
     assert info["t_s"] == 0.0 and info["ticks"] == 0 and info["seed"] == 11
 
 
-def test_the_fras_loop_from_python_replays_run_episode(env):
+def test_the_episode_loop_from_python_replays_run_episode(env):
     """plan, step through the plan until an action fails, re-plan: fras's own loop, tick for tick."""
     env.reset(seed=11)
     rewards = []
