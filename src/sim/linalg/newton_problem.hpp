@@ -11,8 +11,8 @@
 
 namespace fras::sim {
 
-/// What NewtonSolver (solver/newton.hpp) minimises: an energy E of a state x (all dofs, the Dirichlet ones at their
-/// targets) over its free dofs, with its gradient and Newton matrix elastic() + diag(nodal()) on
+/// What NewtonSolver (solver/newton.hpp) minimises: an energy E of a state x (all dofs, the Dirichlet ones at
+/// their targets) over its free dofs, with its gradient and Newton matrix elastic() + diag(nodal()) on
 /// matrix()'s pattern.
 class NewtonProblem {
  public:

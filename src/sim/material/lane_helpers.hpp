@@ -1,7 +1,7 @@
 #pragma once
 /// The four-lane helpers shared by the materials' lane kernels (material.cpp,
-/// st_venant_kirchhoff.cpp, corotated_linear.cpp): the lanes as one vector, loads and stores, F and det F of every
-/// lane. Private to src/sim/material.
+/// st_venant_kirchhoff.cpp, corotated_linear.cpp): the lanes as one vector, loads and stores, F and det F of
+/// every lane. Private to src/sim/material.
 
 #include "sim/material/material.hpp"
 #include "sim/material/tensor_helpers.hpp"
