@@ -15,7 +15,7 @@ add_library(fras_fuzz_parsers STATIC
             ${src}/sim/mesh/vtk_legacy_reader.cpp ${src}/sim/mesh/vtu_reader.cpp ${src}/sim/mesh/mesh_writers.cpp
             ${src}/reasoner/reasoner.cpp ${src}/reasoner/program.cpp ${src}/reasoner/context_facts.cpp
             ${src}/reasoner/model.cpp ${src}/reasoner/explanation.cpp
-            ${src}/framework/episode.cpp)
+            ${src}/framework/scenario.cpp ${src}/framework/episode_result.cpp)
 target_include_directories(fras_fuzz_parsers PUBLIC ${src})
 target_link_libraries(fras_fuzz_parsers PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt nlohmann_json::nlohmann_json
                                                fras_clingo pugixml::pugixml ZLIB::ZLIB Threads::Threads
@@ -41,16 +41,16 @@ foreach(format msh vtk vtu)
   target_compile_definitions(fuzz_mesh_${format} PRIVATE FRAS_FUZZ_MESH_EXT=".${format}")
 endforeach()
 
-# The console's request handling (monitor/api.cpp) with the Monitor and the record lines it
+# The console's request handling (console/api.cpp) with the Console and the record lines it
 # keeps; the FE simulation it never reaches is stubbed (console_tissue_stub.cpp).
-add_library(fras_fuzz_console STATIC ${src}/monitor/api.cpp ${src}/monitor/monitor.cpp
-                                     ${src}/framework/record.cpp ${src}/framework/scenario.cpp
+add_library(fras_fuzz_console STATIC ${src}/console/api.cpp ${src}/console/console.cpp
+                                     ${src}/framework/record.cpp
                                      console_tissue_stub.cpp)
 target_link_libraries(fras_fuzz_console PUBLIC fras_fuzz_parsers PRIVATE fras_warnings)
 target_compile_definitions(fras_fuzz_console PRIVATE FRAS_WEB_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fras/web")
 fras_add_fuzzer(fuzz_console fuzz_console.cpp)
 target_link_libraries(fuzz_console PRIVATE fras_fuzz_console)
 
-# The record reader (framework/record.cpp) and the console's replay of a record (monitor.cpp).
+# The record reader (framework/record.cpp) and the console's replay of a record (console/console.cpp).
 fras_add_fuzzer(fuzz_record fuzz_record.cpp)
 target_link_libraries(fuzz_record PRIVATE fras_fuzz_console)
