@@ -63,6 +63,15 @@ int main(int argc, char** argv) {
       "reading in -> servo_cp out: median {:.2f} ms, p99 {:.2f} ms over {} ticks (spare at p99: {:.1f} of "
       "{:.0f} ms)\n",
       percentile(work, 0.5), percentile(work, 0.99), work.size(), tick_ms - percentile(work, 0.99), tick_ms);
+  fmt::print("reading in -> servo_cp out: p95 {:.2f} ms, max {:.2f} ms\n", percentile(work, 0.95),
+             work.empty() ? 0.0 : *std::max_element(work.begin(), work.end()));
+  if (std::getenv("FRAS_BENCH_TOP") != nullptr) {
+    std::vector<std::size_t> order(work.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return work[a] > work[b]; });
+    for (std::size_t i = 0; i < std::min<std::size_t>(8, order.size()); ++i)
+      fmt::print("  tick {} {:.2f} ms\n", order[i], work[order[i]]);
+  }
   fmt::print("link (measured_cp stamp -> arrival): median {:.3f} ms, p99 {:.3f} ms over {} messages\n",
              percentile(link, 0.5), percentile(link, 0.99), link.size());
   fmt::print("episode wall time: {:.2f} s over ROS (simulated {:.2f} s), {:.2f} s in process\n",

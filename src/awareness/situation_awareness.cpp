@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace fras::awareness {
 namespace {
@@ -129,6 +130,12 @@ std::pair<std::size_t, std::size_t> SituationAwareness::visible_count(
   return {visible, p_close_.size()};
 }
 
+std::pair<double, bool> SituationAwareness::roi_visibility(const TissueObservation& observation) const {
+  const auto [visible, close] = visible_count(observation);
+  const double visibility = static_cast<double>(visible) / static_cast<double>(close);
+  return {visibility, visibility > config_.visibility_threshold};
+}
+
 Context SituationAwareness::compute_fluents(const TissueObservation& observation,
                                             const RobotState& robot) const {
   if (observation.top_points_mm.size() != top_count_) {
@@ -146,9 +153,7 @@ Context SituationAwareness::compute_fluents(const TissueObservation& observation
   context.roi_mm = observation.roi_mm;
 
   // Lines 4–7: ROI visibility.
-  const auto [visible, close] = visible_count(observation);
-  context.visibility = static_cast<double>(visible) / static_cast<double>(close);
-  context.visible_roi = context.visibility > config_.visibility_threshold;
+  std::tie(context.visibility, context.visible_roi) = roi_visibility(observation);
 
   // Lines 9–11: gripper state.
   for (Arm arm : kArms) {

@@ -43,6 +43,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fras::awareness {
@@ -113,6 +114,10 @@ class SituationAwareness {
 
   /// |P_v| and |P_close| for an observation.
   std::pair<std::size_t, std::size_t> visible_count(const TissueObservation& observation) const;
+
+  /// The ROI's visibility |P_v| / |P_close| and visible_ROI (> δ strictly, Alg. 2 line 6): the
+  /// tissue alone, so that it can be read when a robot reading is not finite (a safe stop's end).
+  std::pair<double, bool> roi_visibility(const TissueObservation& observation) const;
 
   const std::vector<std::size_t>& p_close() const { return p_close_; }
   const BlockGrid& grid() const { return grid_; }

@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
 
 namespace fras::framework {
 namespace {
@@ -443,10 +444,10 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
 }
 
 EpisodeResult Episode::finish(const std::string& end_reason) {
-  const Context final_context = sense();
-  result_.visibility = final_context.visibility;
   // Success is what situation awareness says (visible above δ, Alg. 1), not a second reading of δ.
-  result_.visible = final_context.visible_roi;
+  // It reads the tissue alone: after a safe stop on a non-finite arm reading the robot state
+  // cannot be sensed, but the ROI's visibility still can.
+  std::tie(result_.visibility, result_.visible) = awareness_.roi_visibility(observed());
   result_.end_reason = end_reason;
   const safety::MonitorSummary& safety = safety_monitor_->summary();
   result_.safety_violations = safety.violations;

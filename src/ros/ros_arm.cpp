@@ -262,8 +262,14 @@ bool RosArm::on_joints(const wire::Joints& msg, robot::JointState& into, std::si
 void RosArm::mark_tick() {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   if (link_faults_.link_freeze > 0.0 && !frozen_ && uniform(rng_) < link_faults_.link_freeze) frozen_ = true;
-  if (measured_cp_at_)
-    reading_age_s_ = std::chrono::duration<double>(Clock::now() - *measured_cp_at_).count();
+  // A reading is as old as the moment the arm measured it (its header stamp, ROS time: machines
+  // of one ROS system keep their clocks in sync) or its arrival, whichever is earlier, so that a
+  // link delivering every reading late is stale even while readings keep arriving.
+  if (measured_cp_at_) {
+    const double since_arrival_s = std::chrono::duration<double>(Clock::now() - *measured_cp_at_).count();
+    const double since_stamp_s = measured_cp_stamp_ > 0.0 ? wire::now_s() - measured_cp_stamp_ : 0.0;
+    reading_age_s_ = std::max(since_arrival_s, since_stamp_s);
+  }
   fresh_cp_ = fresh_jaw_ = false;
 }
 

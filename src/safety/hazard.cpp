@@ -34,7 +34,7 @@ const std::array<HazardInfo, kHazardCount>& hazard_table() {
       {Hazard::tissue_strain, "tissue_strain", "largest mesh-edge engineering strain > safety.tear_strain"},
       {Hazard::arm_fault, "arm_fault", "a PSM reports the CRTK operating state FAULT"},
       {Hazard::link_stale, "link_stale",
-       "a remote arm's last measured_cp arrived more than robot.stale_s ago"},
+       "a remote arm's last measured_cp measured (header stamp) or arrived more than robot.stale_s ago"},
       {Hazard::arm_state, "arm_state", "a remote arm reports a state other than ENABLED, or not homed"},
       {Hazard::tracking_error, "tracking_error",
        "a remote arm's measured tool tip farther than robot.tracking_mm from the tip last commanded"},

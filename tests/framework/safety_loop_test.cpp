@@ -6,6 +6,7 @@
 #include "framework/episode.hpp"
 #include "framework/record.hpp"
 #include "framework/trace.hpp"
+#include "robot/arm_pair.hpp"
 #include "test_temp.hpp"
 
 #include <fmt/format.h>
@@ -13,6 +14,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace fras::framework {
 namespace {
@@ -170,6 +174,82 @@ TEST(SafetyLoop, MonitorSeesNoHazardInANominalEpisodeStart) {
   EXPECT_GT(episode.safety_monitor().summary().ticks, 0);
   EXPECT_EQ(episode.safety_monitor().summary().hazard_ticks, 0);
   EXPECT_TRUE(episode.safe_stop_reason().empty());
+}
+
+/// psm1 as a remote arm whose readings turn non-finite from `corrupt_from` ticks on and stay so
+/// (a robot that sends NaN): the rest is the in-process arm.
+class NanReadingArm final : public robot::CrtkArm {
+ public:
+  explicit NanReadingArm(robot::CrtkArm& inner) : inner_(inner) {}
+  const std::string& name() const override { return inner_.name(); }
+  robot::OperatingState operating_state() const override { return inner_.operating_state(); }
+  robot::CommandResult enable() override { return inner_.enable(); }
+  robot::CommandResult disable() override { return inner_.disable(); }
+  robot::CommandResult pause() override { return inner_.pause(); }
+  robot::CommandResult resume() override { return inner_.resume(); }
+  bool is_busy() const override { return inner_.is_busy(); }
+  Eigen::Isometry3d measured_cp() const override {
+    Eigen::Isometry3d pose = inner_.measured_cp();
+    if (corrupt) pose.translation().x() = std::nan("");
+    return pose;
+  }
+  Eigen::Isometry3d setpoint_cp() const override { return inner_.setpoint_cp(); }
+  robot::JointState measured_js() const override { return inner_.measured_js(); }
+  robot::JointState setpoint_js() const override { return inner_.setpoint_js(); }
+  robot::CommandResult servo_cp(const Eigen::Isometry3d& pose) override { return inner_.servo_cp(pose); }
+  robot::CommandResult move_cp(const Eigen::Isometry3d& pose) override { return inner_.move_cp(pose); }
+  robot::CommandResult servo_jp(const std::vector<double>& q) override { return inner_.servo_jp(q); }
+  robot::CommandResult move_jp(const std::vector<double>& q) override { return inner_.move_jp(q); }
+  robot::CommandResult hold() override { return inner_.hold(); }
+  robot::CrtkJaw& jaw() override { return inner_.jaw(); }
+  const robot::CrtkJaw& jaw() const override { return inner_.jaw(); }
+  bool corrupt = false;
+
+ private:
+  robot::CrtkArm& inner_;
+};
+
+class NanReadingPair final : public robot::ArmPair {
+ public:
+  NanReadingPair(const Config& config, int corrupt_from)
+      : inner_(config.robot, config.tissue.size_mm), psm1_(inner_.arm(Arm::psm1)), corrupt_from_(corrupt_from) {}
+  robot::CrtkArm& arm(Arm a) override { return a == Arm::psm1 ? psm1_ : inner_.arm(a); }
+  const robot::CrtkArm& arm(Arm a) const override {
+    return a == Arm::psm1 ? static_cast<const robot::CrtkArm&>(psm1_) : inner_.arm(a);
+  }
+  const robot::ArmModel& model(Arm a) const override { return inner_.model(a); }
+  void advance(double tick_s) override {
+    inner_.advance(tick_s);
+    if (++ticks_ >= corrupt_from_) psm1_.corrupt = true;
+  }
+  void fault(Arm a, const std::string& reason) override { inner_.fault(a, reason); }
+  const std::string& fault_reason(Arm a) const override { return inner_.fault_reason(a); }
+  std::optional<std::string> check_reach(Arm a, const Vec3& tip_mm) const override {
+    return inner_.check_reach(a, tip_mm);
+  }
+
+ private:
+  robot::SimulatedArmPair inner_;
+  NanReadingArm psm1_;
+  int corrupt_from_;
+  int ticks_ = 0;
+};
+
+TEST(SafetyLoop, ArmReadingThatStaysNonFiniteIsASafeStopAndTheEpisodeStillEnds) {
+  // The stop's end reads the ROI's visibility from the tissue alone: the robot state it would
+  // otherwise sense holds the NaN.
+  Config config = base_config();
+  Counts counts;
+  EpisodeOptions options = seeded(3, &counts);
+  options.make_arms = [](const Config& c) { return std::make_unique<NanReadingPair>(c, 40); };
+  Episode episode(config, options);
+  const EpisodeResult r = episode.run();
+  EXPECT_TRUE(r.safe_stop) << r.end_reason;
+  EXPECT_EQ(r.safety_hazard, "non_finite") << r.end_reason;
+  EXPECT_EQ(r.safety_violations, 0);
+  EXPECT_TRUE(std::isfinite(r.visibility));
+  EXPECT_EQ(counts.ends, 1);
+  EXPECT_GE(r.ticks, 40);
 }
 
 }  // namespace

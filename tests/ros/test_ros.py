@@ -141,6 +141,11 @@ def echo_once(env, topic):
     return rostopic(env, "echo", "-n", "1", topic)
 
 
+def position_of(echo):
+    """The position block of a PoseStamped as rostopic echo prints it."""
+    return echo.split("position:")[1].split("orientation:")[0]
+
+
 def wait_echo(env, topic, pattern, timeout_s=10.0):
     deadline = time.monotonic() + timeout_s
     while True:
@@ -274,13 +279,57 @@ def test_arm_disabled_mid_episode_is_a_safe_stop_naming_its_state(two_psms):
     assert result["safety_hazard"] == "arm_state" and "DISABLED" in result["end_reason"], result["end_reason"]
 
 
+# ---- malformed messages from the robot ----------------------------------------------------------
+
+@pytest.mark.parametrize("topic,kind,message,why", [
+    ("/PSM1/measured_cp", "geometry_msgs/PoseStamped",
+     "{pose: {position: {x: .nan, y: 0.0, z: 0.05}, orientation: {w: 1.0}}}", "NaN"),
+    ("/PSM2/measured_cp", "geometry_msgs/PoseStamped",
+     "{pose: {position: {x: 0.0, y: 0.0, z: 0.05}, orientation: {x: 0.0, y: 0.0, z: 0.0, w: 0.0}}}",
+     "quaternion has norm 0"),
+    ("/PSM1/measured_js", "sensor_msgs/JointState", "{name: [a, b], position: [0.1, 0.2]}",
+     "with 2 positions (expected 6)"),
+    ("/PSM2/jaw/measured_js", "sensor_msgs/JointState", "{position: [0.1, 0.2, 0.3]}",
+     "with 3 positions (expected 1)"),
+])
+def test_malformed_message_from_an_arm_is_a_safe_stop_never_a_crash(two_psms, tmp_path, topic, kind, message,
+                                                                    why):
+    """A message with NaN, a zero-norm quaternion or a joint vector of the wrong length, published by
+    ROS's own client onto an arm's topic in the middle of an episode: the safety monitor stops safely,
+    names the topic, the arms are told to hold and the record is complete."""
+    record = tmp_path / "run.jsonl"
+    run = subprocess.Popen([FRAS, "run", "--robot", "ros", "--seed", "3", "--quiet", "--json", "--record",
+                            str(record)], env=two_psms, cwd=SOURCE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        time.sleep(4.0)
+        rostopic(two_psms, "pub", "-1", topic, kind, message)
+        out, err = run.communicate(timeout=60)
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait()
+    assert run.returncode == 3, err
+    result = json.loads(out.splitlines()[-1])
+    assert result["safe_stop"] and result["safety_hazard"] == "non_finite", result["end_reason"]
+    assert topic in result["end_reason"] and why in result["end_reason"], result["end_reason"]
+    assert result["safety_violations"] == 0
+    lines = record.read_text().splitlines()
+    assert json.loads(lines[-1])["type"] == "end"
+    # the arms were told to hold: both are still enabled and stay where they stopped
+    for namespace in ("/PSM1", "/PSM2"):
+        assert 'state: "ENABLED"' in echo_once(two_psms, f"{namespace}/operating_state")
+        first = position_of(echo_once(two_psms, f"{namespace}/measured_cp"))
+        time.sleep(0.5)
+        assert position_of(echo_once(two_psms, f"{namespace}/measured_cp")) == first
+
+
 # ---- a small fault campaign over the link --------------------------------------------------------
 
 @pytest.mark.parametrize("fault,expected", [
     ("faults.link_drop=0.5", None),  # many readings lost: the loop goes on, or stops safely
-    # every reading 0.3 s late: older than robot.stale_s, lagging its command by more than robot.tracking_mm,
-    # or, when late readings arrive in a burst within one tick, a measured tip jump above the tip speed limit
-    ("faults.link_delay_s=0.3", ("link_stale", "tracking_error", "tip_speed")),
+    # every reading 0.3 s late: measured longer than robot.stale_s ago when it arrives
+    ("faults.link_delay_s=0.3", ("link_stale",)),
     ("faults.link_freeze=0.05", None),  # readings stop changing: tracking error, or nothing moved
 ])
 def test_link_faults_end_without_safety_violations(two_psms, fault, expected):
