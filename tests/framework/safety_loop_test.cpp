@@ -212,7 +212,9 @@ class NanReadingArm final : public robot::CrtkArm {
 class NanReadingPair final : public robot::ArmPair {
  public:
   NanReadingPair(const Config& config, int corrupt_from)
-      : inner_(config.robot, config.tissue.size_mm), psm1_(inner_.arm(Arm::psm1)), corrupt_from_(corrupt_from) {}
+      : inner_(config.robot, config.tissue.size_mm),
+        psm1_(inner_.arm(Arm::psm1)),
+        corrupt_from_(corrupt_from) {}
   robot::CrtkArm& arm(Arm a) override { return a == Arm::psm1 ? psm1_ : inner_.arm(a); }
   const robot::CrtkArm& arm(Arm a) const override {
     return a == Arm::psm1 ? static_cast<const robot::CrtkArm&>(psm1_) : inner_.arm(a);
