@@ -4,7 +4,8 @@
 // tick and the loop's work included: the control tick's budget is motion.tick_s) and the one-way
 // link latency of each measured_cp, as median and p99, and both episodes' wall times.
 //
-//   ros_link_bench [--scenario standard] [--seed S]   (ROS_MASTER_URI and two fras psm nodes up)
+//   ros_link_bench [--scenario standard] [--seed S] [--top K: the K slowest ticks]   (ROS_MASTER_URI and two
+//   fras psm nodes up)
 
 #include "core/config.hpp"
 #include "framework/episode.hpp"
@@ -33,10 +34,12 @@ int main(int argc, char** argv) {
   using namespace fras;
   std::string scenario = "standard";
   std::uint64_t seed = 3;
+  std::size_t top = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--scenario") scenario = argv[i + 1];
     if (key == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
+    if (key == "--top") top = std::strtoull(argv[i + 1], nullptr, 10);
   }
   const Config config = load_config(std::string(FRAS_SOURCE_DIR) + "/configs/robust.yaml");
   framework::EpisodeOptions options;
@@ -65,13 +68,12 @@ int main(int argc, char** argv) {
       percentile(work, 0.5), percentile(work, 0.99), work.size(), tick_ms - percentile(work, 0.99), tick_ms);
   fmt::print("reading in -> servo_cp out: p95 {:.2f} ms, max {:.2f} ms\n", percentile(work, 0.95),
              work.empty() ? 0.0 : *std::max_element(work.begin(), work.end()));
-  if (std::getenv("FRAS_BENCH_TOP") != nullptr) {
-    std::vector<std::size_t> order(work.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return work[a] > work[b]; });
-    for (std::size_t i = 0; i < std::min<std::size_t>(8, order.size()); ++i)
-      fmt::print("  tick {} {:.2f} ms\n", order[i], work[order[i]]);
-  }
+  // The slowest ticks, to see what the tail is made of (e.g. the first tick of a grasp's pull).
+  std::vector<std::size_t> order(work.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return work[a] > work[b]; });
+  for (std::size_t i = 0; i < std::min<std::size_t>(top, order.size()); ++i)
+    fmt::print("  slowest: interval {} {:.2f} ms\n", order[i] + 1, work[order[i]]);
   fmt::print("link (measured_cp stamp -> arrival): median {:.3f} ms, p99 {:.3f} ms over {} messages\n",
              percentile(link, 0.5), percentile(link, 0.99), link.size());
   fmt::print("episode wall time: {:.2f} s over ROS (simulated {:.2f} s), {:.2f} s in process\n",

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The robot link benchmark (BENCHMARKS.md): a roscore on a free port with its own ROS_HOME, two
 # fras psm nodes, then ros_link_bench for each seed given (default 3). Everything it starts is
-# stopped at exit.  Usage: bash bench/ros/run.sh [build/release] [seed ...]
+# stopped at exit.  Usage: bash bench/ros/run.sh [build/release] [seed ...]  (FRAS_BENCH_TOP=K also
+# prints the K slowest intervals)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-${root}/build/release}"
@@ -25,4 +26,4 @@ for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 pids+=($!)
 "${build}/apps/fras/fras" psm --namespace /PSM2 &
 pids+=($!)
-for seed in "${seeds[@]}"; do "${build}/bench/ros/ros_link_bench" --seed "$seed"; done
+for seed in "${seeds[@]}"; do "${build}/bench/ros/ros_link_bench" --seed "$seed" --top "${FRAS_BENCH_TOP:-0}"; done

@@ -46,6 +46,9 @@ void World::idle_tick() {
 }
 
 void World::advance() {
+  // The tissue comes to rest under gravity before the first tick's motion takes effect: the same
+  // solve the first tick made, kept out of the control tick's wall-clock budget over a robot link.
+  if (tissue_.tick() == 0) tissue_.settle();
   arms_->advance(tick_s_);
   if (fail_next_solve_) {
     fail_next_solve_ = false;

@@ -362,6 +362,13 @@ void TissueSimulation::release(Arm arm) {
 TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   return impl_->step(tip_mm);
 }
+
+void TissueSimulation::settle() {
+  Impl& s = *impl_;
+  if (s.solver.dynamic || !s.need_solve || !s.grasped[0].empty() || !s.grasped[1].empty()) return;
+  s.step({Vec3::Zero(), Vec3::Zero()});  // nothing grasped: the tool tips do not enter the solve
+  --s.tick;
+}
 const TickResult& TissueSimulation::last_result() const {
   return impl_->result;
 }

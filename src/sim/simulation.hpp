@@ -109,6 +109,13 @@ class TissueSimulation {
   /// or no valid start) when no equilibrium is found.
   TickResult step(const std::array<Vec3, 2>& tip_mm);
 
+  /// The rest state under gravity with nothing grasped, solved before the first tick: the solve the
+  /// first step() would make, made earlier, so that the first control tick costs what any other
+  /// does. Not a tick (tick() is unchanged); nothing when there is nothing to solve, when something
+  /// is grasped, or in the dynamic solver (whose first ticks are the settle).
+  /// @throws SimulationError as step() does.
+  void settle();
+
   const TickResult& last_result() const;
   /// Current node positions, mm.
   std::vector<Vec3> positions_mm() const;
