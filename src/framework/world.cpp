@@ -46,9 +46,10 @@ void World::idle_tick() {
 }
 
 void World::advance() {
-  // The tissue comes to rest under gravity before the first tick's motion takes effect: the same
-  // solve the first tick made, kept out of the control tick's wall-clock budget over a robot link.
-  if (tissue_.tick() == 0) tissue_.settle();
+  // The tick's commands have left: while the tick elapses the tissue does what needs no reading
+  // (its rest state before the first tick, its new matrix pattern after a grasp or a release), so
+  // that over a robot link the time from the tick's readings to the next command is the solve's.
+  tissue_.prepare();
   arms_->advance(tick_s_);
   if (fail_next_solve_) {
     fail_next_solve_ = false;

@@ -369,6 +369,11 @@ void TissueSimulation::settle() {
   s.step({Vec3::Zero(), Vec3::Zero()});  // nothing grasped: the tool tips do not enter the solve
   --s.tick;
 }
+
+void TissueSimulation::prepare() {
+  if (impl_->tick == 0) settle();
+  if (impl_->pattern_dirty) impl_->build_pattern();
+}
 const TickResult& TissueSimulation::last_result() const {
   return impl_->result;
 }

@@ -116,6 +116,14 @@ class TissueSimulation {
   /// @throws SimulationError as step() does.
   void settle();
 
+  /// Does ahead of the next step() what it would do first and what needs no tool position: the
+  /// rest state before the first tick (settle()), and the matrix pattern and the factor's analysis
+  /// after a grasp or a release changed the free dofs. The loop calls it while a control tick
+  /// elapses (after the tick's commands left, before its readings are in), so that over a robot
+  /// link this work adds nothing to the time from a reading to the next command.
+  /// @throws SimulationError as step() does.
+  void prepare();
+
   const TickResult& last_result() const;
   /// Current node positions, mm.
   std::vector<Vec3> positions_mm() const;

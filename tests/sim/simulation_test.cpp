@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +136,31 @@ TEST(StaticBalance, SettlingWithoutAttachmentsDoesNotSlide) {
   }
   EXPECT_LT(centre, 0.01) << "the node columns at the centre, in-plane, mm";
   EXPECT_LT(spread, 1.0) << "the largest in-plane displacement, mm";
+}
+
+TEST(Prepare, SettlesAndAnalysesAGraspAheadOfTheStepWithTheSameResult) {
+  // prepare() moves work ahead of step() without changing what step() computes: the rest state
+  // before the first tick, the new pattern's analysis after a grasp.
+  const Config c = small_config(40.0, 40.0);
+  const std::array<Vec3, 2> rest{Vec3(0, 0, 40), Vec3(0, 0, 40)};
+  const std::array<Vec3, 2> lift{Vec3(0, 0, 8), Vec3(0, 0, 40)};
+  TissueSimulation plain(c, make_box_mesh(c.tissue), {});
+  TissueSimulation prepared(c, make_box_mesh(c.tissue), {});
+  ASSERT_TRUE(plain.step(rest).solved);
+  prepared.prepare();
+  EXPECT_EQ(prepared.tick(), 0);  // the settle is not a tick
+  EXPECT_EQ(prepared.positions_mm(), plain.positions_mm());
+  EXPECT_EQ(prepared.step(rest).newton_iterations, 0);  // nothing left to solve
+  ASSERT_GT(plain.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  ASSERT_GT(prepared.grasp(Arm::psm1, Vec3(0, 0, 5)), 0);
+  const double before = prepared.factor_nonzeros();
+  prepared.prepare();
+  EXPECT_NE(prepared.factor_nonzeros(), before);  // the grasped dofs left the factor
+  const TickResult a = plain.step(lift);
+  const TickResult b = prepared.step(lift);
+  ASSERT_TRUE(a.solved && b.solved);
+  EXPECT_EQ(prepared.positions_mm(), plain.positions_mm());
+  EXPECT_EQ(b.tool_force_n[0], a.tool_force_n[0]);
 }
 
 TEST(StaticBalance, HangingFromOneGraspToolForceEqualsTheWeight) {
