@@ -13,15 +13,13 @@ import collections
 import json
 import os
 import pathlib
-import signal
-import socket
 import subprocess
 import sys
 import tempfile
-import time
-import xmlrpc.client
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests" / "ros"))
+from private_master import free_port, stop, wait_for_master  # noqa: E402
 
 # (class, the --set that injects it): drops, delays below and above robot.stale_s, a frozen link.
 CLASSES = [
@@ -32,34 +30,6 @@ CLASSES = [
     ("link_delay_s=0.3", "faults.link_delay_s=0.3"),
     ("link_freeze=0.05", "faults.link_freeze=0.05"),
 ]
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for_master(uri, timeout_s=30.0):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        try:
-            if xmlrpc.client.ServerProxy(uri).getPid("/fras_fault_campaign")[0] == 1:
-                return
-        except OSError:
-            pass
-        time.sleep(0.2)
-    sys.exit(f"fault_campaign: roscore at {uri} did not answer within {timeout_s} s")
-
-
-def stop(process):
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGINT)
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
 
 
 def row(name, episodes):

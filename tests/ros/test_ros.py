@@ -8,50 +8,20 @@ import json
 import os
 import pathlib
 import re
-import signal
-import socket
 import subprocess
 import sys
 import time
-import xmlrpc.client
 
 import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from private_master import free_port, stop, wait_for_master  # noqa: E402
 
 FRAS = os.environ["FRAS_CLI"]
 SOURCE = pathlib.Path(os.environ["FRAS_SOURCE_DIR"])
 BINARY = pathlib.Path(os.environ["FRAS_BINARY_DIR"])
 MSG_DIR = SOURCE / "src" / "ros" / "crtk_msgs" / "msg"
 STD_MSGS = pathlib.Path("/usr/share/std_msgs/msg")
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_for_master(uri, timeout_s=30.0):
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        try:
-            code, _, _ = xmlrpc.client.ServerProxy(uri).getPid("/fras_test")
-            if code == 1:
-                return
-        except OSError:
-            pass
-        time.sleep(0.2)
-    raise RuntimeError(f"roscore at {uri} did not answer within {timeout_s} s")
-
-
-def stop(process):
-    """Ends a process group this test started (SIGINT first, as roscore expects)."""
-    if process.poll() is None:
-        os.killpg(process.pid, signal.SIGINT)
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            os.killpg(process.pid, signal.SIGKILL)
-            process.wait()
 
 
 def generate_python_msgs(out):
