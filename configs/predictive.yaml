@@ -3,8 +3,9 @@
 # chosen by asp/predictive.lp from the look-ahead's predictions: before a grasp is committed, the
 # objective's reasoner.lookahead_k best grasp points are simulated with each pull trajectory
 # (vertical, tilted 20° and 40° away from the nearest AP, pull then lateral move toward the ROI) on a
-# coarser look-ahead mesh, and the one predicted to expose the ROI under ε with the least force is
-# grasped; where none is predicted to, the paper's rules choose as in configs/paper.yaml.
+# the episode's own mesh and tick (a coarser look-ahead misses by tens of points, EXPERIMENTS.md), and
+# the one predicted to expose the ROI under ε with the least force is grasped; where none is
+# predicted to, the paper's rules choose as in configs/paper.yaml.
 seed: 1
 tissue:
   size_mm: [100, 120, 5]     # x × y × z (§IV)
@@ -58,8 +59,8 @@ reasoner:
   prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
   strategy: predictive       # the look-ahead's predictions as facts (asp/predictive.lp)
   lookahead_k: 8             # predictive: the objective's k best grasp points simulated before the grasp
-  lookahead_element_mm: 10   # the look-ahead mesh: 429 nodes against the episode's 3 441, so that a decision stays near 1 s (BENCHMARKS.md)
-  lookahead_tick_s: 0.25     # the look-ahead's tick: 0.25 s, 2.5 mm of pull per quasi-static increment
+  lookahead_element_mm: 0    # 0 = the episode's mesh: its predictions are within a point of the executed pull; the 10 mm mesh's were 31 points off (EXPERIMENTS.md)
+  lookahead_tick_s: 0        # 0 = the episode's tick: ε stops the predicted pull on the tick it stops the executed one (0.25 s overshoots by up to 0.1 N)
 solver:
   tolerance: 1.0e-6          # free-node residual relative to the tissue weight
   max_newton_iterations: 30

@@ -5,6 +5,8 @@
 
 #include "prediction/candidate.hpp"
 
+#include <map>
+#include <tuple>
 #include <vector>
 
 namespace fras::prediction {
@@ -12,6 +14,7 @@ namespace fras::prediction {
 /// The predictions of one decision, with its cost.
 struct LookaheadResult {
   std::vector<Outcome> outcomes;  ///< per candidate, in the order blocks × trajectories
+  int simulated = 0;              ///< candidates simulated by this call (the others were known)
   double wall_ms = 0.0;
 };
 
@@ -22,14 +25,18 @@ class Lookahead {
 
   /// Simulates each of `blocks` (with the arm the context assigns it) × every trajectory, from the
   /// tissue at rest: a grasp is committed with nothing held, and after a failure the held tissue
-  /// is released before the new grasp (the prediction's error against what then happens is
-  /// measured, EXPERIMENTS.md).
-  LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0) const;
+  /// is released before the new grasp, so that the quasi-static elastic tissue is back at its rest
+  /// equilibrium (the prediction's error against what then happens is measured, EXPERIMENTS.md).
+  /// A candidate is simulated once per look-ahead world: from the same rest state the simulation
+  /// (deterministic, one thread) gives the same outcome, so a later decision reuses it.
+  LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0);
 
   const LookaheadWorld& world() const { return world_; }
 
  private:
   LookaheadWorld world_;
+  /// Outcomes simulated so far, by (arm, block i, block j, trajectory).
+  std::map<std::tuple<int, int, int, int>, Outcome> known_;
 };
 
 }  // namespace fras::prediction
