@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <memory>
 
 namespace fras::cli {
@@ -21,32 +22,36 @@ struct OracleOptions {
   int episodes = 0;  ///< 0: the single environment of --seed
   std::uint64_t seed0 = 1;
   int jobs = 0;
+  bool under_limit_only = false;  ///< stop every candidate at ε: no limit at any force
 };
 
 void print_environment(const experiments::OracleEnvironment& e) {
   const prediction::OracleResult& r = e.result;
   const prediction::Outcome& u = r.best_under_limit_outcome;
   const prediction::Outcome& a = r.best_any_outcome;
-  fmt::print(
-      "seed {}: under ε {:.1f} % by {} {} ({} {:.2f} N{}), at any force {:.1f} % by {} {} ({:.2f} N); "
-      "{} candidates{}, {:.1f} s ({:.0f} ms each)\n",
-      e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
-      arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", 100 * r.best_any,
-      block_label(a.candidate.block), describe(a.candidate.trajectory), a.force_any_n, r.candidates,
-      r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s, r.candidate_ms_mean);
+  const std::string any_force =
+      std::isfinite(r.best_any)
+          ? fmt::format(", at any force {:.1f} % by {} {} ({:.2f} N)", 100 * r.best_any,
+                        block_label(a.candidate.block), describe(a.candidate.trajectory), a.force_any_n)
+          : std::string();
+  fmt::print("seed {}: under ε {:.1f} % by {} {} ({} {:.2f} N{}){}; {} candidates{}, {:.1f} s ({:.0f} ms each)\n",
+             e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
+             arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", any_force,
+             r.candidates, r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s,
+             r.candidate_ms_mean);
 }
 
 int run(const OracleOptions& o) {
   const Config config = o.common.load();
   const experiments::Distributed mpi;
   if (o.episodes <= 0) {
-    const experiments::OracleEnvironment e = experiments::oracle_environment(config, o.seed, o.jobs);
+    const experiments::OracleEnvironment e = experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only);
     print_environment(e);
     if (o.common.json) fmt::print("{}\n", experiments::oracle_json(e));
     return kExitOk;
   }
   const std::vector<experiments::OracleEnvironment> environments =
-      experiments::oracle_campaign(config, o.seed0, o.episodes, o.jobs, &mpi);
+      experiments::oracle_campaign(config, o.seed0, o.episodes, o.jobs, &mpi, !o.under_limit_only);
   if (mpi.rank() != 0) return kExitOk;
   for (const experiments::OracleEnvironment& e : environments) print_environment(e);
   if (o.common.json) fmt::print("{}\n", experiments::oracle_campaign_json(environments));
@@ -68,6 +73,8 @@ void add_oracle_command(CLI::App& app, Handler& handler) {
       ->check(seed_check())
       ->capture_default_str();
   command->add_option("--jobs", o->jobs, "Threads for the candidates (0 = all cores)")->capture_default_str();
+  command->add_flag("--under-limit-only", o->under_limit_only,
+                    "Stop every candidate where ε stops it: the limit under ε alone, for less time");
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

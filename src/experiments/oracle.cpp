@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace fras::experiments {
 namespace {
@@ -26,7 +28,7 @@ nlohmann::json candidate_json(const prediction::Outcome& o, bool any_force) {
 
 }  // namespace
 
-OracleEnvironment oracle_environment(const Config& base, std::uint64_t seed, int threads) {
+OracleEnvironment oracle_environment(const Config& base, std::uint64_t seed, int threads, bool any_force) {
   const Config config = framework::scenario_config(base, framework::ScenarioKind::standard);
   const framework::Environment environment = framework::make_environment(config, seed);
   const framework::World world(config, environment);
@@ -41,17 +43,18 @@ OracleEnvironment oracle_environment(const Config& base, std::uint64_t seed, int
   OracleEnvironment out;
   out.seed = seed;
   out.threshold = config.awareness.visibility_threshold;
-  out.result = prediction::run_oracle(lookahead, prediction::all_candidates(context), threads);
+  out.result = prediction::run_oracle(lookahead, prediction::all_candidates(context), threads, any_force);
   return out;
 }
 
 std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64_t seed0, int count,
-                                               int threads, const Distributed* mpi) {
+                                               int threads, const Distributed* mpi, bool any_force) {
   const int rank = mpi ? mpi->rank() : 0;
   const int size = mpi ? mpi->size() : 1;
   std::vector<std::string> lines;
   for (int k = rank; k < count; k += size)
-    lines.push_back(oracle_json(oracle_environment(config, seed0 + static_cast<std::uint64_t>(k), threads)));
+    lines.push_back(oracle_json(
+        oracle_environment(config, seed0 + static_cast<std::uint64_t>(k), threads, any_force)));
   if (mpi && mpi->enabled()) lines = mpi->gather(lines);
   if (rank != 0) return {};
   std::vector<OracleEnvironment> environments;
@@ -64,13 +67,14 @@ std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64
 
 std::string oracle_json(const OracleEnvironment& e) {
   const prediction::OracleResult& r = e.result;
+  const bool any = std::isfinite(r.best_any);
   const nlohmann::json j = {{"seed", e.seed},
                             {"threshold", e.threshold},
                             {"best_under_limit", r.best_under_limit},
-                            {"best_any", r.best_any},
+                            {"best_any", any ? nlohmann::json(r.best_any) : nlohmann::json()},
                             {"exposable_under_limit", r.best_under_limit > e.threshold},
                             {"candidate", candidate_json(r.best_under_limit_outcome, false)},
-                            {"candidate_any", candidate_json(r.best_any_outcome, true)},
+                            {"candidate_any", any ? candidate_json(r.best_any_outcome, true) : nlohmann::json()},
                             {"candidates", r.candidates},
                             {"failed", r.failed},
                             {"wall_s", r.wall_s},
@@ -85,7 +89,8 @@ OracleEnvironment oracle_from_json(const std::string& text) {
   e.threshold = j.at("threshold").get<double>();
   prediction::OracleResult& r = e.result;
   r.best_under_limit = j.at("best_under_limit").get<double>();
-  r.best_any = j.at("best_any").get<double>();
+  r.best_any = j.at("best_any").is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                           : j.at("best_any").get<double>();
   const auto read_candidate = [](const nlohmann::json& c, prediction::Outcome& o, bool any_force) {
     const std::string block = c.at("block").get<std::string>();  // "(i,j)"
     std::sscanf(block.c_str(), "(%d,%d)", &o.candidate.block.i, &o.candidate.block.j);
@@ -97,7 +102,7 @@ OracleEnvironment oracle_from_json(const std::string& text) {
     o.limit_reached = c.at("limit_reached").get<bool>();
   };
   read_candidate(j.at("candidate"), r.best_under_limit_outcome, false);
-  read_candidate(j.at("candidate_any"), r.best_any_outcome, true);
+  if (!j.at("candidate_any").is_null()) read_candidate(j.at("candidate_any"), r.best_any_outcome, true);
   r.candidates = j.at("candidates").get<int>();
   r.failed = j.at("failed").get<int>();
   r.wall_s = j.at("wall_s").get<double>();
@@ -111,7 +116,7 @@ std::string oracle_campaign_json(const std::vector<OracleEnvironment>& environme
   nlohmann::json list = nlohmann::json::array();
   for (const OracleEnvironment& e : environments) {
     under.push_back(e.result.best_under_limit);
-    any.push_back(e.result.best_any);
+    if (std::isfinite(e.result.best_any)) any.push_back(e.result.best_any);
     wall.push_back(e.result.wall_s);
     candidate_ms.push_back(e.result.candidate_ms_mean);
     if (e.result.best_under_limit > e.threshold) ++exposable;
@@ -123,8 +128,8 @@ std::string oracle_campaign_json(const std::vector<OracleEnvironment>& environme
                             {"exposable_under_limit", exposable / n},
                             {"best_under_limit_mean", u.mean},
                             {"best_under_limit_std", u.stddev},
-                            {"best_any_mean", a.mean},
-                            {"best_any_std", a.stddev},
+                            {"best_any_mean", any.empty() ? nlohmann::json() : nlohmann::json(a.mean)},
+                            {"best_any_std", any.empty() ? nlohmann::json() : nlohmann::json(a.stddev)},
                             {"wall_s_mean", mean_std(wall).mean},
                             {"candidate_ms_mean", mean_std(candidate_ms).mean},
                             {"per_environment", list}};

@@ -20,16 +20,19 @@ struct OracleEnvironment {
 };
 
 /// The oracle of the standard scenario's environment of `seed` on the episode's own mesh.
+/// @param any_force also the limit at any force (prediction::run_oracle).
 /// @throws InputError for a bad config or environment.
-OracleEnvironment oracle_environment(const Config& config, std::uint64_t seed, int threads);
+OracleEnvironment oracle_environment(const Config& config, std::uint64_t seed, int threads,
+                                     bool any_force = true);
 
 /// Seeds seed0 … seed0 + count − 1; with `mpi`, rank r takes the seeds k with k mod size = r and
 /// rank 0 returns them all (in seed order), the other ranks nothing.
 std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64_t seed0, int count,
-                                               int threads, const Distributed* mpi);
+                                               int threads, const Distributed* mpi, bool any_force = true);
 
 /// One environment as JSON: seed, best_under_limit, best_any, candidate (block, arm, trajectory,
-/// force_N, lift_mm, limit_reached) and candidate_any, candidates, failed, wall_s, candidate_ms_mean.
+/// force_N, lift_mm, limit_reached) and candidate_any (best_any and candidate_any null when the
+/// oracle ran under the limit only), candidates, failed, wall_s, candidate_ms_mean.
 std::string oracle_json(const OracleEnvironment& environment);
 OracleEnvironment oracle_from_json(const std::string& text);
 /// The campaign's summary: environments, exposable_under_limit (share with best_under_limit > δ),

@@ -1,6 +1,7 @@
 #include "prediction/oracle.hpp"
 
 #include <chrono>
+#include <limits>
 
 namespace fras::prediction {
 
@@ -14,10 +15,12 @@ std::vector<Candidate> all_candidates(const Context& context) {
   return candidates;
 }
 
-OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate>& candidates, int threads) {
+OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate>& candidates, int threads,
+                        bool any_force) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<Outcome> outcomes = simulate_candidates(world, candidates, true, threads);
+  const std::vector<Outcome> outcomes = simulate_candidates(world, candidates, any_force, threads);
   OracleResult result;
+  if (!any_force) result.best_any = std::numeric_limits<double>::quiet_NaN();
   result.candidates = static_cast<int>(outcomes.size());
   bool have_limited = false, have_any = false;
   double candidate_ms = 0.0;
@@ -33,6 +36,7 @@ OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate
       result.best_under_limit_outcome = o;
       have_limited = true;
     }
+    if (!any_force) continue;
     if (!have_any || o.visibility_any_force > result.best_any ||
         (o.visibility_any_force == result.best_any && o.force_any_n < result.best_any_outcome.force_any_n)) {
       result.best_any = o.visibility_any_force;

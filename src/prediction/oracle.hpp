@@ -18,7 +18,8 @@ struct OracleResult {
   /// candidate that reached it and its largest force.
   double best_under_limit = 0.0;
   Outcome best_under_limit_outcome;
-  /// Best visibility at the end of the whole pull whatever the force, its candidate and force.
+  /// Best visibility at the end of the whole pull whatever the force, its candidate and force
+  /// (NaN when the oracle ran under the limit only).
   double best_any = 0.0;
   Outcome best_any_outcome;
   double wall_s = 0.0;
@@ -28,9 +29,11 @@ struct OracleResult {
 /// The candidates of a context: every block an arm can reach (reachable_by) × every trajectory.
 std::vector<Candidate> all_candidates(const Context& context);
 
-/// Simulates `candidates` (simulate_candidates, any_force) and keeps the best of each kind; ties
-/// go to the lower force, then to the earlier candidate.
+/// Simulates `candidates` (simulate_candidates) and keeps the best of each kind; ties go to the
+/// lower force, then to the earlier candidate.
+/// @param any_force also run each pull on past ε to its end (best_any); false stops every candidate
+/// where ε stops it, which leaves best_under_limit and its candidate as they are and costs less.
 OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate>& candidates,
-                        int threads = 0);
+                        int threads = 0, bool any_force = true);
 
 }  // namespace fras::prediction

@@ -37,6 +37,23 @@ TEST(PredictiveSlow, TheOraclesLimitIsAtLeastEveryStrategysResult) {
   }
 }
 
+// On seed 10's environment (the coarse mesh and tick above, for speed) the paper's strategy ends at
+// the re-plan limit: every grasp it tries is stopped by ε with the ROI covered. The predictive one
+// simulates its candidates first and exposes the ROI, with the force limit holding throughout.
+TEST(PredictiveSlow, ExposesTheROIWhereThePaperStrategyEndsAtTheReplanLimit) {
+  const std::vector<std::string> coarse{"tissue.element_mm=10", "motion.tick_s=0.25"};
+  const EpisodeResult paper = run_profile("paper", 10, coarse);
+  EXPECT_FALSE(paper.visible);
+  EXPECT_EQ(paper.end_reason.rfind("re-plan limit", 0), 0u) << paper.end_reason;
+  const EpisodeResult predictive = run_profile("predictive", 10, coarse);
+  EXPECT_TRUE(predictive.visible) << predictive.end_reason;
+  EXPECT_EQ(predictive.end_reason, "ROI exposed");
+  EXPECT_LT(predictive.replans.size(), paper.replans.size());
+  EXPECT_FALSE(predictive.lookahead_ms.empty());
+  EXPECT_FALSE(predictive.prediction_checks.empty());
+  EXPECT_EQ(predictive.safety_violations, 0);
+}
+
 TEST(EpisodePredict, PredictsACandidateAndRefusesABlockOutsideTheGrid) {
   Config config = load_config(FRAS_SOURCE_DIR "/configs/robust.yaml",
                               {"reasoner.lookahead_element_mm=10", "reasoner.lookahead_tick_s=0.25"});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace fras::prediction {
 namespace {
@@ -49,6 +50,15 @@ TEST(Oracle, ItsLimitsAreTheBestOfItsCandidates) {
     EXPECT_GE(oracle.best_under_limit, o.visibility);
     EXPECT_GE(oracle.best_any, o.visibility_any_force);
   }
+  // Under the limit only, every candidate stops at ε: the same limit and candidate, no limit at
+  // any force.
+  const OracleResult limited = run_oracle(world, candidates, 2, false);
+  EXPECT_EQ(limited.best_under_limit, oracle.best_under_limit);
+  EXPECT_EQ(limited.best_under_limit_outcome.candidate.block, oracle.best_under_limit_outcome.candidate.block);
+  EXPECT_EQ(limited.best_under_limit_outcome.candidate.trajectory,
+            oracle.best_under_limit_outcome.candidate.trajectory);
+  EXPECT_EQ(limited.best_under_limit_outcome.force_n, oracle.best_under_limit_outcome.force_n);
+  EXPECT_TRUE(std::isnan(limited.best_any));
 }
 
 }  // namespace
