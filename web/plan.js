@@ -86,6 +86,7 @@ export function updatePanels(k) {
     const ex = $('plan-explanation');
     ex.innerHTML = '';
     if (plan) for (const line of plan.explanation) { const li = document.createElement('li'); li.textContent = line; ex.appendChild(li); }
+    updatePredictions(plan);
     setText('context-meta', plan ? `what the system believed at t = ${fmt(plan.t_s)} s (planning call ${planKey + 1})` : '');
     const ctx = $('context-text');
     ctx.innerHTML = '';
@@ -97,6 +98,34 @@ export function updatePanels(k) {
   updateEndBanner(k);
   if (S.mode === 'replay' && tick) setText('replay-time', `t = ${fmt(tick.t_s)} s of ${fmt(lastTick().t_s)} s · tick ${tick.tick}`);
   $('btn-replay').textContent = S.playing ? '‖' : '▶';
+}
+
+const TRAJECTORY_WORDS = {
+  vertical: 'vertical pull', tilt20: 'tilted 20° away from the AP', tilt40: 'tilted 40° away from the AP',
+  pull_move: 'pull, then move toward the ROI',
+};
+
+// The predictive strategy's look-ahead of the shown planning call, one row per candidate, best
+// first: predicted visibility and force; the pulled candidate marked, those predicted to expose
+// the ROI (> δ) apart from those not. Hidden for a planning call without predictions.
+function updatePredictions(plan) {
+  const list = plan && plan.predictions ? plan.predictions : [];
+  $('plan-predictions-card').hidden = list.length === 0;
+  const body = $('plan-predictions').tBodies[0];
+  body.innerHTML = '';
+  if (!list.length) return;
+  const exposing = list.filter((p) => p.exposes).length;
+  setText('plan-predictions-meta', `${list.length} candidates · ${exposing} predicted to expose the ROI` +
+    (exposing ? '' : ' · the paper\'s rules choose'));
+  for (const p of list) {
+    const tr = document.createElement('tr');
+    tr.className = p.chosen ? 'chosen' : p.exposes ? 'exposes' : '';
+    for (const text of [`(${p.block.join(',')})`, TRAJECTORY_WORDS[p.trajectory] || p.trajectory,
+      `${p.visible_pct}%`, `${fmt(p.force_N, 2)} N`, p.chosen ? 'chosen' : '']) {
+      const td = document.createElement('td'); td.textContent = text; tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
 }
 
 // The live context in words: what the system believes at the shown tick, from the tick's readings

@@ -261,7 +261,8 @@ std::string Console::state_json() const {
                      {"trigger", plan.value("trigger", "")},
                      {"status", plan.value("status", "")},
                      {"actions", plan.value("actions", nlohmann::json::array())},
-                     {"explanation", plan.value("explanation", nlohmann::json::array())}};
+                     {"explanation", plan.value("explanation", nlohmann::json::array())},
+                     {"predictions", plan.value("predictions", nlohmann::json::array())}};
     state["context"] = {{"text", plan.value("context_text", "")},
                         {"asp", plan.value("context_asp", "")},
                         {"visibility", plan.value("visibility", 0.0)}};

@@ -70,6 +70,29 @@ const char* plan_status(const Plan& plan) {
   return "?";
 }
 
+/// The look-ahead's predicted candidates of a planning call (the predictive strategy), best first
+/// (highest predicted visibility, then least force): block, trajectory, predicted visibility and
+/// force, whether it is predicted to expose the ROI (> δ) and whether the plan pulls it.
+nlohmann::json predictions_json(const Context& context, const Plan& plan) {
+  std::vector<Prediction> best = context.predictions;
+  std::stable_sort(best.begin(), best.end(), [](const Prediction& a, const Prediction& b) {
+    return a.visible_pct != b.visible_pct ? a.visible_pct > b.visible_pct : a.force_centi_n < b.force_centi_n;
+  });
+  nlohmann::json out = nlohmann::json::array();
+  for (const Prediction& p : best) {
+    const bool chosen = std::any_of(plan.actions.begin(), plan.actions.end(), [&p](const Action& a) {
+      return a.kind == ActionKind::pull && a.block == p.block && a.trajectory == p.trajectory;
+    });
+    out.push_back({{"block", {p.block.i, p.block.j}},
+                   {"trajectory", to_string(p.trajectory)},
+                   {"visible_pct", p.visible_pct},
+                   {"force_N", p.force_centi_n / 100.0},
+                   {"exposes", p.visible_pct > context.visibility_threshold_pct},
+                   {"chosen", chosen}});
+  }
+  return out;
+}
+
 }  // namespace
 
 TopSurface top_surface(const sim::TetMesh& mesh) {
@@ -224,6 +247,7 @@ std::string plan_line(double t_s, const std::string& trigger, const Context& con
                         {"reason", plan.reason},
                         {"actions", actions},
                         {"explanation", plan.explanation},
+                        {"predictions", predictions_json(context, plan)},
                         {"objective", plan.objective},
                         {"optimal", plan.optimal},
                         {"plan_ms", plan.total_ms}}

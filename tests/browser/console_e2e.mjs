@@ -5,13 +5,14 @@
 //      count stays put); a screenshot of the console is saved;
 //   3. Abort (pressed twice, as the page asks): the episode ends "aborted by the supervisor", fras
 //      exits with a complete JSON result and a complete --record file;
-//   4. `fras monitor --replay` of that record shows it with a time slider; Ctrl-C stops it cleanly.
+//   4. `fras monitor --replay` of that record shows it with a time slider; Ctrl-C stops it cleanly;
+//   5. the replay of a predictive-strategy episode lists each planning call's predicted candidates.
 // Along the way, what a supervisor reads: the first frame drawn on the stream's first state, the
 // live context of the current tick beside the last planning call's, a layout that keeps the 3-D
 // view clear at 1280 × 650, a fixed displacement colour scale, the end banner, /api/state's wall
 // time, and ?tick=N opening a replay at that tick.
 // Usage: node console_e2e.mjs FRAS_EXECUTABLE SOURCE_DIR WORK_DIR [SCREENSHOT.png]
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -248,6 +249,31 @@ try {
   replay.kill('SIGINT');
   const stopped = await replay.exited;
   check(stopped.code === 0, `fras monitor stops cleanly on Ctrl-C (exit ${stopped.code})`);
+
+  // 5. The predictive strategy's candidates: a replay of a predictive episode (seed 10, coarse mesh
+  // so that it takes seconds) shows each planning call's predicted candidates as table rows.
+  const predictiveRecord = path.join(workDir, 'console_e2e_predictive.jsonl');
+  const made = spawnSync(fras, ['run', '--config', 'predictive', '--scenario', 'standard', '--seed', '10', '--quiet',
+    '--set', 'tissue.element_mm=10', '--set', 'motion.tick_s=0.25', '--record', predictiveRecord],
+  { cwd: sourceDir, encoding: 'utf8' });
+  check(made.status === 0, `the predictive episode ran (exit ${made.status}${made.status ? ': ' + made.stderr : ''})`);
+  const predictiveReplay = startFras(['monitor', '--replay', predictiveRecord, '--port', '0']);
+  children.push(predictiveReplay);
+  await page.goto(await predictiveReplay.url, { waitUntil: 'load' });
+  await until('the predicted candidates', () => page.evaluate(() =>
+    !document.getElementById('plan-predictions-card').hidden
+    && document.querySelectorAll('#plan-predictions tbody tr').length > 0));
+  const table = await page.evaluate(() => ({
+    rows: document.querySelectorAll('#plan-predictions tbody tr').length,
+    meta: document.getElementById('plan-predictions-meta').textContent,
+    first: [...document.querySelectorAll('#plan-predictions tbody tr:first-child td')].map((td) => td.textContent),
+    exposedByChoice: S.plans.some((p) => (p.predictions || []).some((q) => q.chosen && q.exposes)),
+  }));
+  check(table.rows >= 4 && /candidates/.test(table.meta),
+    `the plan card lists the predicted candidates (${table.rows} rows: ${table.meta}; best ${table.first.join(' ')})`);
+  check(table.exposedByChoice, 'a planning call pulls a candidate predicted to expose the ROI, marked chosen');
+  predictiveReplay.kill('SIGINT');
+  await predictiveReplay.exited;
   check(pageErrors.length === 0, `no errors in the page${pageErrors.length ? ': ' + pageErrors.join(' | ') : ''}`);
   check(foreign.length === 0, `the page asked nothing of any other host${foreign.length ? ': ' + foreign.join(' ') : ''}`);
 } catch (e) {
