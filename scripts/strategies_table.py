@@ -57,14 +57,36 @@ def oracle_row(env, path):
     summary = json.loads(text[-1])
     per = summary["per_environment"]
     under = [100 * e["best_under_limit"] for e in per]
-    anyf = [100 * e["best_any"] for e in per]
+    anyf = [100 * e["best_any"] for e in per if e["best_any"] is not None]  # null: --under-limit-only
     mu, su = mean_std(under)
     ma, sa = mean_std(anyf)
+    at_any = f"{ma:.1f} % ± {sa:.1f} %" if anyf else "not run"
     exposable = 100 * sum(e["exposable_under_limit"] for e in per) / len(per)
     seeds = f"{per[0]['seed']}–{per[-1]['seed']}"
     return (f"| oracle, under ε (at any force) | {ENVS[env]} | {len(per)} (seeds {seeds}) | {exposable:.0f} % exposable | "
-            f"{mu:.1f} % ± {su:.1f} % ({ma:.1f} % ± {sa:.1f} %) | – | – | "
+            f"{mu:.1f} % ± {su:.1f} % ({at_any}) | – | – | "
             f"{summary['wall_s_mean']:.0f} s per environment | – |")
+
+
+def oracle_seeds_rows(env, path, strategies):
+    """Each strategy on the oracle's seeds only, against the oracle: mean visibility, and success on
+    the environments the oracle can expose under ε."""
+    text = [line for line in path.read_text().splitlines() if line.startswith("{")]
+    per = {e["seed"]: e for e in json.loads(text[-1])["per_environment"]}
+    lines = []
+    for name, rows in strategies:
+        same = [r for r in rows if r["seed"] in per]
+        if not same:
+            continue
+        exposable = [r for r in same if per[r["seed"]]["exposable_under_limit"]]
+        vis = statistics.mean(100 * r["visibility"] for r in same)
+        limit = statistics.mean(100 * per[r["seed"]]["best_under_limit"] for r in same)
+        won = sum(r["visible"] for r in exposable)
+        above = sum(r["visibility"] > per[r["seed"]]["best_under_limit"] + 1e-9 for r in same)
+        lines.append(f"| {name} on the oracle's {len(same)} seeds | {ENVS[env]} | visibility {vis:.1f} % against the "
+                     f"oracle's {limit:.1f} % under ε | success on the {len(exposable)} exposable: {won} | "
+                     f"above the oracle: {above} |")
+    return lines
 
 
 def main():
@@ -72,14 +94,24 @@ def main():
     print("| strategy | environments | episodes | success | visibility mean ± std | re-plans B / C (all) | "
           "max tool force mean / peak | decision (median; look-ahead median / max) | prediction error (visibility, force) |")
     print("|---|---|---|---|---|---|---|---|---|")
+    same_seeds = []
     for env in ENVS:
+        strategies = []
         for name in ("paper", "robust", "predictive"):
             path = out / f"{name}_env{env}.jsonl"
             if path.exists():
-                print(strategy_row(f"`configs/{name}.yaml`", env, episodes(path)))
+                strategies.append((f"`configs/{name}.yaml`", episodes(path)))
+                print(strategy_row(strategies[-1][0], env, strategies[-1][1]))
         oracle = out / f"oracle_env{env}.json"
         if oracle.exists():
             print(oracle_row(env, oracle))
+            same_seeds += oracle_seeds_rows(env, oracle, strategies)
+    if same_seeds:
+        print()
+        print("| strategy | environments | visibility against the oracle | success where the oracle exposes | "
+              "episodes above the oracle |")
+        print("|---|---|---|---|---|")
+        print("\n".join(same_seeds))
 
 
 if __name__ == "__main__":
