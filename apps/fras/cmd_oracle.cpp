@@ -34,18 +34,19 @@ void print_environment(const experiments::OracleEnvironment& e) {
           ? fmt::format(", at any force {:.1f} % by {} {} ({:.2f} N)", 100 * r.best_any,
                         block_label(a.candidate.block), describe(a.candidate.trajectory), a.force_any_n)
           : std::string();
-  fmt::print("seed {}: under ε {:.1f} % by {} {} ({} {:.2f} N{}){}; {} candidates{}, {:.1f} s ({:.0f} ms each)\n",
-             e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
-             arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", any_force,
-             r.candidates, r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s,
-             r.candidate_ms_mean);
+  fmt::print(
+      "seed {}: under ε {:.1f} % by {} {} ({} {:.2f} N{}){}; {} candidates{}, {:.1f} s ({:.0f} ms each)\n",
+      e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
+      arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", any_force, r.candidates,
+      r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s, r.candidate_ms_mean);
 }
 
 int run(const OracleOptions& o) {
   const Config config = o.common.load();
   const experiments::Distributed mpi;
   if (o.episodes <= 0) {
-    const experiments::OracleEnvironment e = experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only);
+    const experiments::OracleEnvironment e =
+        experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only);
     print_environment(e);
     if (o.common.json) fmt::print("{}\n", experiments::oracle_json(e));
     return kExitOk;

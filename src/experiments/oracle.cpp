@@ -53,8 +53,8 @@ std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64
   const int size = mpi ? mpi->size() : 1;
   std::vector<std::string> lines;
   for (int k = rank; k < count; k += size)
-    lines.push_back(oracle_json(
-        oracle_environment(config, seed0 + static_cast<std::uint64_t>(k), threads, any_force)));
+    lines.push_back(
+        oracle_json(oracle_environment(config, seed0 + static_cast<std::uint64_t>(k), threads, any_force)));
   if (mpi && mpi->enabled()) lines = mpi->gather(lines);
   if (rank != 0) return {};
   std::vector<OracleEnvironment> environments;
@@ -68,17 +68,18 @@ std::vector<OracleEnvironment> oracle_campaign(const Config& config, std::uint64
 std::string oracle_json(const OracleEnvironment& e) {
   const prediction::OracleResult& r = e.result;
   const bool any = std::isfinite(r.best_any);
-  const nlohmann::json j = {{"seed", e.seed},
-                            {"threshold", e.threshold},
-                            {"best_under_limit", r.best_under_limit},
-                            {"best_any", any ? nlohmann::json(r.best_any) : nlohmann::json()},
-                            {"exposable_under_limit", r.best_under_limit > e.threshold},
-                            {"candidate", candidate_json(r.best_under_limit_outcome, false)},
-                            {"candidate_any", any ? candidate_json(r.best_any_outcome, true) : nlohmann::json()},
-                            {"candidates", r.candidates},
-                            {"failed", r.failed},
-                            {"wall_s", r.wall_s},
-                            {"candidate_ms_mean", r.candidate_ms_mean}};
+  const nlohmann::json j = {
+      {"seed", e.seed},
+      {"threshold", e.threshold},
+      {"best_under_limit", r.best_under_limit},
+      {"best_any", any ? nlohmann::json(r.best_any) : nlohmann::json()},
+      {"exposable_under_limit", r.best_under_limit > e.threshold},
+      {"candidate", candidate_json(r.best_under_limit_outcome, false)},
+      {"candidate_any", any ? candidate_json(r.best_any_outcome, true) : nlohmann::json()},
+      {"candidates", r.candidates},
+      {"failed", r.failed},
+      {"wall_s", r.wall_s},
+      {"candidate_ms_mean", r.candidate_ms_mean}};
   return j.dump();
 }
 
@@ -89,8 +90,8 @@ OracleEnvironment oracle_from_json(const std::string& text) {
   e.threshold = j.at("threshold").get<double>();
   prediction::OracleResult& r = e.result;
   r.best_under_limit = j.at("best_under_limit").get<double>();
-  r.best_any = j.at("best_any").is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                           : j.at("best_any").get<double>();
+  r.best_any =
+      j.at("best_any").is_null() ? std::numeric_limits<double>::quiet_NaN() : j.at("best_any").get<double>();
   const auto read_candidate = [](const nlohmann::json& c, prediction::Outcome& o, bool any_force) {
     const std::string block = c.at("block").get<std::string>();  // "(i,j)"
     std::sscanf(block.c_str(), "(%d,%d)", &o.candidate.block.i, &o.candidate.block.j);

@@ -4,8 +4,7 @@
 
 namespace fras::prediction {
 
-LookaheadResult Lookahead::predict(const Context& context, const std::vector<BlockId>& blocks,
-                                   int threads) {
+LookaheadResult Lookahead::predict(const Context& context, const std::vector<BlockId>& blocks, int threads) {
   const auto start = std::chrono::steady_clock::now();
   const auto key = [](const Candidate& c) {
     return std::make_tuple(arm_index(c.arm), c.block.i, c.block.j, static_cast<int>(c.trajectory));

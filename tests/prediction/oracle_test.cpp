@@ -54,7 +54,8 @@ TEST(Oracle, ItsLimitsAreTheBestOfItsCandidates) {
   // any force.
   const OracleResult limited = run_oracle(world, candidates, 2, false);
   EXPECT_EQ(limited.best_under_limit, oracle.best_under_limit);
-  EXPECT_EQ(limited.best_under_limit_outcome.candidate.block, oracle.best_under_limit_outcome.candidate.block);
+  EXPECT_EQ(limited.best_under_limit_outcome.candidate.block,
+            oracle.best_under_limit_outcome.candidate.block);
   EXPECT_EQ(limited.best_under_limit_outcome.candidate.trajectory,
             oracle.best_under_limit_outcome.candidate.trajectory);
   EXPECT_EQ(limited.best_under_limit_outcome.force_n, oracle.best_under_limit_outcome.force_n);
