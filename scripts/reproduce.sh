@@ -39,7 +39,8 @@ done
 # The strategies table (EXPERIMENTS.md, first table): the paper's strategy, fras's robust one and the
 # predictive one on the paper's environments (the ROI anywhere) and the robust ones (10 mm clear of
 # the APs), standard scenario, and the oracle of the physical limit on the first FRAS_ORACLE_EPISODES
-# seeds (on the episode's own mesh it costs minutes per environment: BENCHMARKS.md).
+# seeds, under ε only (on the episode's own mesh about a minute per environment; FRAS_ORACLE_ANY_FORCE=1
+# also runs every pull on to h for the limit at any force, several times that: BENCHMARKS.md).
 mkdir -p "$out/strategies"
 for env in 0 10; do
   for profile in paper robust predictive; do
@@ -47,8 +48,10 @@ for env in 0 10; do
       --episodes "$episodes" --seed0 1 --jobs "$jobs" --out "$out/strategies/${profile}_env$env.jsonl" --json \
       --set roi.attachment_clearance_mm=$env
   done
+  limit_only=(--under-limit-only)
+  if [[ "${FRAS_ORACLE_ANY_FORCE:-0}" == 1 ]]; then limit_only=(); fi
   "$fras" oracle --config configs/paper.yaml --episodes "${FRAS_ORACLE_EPISODES:-5}" --seed0 1 --jobs "$jobs" --json \
-    --set roi.attachment_clearance_mm=$env > "$out/strategies/oracle_env$env.json"
+    "${limit_only[@]}" --set roi.attachment_clearance_mm=$env > "$out/strategies/oracle_env$env.json"
 done
 python3 scripts/strategies_table.py "$out" | tee "$out/strategies/table.md"
 timed plan_bench_fras "$fras" plan-bench --grid 5-10 --aps 10,30,50,70 --runs "$runs" --encoding fras --json
