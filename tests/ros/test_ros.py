@@ -268,9 +268,11 @@ def test_malformed_message_from_an_arm_is_a_safe_stop_never_a_crash(two_psms, tm
     ROS's own client onto an arm's topic in the middle of an episode: the safety monitor stops safely,
     names the topic, the arms are told to hold and the record is complete."""
     record = tmp_path / "run.jsonl"
+    # robot.stale_s=1, as in the equivalence test: a loaded box must not stop the episode on a
+    # starved node before the malformed message is in
     run = subprocess.Popen([FRAS, "run", "--robot", "ros", "--seed", "3", "--quiet", "--json", "--record",
-                            str(record)], env=two_psms, cwd=SOURCE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True)
+                            str(record), "--set", "robot.stale_s=1"], env=two_psms, cwd=SOURCE,
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         time.sleep(4.0)
         rostopic(two_psms, "pub", "-1", topic, kind, message)
