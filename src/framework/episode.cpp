@@ -431,8 +431,7 @@ double Episode::report_tick(const Action& action, double progress, const TissueO
   record.tool_force_n = observation.tool_force_n;
   record.max_node_force_n = observation.max_node_force_n;
   // Alg. 2 lines 4–6: |P_v| / |P_close|.
-  const auto [visible, close] = awareness_.visible_count(observation);
-  record.visibility = close > 0 ? static_cast<double>(visible) / static_cast<double>(close) : 0.0;
+  record.visibility = awareness_.roi_visibility(observation).first;
   record.action = action_atom(action);
   record.action_progress = progress;
   record.lift_mm = lift_mm;

@@ -21,11 +21,6 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-double visibility_of(const awareness::SituationAwareness& awareness, const TissueObservation& observation) {
-  const auto [visible, close] = awareness.visible_count(observation);
-  return close > 0 ? static_cast<double>(visible) / static_cast<double>(close) : 0.0;
-}
-
 /// The pull of the candidate from the block point, as the episode's motion control builds it.
 std::unique_ptr<motion::Primitive> pull_primitive(const LookaheadWorld& world, const Candidate& candidate,
                                                   const Context& context,
@@ -95,7 +90,7 @@ Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candida
       force_max = std::max(force_max, force);
       if (!out.limit_reached) {
         out.force_n = force_max;
-        out.visibility = visibility_of(awareness, observation);
+        out.visibility = awareness.roi_visibility(observation).first;
         out.lift_mm = (setpoint.tip_mm - grasp_tip).norm();
         // Alg. 1 line 8: the limit stops the pull on the tick the force reaches ε.
         if (limit > 0.0 && force >= limit) {
@@ -105,7 +100,7 @@ Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candida
       }
     }
     if (any_force) {
-      out.visibility_any_force = visibility_of(awareness, observation);
+      out.visibility_any_force = awareness.roi_visibility(observation).first;
       out.force_any_n = force_max;
     }
   } catch (const SimulationError& e) {

@@ -363,16 +363,15 @@ TickResult TissueSimulation::step(const std::array<Vec3, 2>& tip_mm) {
   return impl_->step(tip_mm);
 }
 
-void TissueSimulation::settle() {
-  Impl& s = *impl_;
-  if (s.solver.dynamic || !s.need_solve || !s.grasped[0].empty() || !s.grasped[1].empty()) return;
-  s.step({Vec3::Zero(), Vec3::Zero()});  // nothing grasped: the tool tips do not enter the solve
-  --s.tick;
-}
-
 void TissueSimulation::prepare() {
-  if (impl_->tick == 0) settle();
-  if (impl_->pattern_dirty) impl_->build_pattern();
+  Impl& s = *impl_;
+  const bool settle =
+      s.tick == 0 && s.need_solve && !s.solver.dynamic && s.grasped[0].empty() && s.grasped[1].empty();
+  if (settle) {
+    s.step({Vec3::Zero(), Vec3::Zero()});  // nothing grasped: the tool tips do not enter the solve
+    --s.tick;
+  }
+  if (s.pattern_dirty) s.build_pattern();
 }
 const TickResult& TissueSimulation::last_result() const {
   return impl_->result;

@@ -109,18 +109,13 @@ class TissueSimulation {
   /// or no valid start) when no equilibrium is found.
   TickResult step(const std::array<Vec3, 2>& tip_mm);
 
-  /// The rest state under gravity with nothing grasped, solved before the first tick: the solve the
-  /// first step() would make, made earlier, so that the first control tick costs what any other
-  /// does. Not a tick (tick() is unchanged); nothing when there is nothing to solve, when something
-  /// is grasped, or in the dynamic solver (whose first ticks are the settle).
-  /// @throws SimulationError as step() does.
-  void settle();
-
-  /// Does ahead of the next step() what it would do first and what needs no tool position: the
-  /// rest state before the first tick (settle()), and the matrix pattern and the factor's analysis
-  /// after a grasp or a release changed the free dofs. The loop calls it while a control tick
-  /// elapses (after the tick's commands left, before its readings are in), so that over a robot
-  /// link this work adds nothing to the time from a reading to the next command.
+  /// Does ahead of the next step() what it would do first and what needs no tool position: before
+  /// the first tick, the rest state under gravity with nothing grasped (the solve the first step()
+  /// would make; not a tick: tick() is unchanged; not in the dynamic solver, whose first ticks are
+  /// the settle), and after a grasp or a release changed the free dofs, the matrix pattern and the
+  /// factor's analysis. The loop calls it while a control tick elapses (after the tick's commands
+  /// left, before its readings are in), so that over a robot link this work adds nothing to the
+  /// time from a reading to the next command.
   /// @throws SimulationError as step() does.
   void prepare();
 
