@@ -23,6 +23,7 @@ struct OracleOptions {
   std::uint64_t seed0 = 1;
   int jobs = 0;
   bool under_limit_only = false;  ///< stop every candidate at ε: no limit at any force
+  int both_arms_top = 3;          ///< both arms together from each arm's this many best blocks
 };
 
 void print_environment(const experiments::OracleEnvironment& e) {
@@ -39,6 +40,14 @@ void print_environment(const experiments::OracleEnvironment& e) {
       e.seed, 100 * r.best_under_limit, block_label(u.candidate.block), describe(u.candidate.trajectory),
       arm_name(u.candidate.arm), u.force_n, u.limit_reached ? ", stopped at ε" : "", any_force, r.candidates,
       r.failed > 0 ? fmt::format(" ({} failed)", r.failed) : std::string(), r.wall_s, r.candidate_ms_mean);
+  if (r.pairs == 0) return;
+  const prediction::Outcome& b = r.best_both_arms_outcome;
+  fmt::print("  both arms, {} pairs: {:.1f} % by {} {} ({}) with {} {} ({}), {:.2f} N{}: {}\n", r.pairs,
+             100 * r.best_both_arms, block_label(b.candidate.block), describe(b.candidate.trajectory),
+             arm_name(b.candidate.arm), b.partner ? block_label(b.partner->block) : "-",
+             b.partner ? describe(b.partner->trajectory) : "-", b.partner ? arm_name(b.partner->arm) : "-",
+             b.force_n, b.limit_reached ? ", stopped at ε" : "",
+             r.best_both_arms > r.best_under_limit ? "raises the limit" : "does not raise the limit");
 }
 
 int run(const OracleOptions& o) {
@@ -46,13 +55,13 @@ int run(const OracleOptions& o) {
   const experiments::Distributed mpi;
   if (o.episodes <= 0) {
     const experiments::OracleEnvironment e =
-        experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only);
+        experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only, o.both_arms_top);
     print_environment(e);
     if (o.common.json) fmt::print("{}\n", experiments::oracle_json(e));
     return kExitOk;
   }
-  const std::vector<experiments::OracleEnvironment> environments =
-      experiments::oracle_campaign(config, o.seed0, o.episodes, o.jobs, &mpi, !o.under_limit_only);
+  const std::vector<experiments::OracleEnvironment> environments = experiments::oracle_campaign(
+      config, o.seed0, o.episodes, o.jobs, &mpi, !o.under_limit_only, o.both_arms_top);
   if (mpi.rank() != 0) return kExitOk;
   for (const experiments::OracleEnvironment& e : environments) print_environment(e);
   if (o.common.json) fmt::print("{}\n", experiments::oracle_campaign_json(environments));
@@ -76,6 +85,11 @@ void add_oracle_command(CLI::App& app, Handler& handler) {
   command->add_option("--jobs", o->jobs, "Threads for the candidates (0 = all cores)")->capture_default_str();
   command->add_flag("--under-limit-only", o->under_limit_only,
                     "Stop every candidate where ε stops it: the limit under ε alone, for less time");
+  command
+      ->add_option("--both-arms-top", o->both_arms_top,
+                   "Both arms together: pair each arm's this many best blocks under ε (0 = one arm only)")
+      ->check(CLI::Range(0, 49))
+      ->capture_default_str();
   command->callback([&handler, o] { handler = [o] { return run(*o); }; });
 }
 

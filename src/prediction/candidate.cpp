@@ -10,9 +10,14 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <tuple>
+#include <utility>
 
 namespace fras::prediction {
 namespace {
@@ -53,73 +58,194 @@ LookaheadWorld make_lookahead_world(const Config& config, std::vector<sim::Attac
   return world;
 }
 
-Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candidate, bool any_force) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+/// What one pull has done so far: the outcome under ε, frozen once ε is reached, and the largest
+/// force whatever it was.
+struct PullRecord {
   Outcome out;
-  out.candidate = candidate;
-  out.visibility_any_force = out.force_any_n = std::numeric_limits<double>::quiet_NaN();
+  double force_max = 0.0;
+
+  /// Takes a tick's reading: the limit stops the pull on the tick the force reaches ε (Alg. 1 line 8).
+  void take(double force_n, double visibility, double lift_mm, double limit_n) {
+    force_max = std::max(force_max, force_n);
+    if (out.limit_reached) return;
+    out.force_n = force_max;
+    out.visibility = visibility;
+    out.lift_mm = lift_mm;
+    if (limit_n > 0.0 && force_n >= limit_n) out.limit_reached = true;
+  }
+  void finish(double visibility, bool any_force) {
+    if (!any_force) return;
+    out.visibility_any_force = visibility;
+    out.force_any_n = force_max;
+  }
+};
+
+Outcome as_vertical(Outcome o) {
+  o.candidate.trajectory = PullTrajectory::vertical;
+  return o;
+}
+
+/// One arm's part of a candidate: where it grasped and its pull.
+struct ArmPull {
+  Candidate candidate;
+  Vec3 grasp_tip = Vec3::Zero();
+  std::unique_ptr<motion::Primitive> primitive;
+};
+
+/// The simulation of `grasps` pulled together (one candidate, or both arms; see simulate_candidate
+/// and simulate_pair). With `vertical` (a single pull_move only), also the vertical pull's outcome:
+/// pull_move is the vertical pull to h and then a lateral move, their setpoints are the same tick by
+/// tick up to the end of the vertical segment, so the vertical pull is the same simulation stopped
+/// there. On the tick that passes h, the tissue is first solved with the tip at h (the vertical
+/// pull's last setpoint; it then holds still), then at pull_move's setpoint.
+Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& grasps, bool any_force,
+                  Outcome* vertical) {
+  const auto start = std::chrono::steady_clock::now();
+  PullRecord record;
+  record.out.candidate = grasps.front();
+  if (grasps.size() > 1) record.out.partner = grasps[1];
+  record.out.visibility_any_force = record.out.force_any_n = std::numeric_limits<double>::quiet_NaN();
+  bool vertical_pending = vertical != nullptr;
   sim::TissueSimulation tissue(world.config, world.mesh, world.discs);
   const awareness::SituationAwareness awareness(world.config.awareness, world.config.force,
                                                 tissue.observe(world.roi_mm), world.arm_base_y_mm);
   const int grid = world.config.awareness.grid;
-  if (candidate.block.i < 1 || candidate.block.j < 1 || candidate.block.i > grid ||
-      candidate.block.j > grid) {
-    throw InputError(fmt::format("prediction: block {} outside the {} × {} grid",
-                                 block_label(candidate.block), grid, grid));
+  for (const Candidate& c : grasps) {
+    if (c.block.i < 1 || c.block.j < 1 || c.block.i > grid || c.block.j > grid)
+      throw InputError(
+          fmt::format("prediction: block {} outside the {} × {} grid", block_label(c.block), grid, grid));
   }
   const double limit = world.config.force.limit_n;
   try {
-    // The reach's ticks settle the tissue before the jaw closes on it (nothing is held yet).
+    // The reach's ticks settle the tissue before the jaws close on it (nothing is held yet).
     RobotState robot;
     const Context rest = awareness.compute_fluents(tissue.observe(world.roi_mm), robot);
-    const Vec3 tip = rest.block(candidate.block).point_mm;
-    tissue.step({tip, tip});
+    const Vec3 first_tip = rest.block(grasps.front().block).point_mm;
+    tissue.step({first_tip, first_tip});
     const TissueObservation settled = tissue.observe(world.roi_mm);
     const Context context = awareness.compute_fluents(settled, robot);
-    const Vec3 grasp_tip = context.block(candidate.block).point_mm;
-    tissue.grasp(candidate.arm, grasp_tip);
-    auto pull = pull_primitive(world, candidate, context, settled, grasp_tip);
-    double force_max = 0.0;
-    TissueObservation observation = settled;
-    while (!pull->done()) {
-      const motion::Setpoint setpoint = pull->tick(world.config.motion.tick_s);
-      tissue.step({setpoint.tip_mm, setpoint.tip_mm});
-      ++out.ticks;
-      observation = tissue.observe(world.roi_mm);
-      const double force = awareness.measured_force_n(observation, candidate.arm);
-      force_max = std::max(force_max, force);
-      if (!out.limit_reached) {
-        out.force_n = force_max;
-        out.visibility = awareness.roi_visibility(observation).first;
-        out.lift_mm = (setpoint.tip_mm - grasp_tip).norm();
-        // Alg. 1 line 8: the limit stops the pull on the tick the force reaches ε.
-        if (limit > 0.0 && force >= limit) {
-          out.limit_reached = true;
-          if (!any_force) break;
-        }
+    std::vector<ArmPull> pulls;
+    std::array<Vec3, 2> tips{first_tip, first_tip};
+    for (const Candidate& c : grasps) {
+      ArmPull pull{c, context.block(c.block).point_mm, nullptr};
+      tissue.grasp(c.arm, pull.grasp_tip);
+      pull.primitive = pull_primitive(world, c, context, settled, pull.grasp_tip);
+      tips[static_cast<std::size_t>(arm_index(c.arm))] = pull.grasp_tip;
+      pulls.push_back(std::move(pull));
+    }
+    // The end of the vertical segment, where the vertical pull's outcome is taken.
+    const motion::Segment& rise = pulls.front().primitive->segments().front();
+    const double rise_end_s = rise.t_start_s + rise.profile.duration_s();
+    // A tick's reading: the largest measured force of the pulling arms, the ROI's visibility, and
+    // the first arm's path from its grasp.
+    const auto reading = [&](const std::array<Vec3, 2>& at) {
+      tissue.step(at);
+      ++record.out.ticks;
+      const TissueObservation observation = tissue.observe(world.roi_mm);
+      double force = 0.0;
+      for (const ArmPull& p : pulls)
+        force = std::max(force, awareness.measured_force_n(observation, p.candidate.arm));
+      const Vec3& tip = at[static_cast<std::size_t>(arm_index(grasps.front().arm))];
+      return std::make_tuple(force, awareness.roi_visibility(observation).first,
+                             (tip - pulls.front().grasp_tip).norm());
+    };
+    const auto all_done = [&] {
+      return std::all_of(pulls.begin(), pulls.end(), [](const ArmPull& p) { return p.primitive->done(); });
+    };
+    double visibility = 0.0;
+    while (!all_done()) {
+      for (ArmPull& p : pulls)
+        tips[static_cast<std::size_t>(arm_index(p.candidate.arm))] =
+            p.primitive->tick(world.config.motion.tick_s).tip_mm;
+      if (vertical_pending && pulls.front().primitive->elapsed_s() >= rise_end_s) {
+        // The vertical pull's last tick: its setpoint is h, where it then holds still.
+        const auto [force, seen, lift] = reading({rise.to_mm, rise.to_mm});
+        record.take(force, seen, lift, limit);
+        PullRecord at_h = record;
+        at_h.finish(seen, any_force);
+        *vertical = as_vertical(at_h.out);
+        vertical->wall_ms = ms_since(start);
+        vertical_pending = false;
+        visibility = seen;
+        if (record.out.limit_reached && !any_force) break;
       }
+      const auto [force, seen, lift] = reading(tips);
+      visibility = seen;
+      const bool was_reached = record.out.limit_reached;
+      record.take(force, seen, lift, limit);
+      if (record.out.limit_reached && !was_reached && !any_force) break;
     }
-    if (any_force) {
-      out.visibility_any_force = awareness.roi_visibility(observation).first;
-      out.force_any_n = force_max;
-    }
+    record.finish(visibility, any_force);
   } catch (const SimulationError& e) {
-    out.error = e.what();
+    record.out.error = e.what();
   }
-  out.wall_ms = ms_since(start);
-  return out;
+  record.out.wall_ms = ms_since(start);
+  // The pull ended (ε, or a failed solve) before h: the vertical pull ended with it.
+  if (vertical_pending) *vertical = as_vertical(record.out);
+  return record.out;
+}
+
+}  // namespace
+
+Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candidate, bool any_force) {
+  return run_pulls(world, {candidate}, any_force, nullptr);
+}
+
+std::pair<Outcome, Outcome> simulate_vertical_and_pull_move(const LookaheadWorld& world, Arm arm,
+                                                            BlockId block, bool any_force) {
+  Outcome vertical;
+  Outcome pull_move = run_pulls(world, {{arm, block, PullTrajectory::pull_move}}, any_force, &vertical);
+  return {vertical, pull_move};
+}
+
+Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const Candidate& second,
+                      bool any_force) {
+  if (first.arm == second.arm)
+    throw InputError(fmt::format("prediction: both grasps of a pair are {}'s; a pair is one grasp per arm",
+                                 arm_name(first.arm)));
+  return run_pulls(world, {first, second}, any_force, nullptr);
 }
 
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
                                          int threads) {
+  // One task per candidate, except that a vertical pull whose pull_move is also asked for is
+  // taken from the pull_move's simulation.
+  struct Task {
+    std::size_t index = 0;
+    std::optional<std::size_t> vertical;
+  };
+  std::vector<Task> tasks;
+  std::vector<bool> shared(candidates.size(), false);
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (candidates[k].trajectory != PullTrajectory::pull_move) continue;
+    for (std::size_t v = 0; v < candidates.size(); ++v) {
+      if (!shared[v] && candidates[v].trajectory == PullTrajectory::vertical &&
+          candidates[v].arm == candidates[k].arm && candidates[v].block == candidates[k].block) {
+        shared[v] = true;
+        tasks.push_back({k, v});
+        break;
+      }
+    }
+    if (tasks.empty() || tasks.back().index != k) tasks.push_back({k, std::nullopt});
+  }
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (candidates[k].trajectory != PullTrajectory::pull_move && !shared[k])
+      tasks.push_back({k, std::nullopt});
+  }
   std::vector<Outcome> outcomes(candidates.size());
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(threads));
-  tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
-    outcomes[k] = simulate_candidate(world, candidates[k], any_force);
+  tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
+    const Task& task = tasks[t];
+    Outcome vertical;
+    outcomes[task.index] =
+        run_pulls(world, {candidates[task.index]}, any_force, task.vertical ? &vertical : nullptr);
+    if (task.vertical) outcomes[*task.vertical] = vertical;
   });
   return outcomes;
 }

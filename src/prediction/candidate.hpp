@@ -12,7 +12,9 @@
 #include "sim/simulation.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fras::prediction {
@@ -27,6 +29,9 @@ struct Candidate {
 /// What simulating a candidate gave.
 struct Outcome {
   Candidate candidate;
+  /// Both arms together (the oracle's pairs): the other arm's grasp and pull, run tick by tick with
+  /// `candidate`'s; the force is then the larger of the two arms' and ε stops both.
+  std::optional<Candidate> partner;
   /// |P_v| / |P_close| where the force limit stopped the pull, or at its end when it did not.
   double visibility = 0.0;
   /// Largest measured force (force.measure) until then, N; ≥ ε when the limit stopped it.
@@ -66,8 +71,23 @@ LookaheadWorld make_lookahead_world(const Config& config, std::vector<sim::Attac
 /// @throws InputError for a block outside the grid.
 Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candidate, bool any_force);
 
+/// The vertical pull and pull_move of one block from one simulation: pull_move is the vertical pull
+/// to h and then a lateral move, with the same setpoints up to h, so the vertical pull's outcome is
+/// that simulation's at h (on the tick that passes h, the tissue is solved with the tip at h before
+/// pull_move's setpoint; where ε stops the pull before h both outcomes are the same). The cost of
+/// one candidate for two. @returns {vertical, pull_move}.
+std::pair<Outcome, Outcome> simulate_vertical_and_pull_move(const LookaheadWorld& world, Arm arm,
+                                                            BlockId block, bool any_force);
+
+/// Both arms together: `first` and `second` (one per arm) grasp their blocks at rest and pull at
+/// once; the force limit stops both when either arm's measured force reaches ε. lift_mm is first's.
+/// @throws InputError for two grasps of one arm or a block outside the grid.
+Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const Candidate& second,
+                      bool any_force);
+
 /// Every candidate of `candidates` in parallel (TBB; at most `threads` at once, 0 = all cores),
-/// in the given order.
+/// in the given order; a vertical pull whose block's pull_move is also asked for comes from
+/// simulate_vertical_and_pull_move.
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
                                          int threads = 0);

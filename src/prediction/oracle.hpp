@@ -7,6 +7,7 @@
 
 #include "prediction/candidate.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace fras::prediction {
@@ -22,6 +23,11 @@ struct OracleResult {
   /// (NaN when the oracle ran under the limit only).
   double best_any = 0.0;
   Outcome best_any_outcome;
+  /// Both arms together (simulate_pair): the pairs simulated (each arm's best blocks, see
+  /// run_oracle), the best visibility under ε among them and its pair (0 and none without pairs).
+  int pairs = 0;
+  double best_both_arms = 0.0;
+  Outcome best_both_arms_outcome;
   double wall_s = 0.0;
   double candidate_ms_mean = 0.0;  ///< mean wall time of one candidate
 };
@@ -33,7 +39,14 @@ std::vector<Candidate> all_candidates(const Context& context);
 /// lower force, then to the earlier candidate.
 /// @param any_force also run each pull on past ε to its end (best_any); false stops every candidate
 /// where ε stops it, which leaves best_under_limit and its candidate as they are and costs less.
+/// @param pair_top both arms together: each arm's `pair_top` best blocks under ε (each with its best
+/// trajectory) are paired with the other arm's, pair_top² pairs pulled at once (0 = no pairs). The
+/// pairs are a sample of the two-arm family, not all of it: best_both_arms is what two arms reach
+/// at least.
 OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate>& candidates,
-                        int threads = 0, bool any_force = true);
+                        int threads = 0, bool any_force = true, int pair_top = 0);
+
+/// The pairs run_oracle simulates for `outcomes` (see pair_top): {psm1's grasp, psm2's grasp}.
+std::vector<std::pair<Candidate, Candidate>> best_pairs(const std::vector<Outcome>& outcomes, int pair_top);
 
 }  // namespace fras::prediction

@@ -1,1 +1,1 @@
-fras_add_test(experiments_test campaign_test.cpp)
+fras_add_test(experiments_test campaign_test.cpp oracle_json_test.cpp)

@@ -79,6 +79,65 @@ TEST(Candidate, ParallelCandidatesGiveTheSameOutcomesAsOneByOne) {
   }
 }
 
+// pull_move's first segment is the vertical pull: one simulation gives both. Where ε stops the
+// pull before h, the two are the same simulation tick for tick; where the pull reaches h, the
+// vertical outcome is the equilibrium at h, reached through the same setpoints.
+TEST(Candidate, TheVerticalPullComesFromPullMovesSimulationAsWhenSimulatedAlone) {
+  for (const double limit_n : {0.5, 0.0}) {
+    Config config = coarse_config();
+    config.force.limit_n = limit_n;
+    const LookaheadWorld world = world_with_one_ap(config);
+    const BlockId block{4, 5};
+    const auto [vertical, pull_move] = simulate_vertical_and_pull_move(world, Arm::psm1, block, true);
+    const Outcome vertical_alone =
+        simulate_candidate(world, {Arm::psm1, block, PullTrajectory::vertical}, true);
+    const Outcome pull_move_alone =
+        simulate_candidate(world, {Arm::psm1, block, PullTrajectory::pull_move}, true);
+    ASSERT_TRUE(vertical.error.empty() && pull_move.error.empty()) << vertical.error << pull_move.error;
+    EXPECT_EQ(vertical.candidate.trajectory, PullTrajectory::vertical);
+    EXPECT_EQ(pull_move.candidate.trajectory, PullTrajectory::pull_move);
+    EXPECT_EQ(vertical.limit_reached, limit_n > 0.0);
+    for (const auto& [shared, alone] :
+         {std::pair{vertical, vertical_alone}, std::pair{pull_move, pull_move_alone}}) {
+      EXPECT_EQ(shared.limit_reached, alone.limit_reached);
+      EXPECT_NEAR(shared.visibility, alone.visibility, 1e-9);
+      EXPECT_NEAR(shared.force_n, alone.force_n, 1e-6);
+      EXPECT_NEAR(shared.lift_mm, alone.lift_mm, 1e-9);
+      EXPECT_NEAR(shared.visibility_any_force, alone.visibility_any_force, 1e-9);
+      EXPECT_NEAR(shared.force_any_n, alone.force_any_n, 1e-6);
+    }
+    // simulate_candidates takes the vertical pull from pull_move's simulation.
+    const std::vector<Outcome> both = simulate_candidates(
+        world, {{Arm::psm1, block, PullTrajectory::vertical}, {Arm::psm1, block, PullTrajectory::pull_move}},
+        true);
+    EXPECT_DOUBLE_EQ(both[0].force_n, vertical.force_n);
+    EXPECT_DOUBLE_EQ(both[1].force_any_n, pull_move.force_any_n);
+  }
+}
+
+// Both arms together: each holds its own grasp, both rise at once, and ε stops both on the tick
+// either arm's force reaches it: a grasp far from the AP that alone pulls to h stops early when the
+// other arm pulls next to the AP.
+TEST(Candidate, BothArmsPullTogetherAndTheLimitStopsThemOnEitherArmsForce) {
+  const Config config = coarse_config();
+  const LookaheadWorld world = world_with_one_ap(config);
+  const Candidate far{Arm::psm1, BlockId{4, 7}, PullTrajectory::vertical};
+  const Candidate near{Arm::psm2, BlockId{4, 5}, PullTrajectory::vertical};
+  const Outcome far_alone = simulate_candidate(world, far, false);
+  ASSERT_TRUE(far_alone.error.empty()) << far_alone.error;
+  ASSERT_FALSE(far_alone.limit_reached);
+  const Outcome pair = simulate_pair(world, far, near, false);
+  ASSERT_TRUE(pair.error.empty()) << pair.error;
+  ASSERT_TRUE(pair.partner.has_value());
+  EXPECT_EQ(pair.partner->arm, Arm::psm2);
+  EXPECT_EQ(pair.partner->block, near.block);
+  EXPECT_TRUE(pair.limit_reached);
+  EXPECT_GE(pair.force_n, config.force.limit_n);
+  EXPECT_LT(pair.lift_mm, far_alone.lift_mm);  // lift_mm is the first arm's
+  EXPECT_THROW(simulate_pair(world, far, {Arm::psm1, BlockId{4, 5}, PullTrajectory::vertical}, false),
+               InputError);
+}
+
 TEST(Candidate, RejectsABlockOutsideTheGrid) {
   const LookaheadWorld world = world_with_one_ap(coarse_config());
   EXPECT_THROW(simulate_candidate(world, {Arm::psm1, BlockId{8, 1}, PullTrajectory::vertical}, false),
