@@ -161,6 +161,11 @@ void Console::on_end(const framework::EpisodeResult& result) {
   append_locked(framework::end_line(result));
 }
 
+bool Console::stop_requested() {
+  std::lock_guard lock(mutex_);
+  return abort_ || interrupted() || shutting_down_;
+}
+
 bool Console::before_tick(int /*tick*/, double t_s) {
   std::unique_lock lock(mutex_);
   for (;;) {

@@ -75,6 +75,8 @@ class Console final : public framework::EpisodeObserver, public framework::Episo
   void on_tick(const framework::TickRecord& tick) override;
   void on_end(const framework::EpisodeResult& result) override;
   bool before_tick(int tick, double t_s) override;
+  /// An abort, a Ctrl-C or a shut-down has come (the look-ahead stops at once on it).
+  bool stop_requested() override;
   framework::PlanVerdict review_plan(const Context& context, const Plan& plan) override;
 
   // --- the server's threads -------------------------------------------------------------

@@ -70,6 +70,7 @@ EpisodeResult Episode::run() {
     if (!control_->before_tick(ticks_, t_s_)) return finish(aborted_end().reason);
     for (int replans = 0;; ++replans) {
       const Plan plan = this->plan(trigger);
+      if (aborted_) return finish(aborted_end().reason);  // stopped during the look-ahead
       if (plan.status == PlanStatus::goal_reached) return finish(roi_exposed().reason);
       if (plan.status == PlanStatus::no_plan && deadline_missed_ && replans < config_.reasoner.max_replans) {
         trigger = "the reasoner missed its deadline";  // the arms hold meanwhile: ask again
@@ -144,7 +145,12 @@ prediction::Outcome Episode::predict(BlockId block, PullTrajectory trajectory) {
 void Episode::add_predictions(Context& context) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<BlockId> ranked = ranked_grasp_points(reasoner_, context, config_.reasoner.lookahead_k);
-  const prediction::LookaheadResult looked = lookahead_->predict(context, ranked);
+  const prediction::LookaheadResult looked =
+      lookahead_->predict(context, ranked, 0, [this] { return control_->stop_requested(); });
+  if (looked.cancelled) {
+    aborted_ = true;
+    return;
+  }
   for (const prediction::Outcome& o : looked.outcomes)
     context.predictions.push_back(prediction::to_prediction(o, config_.force.limit_n));
   context.visibility_threshold_pct =
@@ -164,8 +170,14 @@ void Episode::check_prediction(const Action& pull, const Context& after) {
 
 Plan Episode::plan(const std::string& trigger) {
   last_context_ = sense();
-  if (config_.reasoner.strategy == Strategy::predictive && needs_lookahead(last_context_))
+  if (config_.reasoner.strategy == Strategy::predictive && needs_lookahead(last_context_)) {
     add_predictions(last_context_);
+    if (aborted_) {
+      Plan stopped;
+      stopped.reason = "the supervisor stopped the look-ahead";
+      return stopped;
+    }
+  }
   deadline_missed_ = faults_.deadline_missed();
   Plan plan;
   if (deadline_missed_) {

@@ -47,6 +47,10 @@ class EpisodeControl {
   virtual PlanVerdict review_plan(const Context& /*context*/, const Plan& /*plan*/) {
     return PlanVerdict::approve;
   }
+  /// Polled, without blocking, by work that runs between two ticks and takes long (the predictive
+  /// strategy's look-ahead, from its threads): true stops that work and the episode ends "aborted by
+  /// the supervisor", as before_tick's false would at the next tick.
+  virtual bool stop_requested() { return false; }
 };
 
 struct EpisodeOptions {

@@ -101,12 +101,21 @@ struct ArmPull {
 /// there. On the tick that passes h, the tissue is first solved with the tip at h (the vertical
 /// pull's last setpoint; it then holds still), then at pull_move's setpoint.
 Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& grasps, bool any_force,
-                  Outcome* vertical) {
+                  Outcome* vertical, const Cancel& cancel) {
   const auto start = std::chrono::steady_clock::now();
   PullRecord record;
   record.out.candidate = grasps.front();
   if (grasps.size() > 1) record.out.partner = grasps[1];
   record.out.visibility_any_force = record.out.force_any_n = std::numeric_limits<double>::quiet_NaN();
+  const auto cancelled = [&] {
+    if (!cancel || !cancel()) return false;
+    record.out.cancelled = true;
+    return true;
+  };
+  if (cancelled()) {
+    if (vertical) *vertical = as_vertical(record.out);
+    return record.out;
+  }
   bool vertical_pending = vertical != nullptr;
   sim::TissueSimulation tissue(world.config, world.mesh, world.discs);
   const awareness::SituationAwareness awareness(world.config.awareness, world.config.force,
@@ -156,6 +165,7 @@ Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& gra
     };
     double visibility = 0.0;
     while (!all_done()) {
+      if (cancelled()) break;
       for (ArmPull& p : pulls)
         tips[static_cast<std::size_t>(arm_index(p.candidate.arm))] =
             p.primitive->tick(world.config.motion.tick_s).tip_mm;
@@ -182,7 +192,7 @@ Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& gra
     record.out.error = e.what();
   }
   record.out.wall_ms = ms_since(start);
-  // The pull ended (ε, or a failed solve) before h: the vertical pull ended with it.
+  // The pull ended (ε, a failed solve, a cancel) before h: the vertical pull ended with it.
   if (vertical_pending) *vertical = as_vertical(record.out);
   return record.out;
 }
@@ -190,13 +200,13 @@ Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& gra
 }  // namespace
 
 Outcome simulate_candidate(const LookaheadWorld& world, const Candidate& candidate, bool any_force) {
-  return run_pulls(world, {candidate}, any_force, nullptr);
+  return run_pulls(world, {candidate}, any_force, nullptr, {});
 }
 
 std::pair<Outcome, Outcome> simulate_vertical_and_pull_move(const LookaheadWorld& world, Arm arm,
                                                             BlockId block, bool any_force) {
   Outcome vertical;
-  Outcome pull_move = run_pulls(world, {{arm, block, PullTrajectory::pull_move}}, any_force, &vertical);
+  Outcome pull_move = run_pulls(world, {{arm, block, PullTrajectory::pull_move}}, any_force, &vertical, {});
   return {vertical, pull_move};
 }
 
@@ -205,12 +215,12 @@ Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const
   if (first.arm == second.arm)
     throw InputError(fmt::format("prediction: both grasps of a pair are {}'s; a pair is one grasp per arm",
                                  arm_name(first.arm)));
-  return run_pulls(world, {first, second}, any_force, nullptr);
+  return run_pulls(world, {first, second}, any_force, nullptr, {});
 }
 
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
-                                         int threads) {
+                                         int threads, const Cancel& cancel) {
   // One task per candidate, except that a vertical pull whose pull_move is also asked for is
   // taken from the pull_move's simulation.
   struct Task {
@@ -244,7 +254,7 @@ std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
     const Task& task = tasks[t];
     Outcome vertical;
     outcomes[task.index] =
-        run_pulls(world, {candidates[task.index]}, any_force, task.vertical ? &vertical : nullptr);
+        run_pulls(world, {candidates[task.index]}, any_force, task.vertical ? &vertical : nullptr, cancel);
     if (task.vertical) outcomes[*task.vertical] = vertical;
   });
   return outcomes;

@@ -12,6 +12,7 @@
 #include "sim/simulation.hpp"
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -42,10 +43,15 @@ struct Outcome {
   /// (NaN otherwise).
   double visibility_any_force = 0.0;
   double force_any_n = 0.0;
-  int ticks = 0;         ///< look-ahead ticks simulated
-  double wall_ms = 0.0;  ///< wall time of this candidate
-  std::string error;     ///< a failed FE solve ("" = none): the candidate predicts nothing
+  int ticks = 0;           ///< look-ahead ticks simulated
+  double wall_ms = 0.0;    ///< wall time of this candidate
+  std::string error;       ///< a failed FE solve ("" = none): the candidate predicts nothing
+  bool cancelled = false;  ///< stopped by the caller's Cancel before its end: it predicts nothing
 };
+
+/// Polled by a simulation before each of its ticks (from the threads the candidates run on): true
+/// stops it (Outcome::cancelled), so that a supervisor's stop does not wait for a look-ahead's end.
+using Cancel = std::function<bool()>;
 
 /// The tissue a candidate is simulated on: the episode's config (its mesh, or the look-ahead's
 /// coarser one) with the APs and the ROI of the environment.
@@ -90,7 +96,7 @@ Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const
 /// simulate_vertical_and_pull_move.
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
-                                         int threads = 0);
+                                         int threads = 0, const Cancel& cancel = {});
 
 /// The outcome as a predicted/4 fact's numbers: visibility in whole % rounded down, force in cN
 /// rounded up; a failed candidate predicts 0 % at ε.

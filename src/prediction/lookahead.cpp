@@ -4,7 +4,8 @@
 
 namespace fras::prediction {
 
-LookaheadResult Lookahead::predict(const Context& context, const std::vector<BlockId>& blocks, int threads) {
+LookaheadResult Lookahead::predict(const Context& context, const std::vector<BlockId>& blocks, int threads,
+                                   const Cancel& cancel) {
   const auto start = std::chrono::steady_clock::now();
   const auto key = [](const Candidate& c) {
     return std::make_tuple(arm_index(c.arm), c.block.i, c.block.j, static_cast<int>(c.trajectory));
@@ -20,9 +21,19 @@ LookaheadResult Lookahead::predict(const Context& context, const std::vector<Blo
       if (!known_.contains(key(c))) unknown.push_back(c);
     }
   }
-  const std::vector<Outcome> simulated = simulate_candidates(world_, unknown, false, threads);
-  for (const Outcome& o : simulated) known_.emplace(key(o.candidate), o);
+  const std::vector<Outcome> simulated = simulate_candidates(world_, unknown, false, threads, cancel);
   LookaheadResult result;
+  for (const Outcome& o : simulated) {
+    if (o.cancelled)
+      result.cancelled = true;
+    else
+      known_.emplace(key(o.candidate), o);
+  }
+  if (result.cancelled) {
+    result.wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
   result.simulated = static_cast<int>(simulated.size());
   result.outcomes.reserve(candidates.size());
   for (const Candidate& c : candidates) result.outcomes.push_back(known_.at(key(c)));

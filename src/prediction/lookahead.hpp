@@ -15,6 +15,7 @@ namespace fras::prediction {
 struct LookaheadResult {
   std::vector<Outcome> outcomes;  ///< per candidate, in the order blocks × trajectories
   int simulated = 0;              ///< candidates simulated by this call (the others were known)
+  bool cancelled = false;         ///< the Cancel stopped it: the outcomes are incomplete
   double wall_ms = 0.0;
 };
 
@@ -29,7 +30,9 @@ class Lookahead {
   /// equilibrium (the prediction's error against what then happens is measured, EXPERIMENTS.md).
   /// A candidate is simulated once per look-ahead world: from the same rest state the simulation
   /// (deterministic, one thread) gives the same outcome, so a later decision reuses it.
-  LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0);
+  /// A cancelled candidate is not kept (the next call simulates it again).
+  LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0,
+                          const Cancel& cancel = {});
 
   const LookaheadWorld& world() const { return world_; }
 

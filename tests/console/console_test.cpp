@@ -62,7 +62,9 @@ TEST(Console, AbortStopsTheNextTickAndLaterCommandsConflict) {
   Console console(ConsoleOptions{.pace = 0});
   start_episode(console);
   EXPECT_TRUE(console.before_tick(0, 0.0));
+  EXPECT_FALSE(console.stop_requested());
   EXPECT_EQ(console.command("abort").status, 200);
+  EXPECT_TRUE(console.stop_requested()) << "the look-ahead between two ticks stops on it too";
   EXPECT_FALSE(console.before_tick(1, 0.05));
   EXPECT_EQ(console.command("pause").status, 409);
   framework::EpisodeResult result;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include "core/config.hpp"
 #include "core/errors.hpp"
 #include "experiments/oracle.hpp"
@@ -52,6 +54,44 @@ TEST(PredictiveSlow, ExposesTheROIWhereThePaperStrategyEndsAtTheReplanLimit) {
   EXPECT_FALSE(predictive.lookahead_ms.empty());
   EXPECT_FALSE(predictive.prediction_checks.empty());
   EXPECT_EQ(predictive.safety_violations, 0);
+}
+
+/// A supervisor who asks to stop at the `stop_at`-th poll of the look-ahead.
+class StopDuringLookahead final : public EpisodeControl {
+ public:
+  explicit StopDuringLookahead(int stop_at) : stop_at_(stop_at) {}
+  bool stop_requested() override { return ++polls_ >= stop_at_; }
+  int polls() const { return polls_.load(); }
+
+ private:
+  int stop_at_;
+  std::atomic<int> polls_{0};
+};
+
+// The look-ahead polls the supervisor before every tick of every candidate: a stop asked for in the
+// middle of the first decision ends the episode there, "aborted by the supervisor", before anything
+// moved, with no plan run and no half-simulated candidate taken as a prediction.
+TEST(EpisodeLookahead, TheSupervisorsStopEndsTheEpisodeDuringTheLookahead) {
+  Config config =
+      load_config(FRAS_SOURCE_DIR "/configs/predictive.yaml", {"tissue.element_mm=10", "motion.tick_s=0.25"});
+  config.solver.threads = 1;
+  StopDuringLookahead control(10);
+  EpisodeOptions options;
+  options.seed = 10;
+  options.control = &control;
+  const EpisodeResult stopped = run_episode(config, options);
+  EXPECT_EQ(stopped.end_reason, "aborted by the supervisor");
+  EXPECT_EQ(stopped.ticks, 0);
+  EXPECT_TRUE(stopped.plan_ms.empty()) << "no plan was made from incomplete predictions";
+  EXPECT_TRUE(stopped.prediction_checks.empty());
+  // Each thread polls once more at most after the stop (its candidate's next tick, or the next
+  // candidate's start) where a whole decision polls hundreds of times.
+  EXPECT_LE(control.polls(), 10 + 2 * 32);
+  StopDuringLookahead never(1 << 30);
+  options.control = &never;
+  const EpisodeResult full = run_episode(config, options);
+  EXPECT_EQ(full.end_reason, "ROI exposed");
+  EXPECT_GT(never.polls(), 10 + 2 * 32);
 }
 
 TEST(EpisodePredict, PredictsACandidateAndRefusesABlockOutsideTheGrid) {
