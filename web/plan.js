@@ -49,8 +49,12 @@ export function updatePanels(k) {
   if (!token && live) setText('control-note', 'read-only view (no token): controls are off');
   else if (S.note && !abortArmed()) setText('control-note', S.note);
   // Action.
-  setText('action-name', tick && tick.action ? tick.action : S.review ? 'waiting for approval' : 'idle');
-  $('action-progress').style.width = `${tick && tick.action ? Math.round(100 * tick.action_progress) : 0}%`;
+  // Between two ticks, the predictive strategy's look-ahead: candidates simulated so far.
+  const looking = live && S.lookahead && !S.end ? S.lookahead : null;
+  setText('action-name', looking ? `looking ahead: ${looking.done} of ${looking.total} candidates simulated`
+    : tick && tick.action ? tick.action : S.review ? 'waiting for approval' : 'idle');
+  $('action-progress').style.width = `${looking ? Math.round(100 * looking.done / Math.max(looking.total, 1))
+    : tick && tick.action ? Math.round(100 * tick.action_progress) : 0}%`;
   setText('action-detail', tick ? `lift ${fmt(tick.lift_mm, 1)} mm · force psm1 ${fmt(tick.tool_force_N[0], 3)} N, psm2 ` +
     `${fmt(tick.tool_force_N[1], 3)} N · visibility ${Math.round(100 * tick.visibility)}% · Newton ${tick.newton_iterations}` : '');
   // Plan.

@@ -10,7 +10,7 @@ export const $ = (id) => document.getElementById(id);
 // --- the episode as received -----------------------------------------------------------------
 export const S = {
   mode: 'live', start: null, mesh: null, ticks: [], plans: [], actions: [], controls: [], surfaces: [], grasps: [],
-  end: null, review: null, paused: false, aborting: false, eventCount: 0, bytes: 0, wallOrigin: null,
+  end: null, review: null, lookahead: null, paused: false, aborting: false, eventCount: 0, bytes: 0, wallOrigin: null,
   view: null,  // tick index shown; null = follow the latest
   playing: false, connected: false,
   fixedScaleMm: params.has('scale') && Number(params.get('scale')) > 0 ? Number(params.get('scale')) : null,

@@ -20,7 +20,8 @@ export function ingest(ev) {
   switch (ev.type) {
     case 'start': S.start = ev; break;
     case 'mesh': S.mesh = ev; buildTissue(ev); S.surfaces.push({ tick: 0, data: decodeSurface(ev.surface) }); break;
-    case 'plan': ev.tickIndex = S.ticks.length; S.plans.push(ev); S.review = null; break;
+    case 'plan': ev.tickIndex = S.ticks.length; S.plans.push(ev); S.review = null; S.lookahead = null; break;
+    case 'lookahead': S.lookahead = ev; break;
     case 'action_start': case 'action_end': ev.tickIndex = S.ticks.length; S.actions.push(ev); break;
     case 'tick':
       S.ticks.push(ev);
@@ -41,7 +42,7 @@ export function ingest(ev) {
       break;
     case 'review': S.review = ev; break;
     case 'verdict': S.review = null; S.controls.push({ command: ev.verdict, t_s: lastTick() ? lastTick().t_s : 0 }); break;
-    case 'end': S.end = ev; S.paused = false; break;
+    case 'end': S.end = ev; S.paused = false; S.lookahead = null; break;
   }
   redraw.dirty = true;
   // The first state (the tissue and a tick) is drawn as it arrives, not at the next frame tick.

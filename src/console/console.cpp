@@ -125,6 +125,7 @@ void Console::on_plan(double t_s, const std::string& trigger, const Context& con
   std::string line = framework::plan_line(t_s, trigger, context, words, plan);
   std::lock_guard lock(mutex_);
   state_plan_ = line;
+  lookahead_.reset();
   append_locked(std::move(line));
 }
 
@@ -155,10 +156,17 @@ void Console::on_end(const framework::EpisodeResult& result) {
   std::lock_guard lock(mutex_);
   if (surface_dirty_) encode_surface_locked();
   ended_ = true;
+  lookahead_.reset();
   end_reason_ = result.end_reason;
   end_wall_s_ = std::chrono::duration<double>(Clock::now() - wall_start_).count();
   paused_ = false;
   append_locked(framework::end_line(result));
+}
+
+void Console::on_lookahead(double t_s, int done, int total) {
+  std::lock_guard lock(mutex_);
+  lookahead_ = {done, total};
+  append_locked(nlohmann::json{{"type", "lookahead"}, {"t_s", t_s}, {"done", done}, {"total", total}}.dump());
 }
 
 bool Console::stop_requested() {
@@ -260,7 +268,10 @@ std::string Console::state_json() const {
       {"tool_force_N",
        tick.is_object() && tick.contains("tool_force_N") ? tick["tool_force_N"] : nlohmann::json{0.0, 0.0}},
       {"plan", nullptr},
-      {"context", nullptr}};
+      {"context", nullptr},
+      // A look-ahead in progress (before the plan it is for): candidates simulated of all.
+      {"lookahead", lookahead_ ? nlohmann::json{{"done", lookahead_->first}, {"total", lookahead_->second}}
+                               : nlohmann::json()}};
   if (plan.is_object()) {
     state["plan"] = {{"t_s", plan.value("t_s", 0.0)},
                      {"trigger", plan.value("trigger", "")},

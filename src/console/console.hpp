@@ -24,6 +24,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fras::sim {
@@ -75,6 +76,8 @@ class Console final : public framework::EpisodeObserver, public framework::Episo
   void on_tick(const framework::TickRecord& tick) override;
   void on_end(const framework::EpisodeResult& result) override;
   bool before_tick(int tick, double t_s) override;
+  /// A `lookahead` event {t_s, done, total} to the page (live only: not a record line).
+  void on_lookahead(double t_s, int done, int total) override;
   /// An abort, a Ctrl-C or a shut-down has come (the look-ahead stops at once on it).
   bool stop_requested() override;
   framework::PlanVerdict review_plan(const Context& context, const Plan& plan) override;
@@ -138,6 +141,7 @@ class Console final : public framework::EpisodeObserver, public framework::Episo
   bool paused_ = false;
   int steps_ = 0;  // single ticks granted while paused
   bool abort_ = false;
+  std::optional<std::pair<int, int>> lookahead_;  // done, total of the look-ahead in progress
   bool awaiting_ = false;
   std::optional<framework::PlanVerdict> verdict_;
   std::chrono::steady_clock::time_point pace_wall_origin_{};

@@ -145,8 +145,9 @@ prediction::Outcome Episode::predict(BlockId block, PullTrajectory trajectory) {
 void Episode::add_predictions(Context& context) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<BlockId> ranked = ranked_grasp_points(reasoner_, context, config_.reasoner.lookahead_k);
-  const prediction::LookaheadResult looked =
-      lookahead_->predict(context, ranked, 0, [this] { return control_->stop_requested(); });
+  const prediction::LookaheadResult looked = lookahead_->predict(
+      context, ranked, 0, [this] { return control_->stop_requested(); },
+      [this](int done, int total) { observer_->on_lookahead(t_s_, done, total); });
   if (looked.cancelled) {
     aborted_ = true;
     return;

@@ -19,6 +19,9 @@ void ObserverList::on_plan(double t_s, const std::string& trigger, const Context
                            const std::string& words, const Plan& plan) {
   for (EpisodeObserver* o : observers_) o->on_plan(t_s, trigger, context, words, plan);
 }
+void ObserverList::on_lookahead(double t_s, int done, int total) {
+  for (EpisodeObserver* o : observers_) o->on_lookahead(t_s, done, total);
+}
 void ObserverList::on_action_start(double t_s, const Action& action, const Vec3& target_mm) {
   for (EpisodeObserver* o : observers_) o->on_action_start(t_s, action, target_mm);
 }

@@ -53,6 +53,10 @@ class EpisodeObserver {
   virtual void on_action_end(double /*t_s*/, const Action& /*action*/, const std::string& /*outcome*/) {}
   virtual void on_tick(const TickRecord& /*tick*/) {}
   virtual void on_end(const EpisodeResult& /*result*/) {}
+  /// The predictive strategy's look-ahead before a planning call: `done` of its `total` candidates
+  /// simulated so far (0 when it starts). Called from the look-ahead's threads, one call at a time,
+  /// while the loop waits for it.
+  virtual void on_lookahead(double /*t_s*/, int /*done*/, int /*total*/) {}
 };
 
 /// Forwards to several observers.
@@ -66,6 +70,7 @@ class ObserverList final : public EpisodeObserver {
   void on_action_end(double t_s, const Action& action, const std::string& outcome) override;
   void on_tick(const TickRecord& tick) override;
   void on_end(const EpisodeResult& result) override;
+  void on_lookahead(double t_s, int done, int total) override;
 
  private:
   std::vector<EpisodeObserver*> observers_;

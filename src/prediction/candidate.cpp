@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <tuple>
 #include <utility>
@@ -220,7 +221,7 @@ Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const
 
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
-                                         int threads, const Cancel& cancel) {
+                                         int threads, const Cancel& cancel, const Progress& progress) {
   // One task per candidate, except that a vertical pull whose pull_move is also asked for is
   // taken from the pull_move's simulation.
   struct Task {
@@ -250,12 +251,21 @@ std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
   if (threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<std::size_t>(threads));
+  const int total = static_cast<int>(candidates.size());
+  int done = 0;
+  std::mutex progress_mutex;
+  if (progress) progress(0, total);
   tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
     const Task& task = tasks[t];
     Outcome vertical;
     outcomes[task.index] =
         run_pulls(world, {candidates[task.index]}, any_force, task.vertical ? &vertical : nullptr, cancel);
     if (task.vertical) outcomes[*task.vertical] = vertical;
+    if (progress) {
+      const std::lock_guard lock(progress_mutex);
+      done += task.vertical ? 2 : 1;
+      progress(done, total);
+    }
   });
   return outcomes;
 }

@@ -52,6 +52,9 @@ struct Outcome {
 /// Polled by a simulation before each of its ticks (from the threads the candidates run on): true
 /// stops it (Outcome::cancelled), so that a supervisor's stop does not wait for a look-ahead's end.
 using Cancel = std::function<bool()>;
+/// Told how many of a batch's candidates are simulated: (0, total) at the start, then after each
+/// simulation (one call at a time, from the threads the candidates run on).
+using Progress = std::function<void(int done, int total)>;
 
 /// The tissue a candidate is simulated on: the episode's config (its mesh, or the look-ahead's
 /// coarser one) with the APs and the ROI of the environment.
@@ -96,7 +99,8 @@ Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const
 /// simulate_vertical_and_pull_move.
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
-                                         int threads = 0, const Cancel& cancel = {});
+                                         int threads = 0, const Cancel& cancel = {},
+                                         const Progress& progress = {});
 
 /// The outcome as a predicted/4 fact's numbers: visibility in whole % rounded down, force in cN
 /// rounded up; a failed candidate predicts 0 % at ε.

@@ -5,7 +5,7 @@
 namespace fras::prediction {
 
 LookaheadResult Lookahead::predict(const Context& context, const std::vector<BlockId>& blocks, int threads,
-                                   const Cancel& cancel) {
+                                   const Cancel& cancel, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   const auto key = [](const Candidate& c) {
     return std::make_tuple(arm_index(c.arm), c.block.i, c.block.j, static_cast<int>(c.trajectory));
@@ -21,7 +21,8 @@ LookaheadResult Lookahead::predict(const Context& context, const std::vector<Blo
       if (!known_.contains(key(c))) unknown.push_back(c);
     }
   }
-  const std::vector<Outcome> simulated = simulate_candidates(world_, unknown, false, threads, cancel);
+  const std::vector<Outcome> simulated =
+      simulate_candidates(world_, unknown, false, threads, cancel, progress);
   LookaheadResult result;
   for (const Outcome& o : simulated) {
     if (o.cancelled)

@@ -31,8 +31,9 @@ class Lookahead {
   /// A candidate is simulated once per look-ahead world: from the same rest state the simulation
   /// (deterministic, one thread) gives the same outcome, so a later decision reuses it.
   /// A cancelled candidate is not kept (the next call simulates it again).
+  /// `progress` counts the candidates this call simulates (the known ones are not counted).
   LookaheadResult predict(const Context& context, const std::vector<BlockId>& blocks, int threads = 0,
-                          const Cancel& cancel = {});
+                          const Cancel& cancel = {}, const Progress& progress = {});
 
   const LookaheadWorld& world() const { return world_; }
 

@@ -6,7 +6,9 @@
 //   3. Abort (pressed twice, as the page asks): the episode ends "aborted by the supervisor", fras
 //      exits with a complete JSON result and a complete --record file;
 //   4. `fras monitor --replay` of that record shows it with a time slider; Ctrl-C stops it cleanly;
-//   5. the replay of a predictive-strategy episode lists each planning call's predicted candidates.
+//   5. the replay of a predictive-strategy episode lists each planning call's predicted candidates;
+//   6. live, a predictive episode on the paper's mesh shows its look-ahead's progress before its first
+//      plan, and Abort stops it there: the episode ends "aborted by the supervisor" before any tick.
 // Along the way, what a supervisor reads: the first frame drawn on the stream's first state, the
 // live context of the current tick beside the last planning call's, a layout that keeps the 3-D
 // view clear at 1280 × 650, a fixed displacement colour scale, the end banner, /api/state's wall
@@ -274,6 +276,23 @@ try {
   check(table.exposedByChoice, 'a planning call pulls a candidate predicted to expose the ROI, marked chosen');
   predictiveReplay.kill('SIGINT');
   await predictiveReplay.exited;
+
+  // 6. A live look-ahead (the paper's 3.33 mm mesh: its first decision simulates 32 candidates, seconds
+  // of work): the page says how many candidates are simulated, and Abort ends the episode during it.
+  const looking = startFras(['run', '--config', 'predictive', '--scenario', 'standard', '--seed', '10', '--quiet',
+    '--json', '--monitor', '0']);
+  children.push(looking);
+  await page.goto(await looking.url, { waitUntil: 'load' });
+  const progress = await until('the look-ahead in progress', () => page.$eval('#action-name', (e) =>
+    /^looking ahead: \d+ of \d+ candidates simulated$/.test(e.textContent) && e.textContent), 60000);
+  check(!!progress, `the look-ahead's progress is shown: ${progress}`);
+  await clickEnabled(page, '#btn-abort');
+  await page.click('#btn-abort');
+  const lookingEnd = await looking.exited;
+  const lookingResult = JSON.parse(looking.out.slice(looking.out.indexOf('{')));
+  check(lookingEnd.code !== null && lookingResult.end_reason === 'aborted by the supervisor' && lookingResult.ticks === 0,
+    `Abort during the look-ahead ends the episode before its first tick (${lookingResult.end_reason}, ` +
+    `${lookingResult.ticks} ticks, exit ${lookingEnd.code})`);
   check(pageErrors.length === 0, `no errors in the page${pageErrors.length ? ': ' + pageErrors.join(' | ') : ''}`);
   check(foreign.length === 0, `the page asked nothing of any other host${foreign.length ? ': ' + foreign.join(' ') : ''}`);
 } catch (e) {

@@ -62,6 +62,9 @@ TEST(Console, AbortStopsTheNextTickAndLaterCommandsConflict) {
   Console console(ConsoleOptions{.pace = 0});
   start_episode(console);
   EXPECT_TRUE(console.before_tick(0, 0.0));
+  EXPECT_TRUE(state(console)["lookahead"].is_null());
+  console.on_lookahead(0.0, 5, 32);
+  EXPECT_EQ(state(console)["lookahead"], (nlohmann::json{{"done", 5}, {"total", 32}}));
   EXPECT_FALSE(console.stop_requested());
   EXPECT_EQ(console.command("abort").status, 200);
   EXPECT_TRUE(console.stop_requested()) << "the look-ahead between two ticks stops on it too";
@@ -70,6 +73,7 @@ TEST(Console, AbortStopsTheNextTickAndLaterCommandsConflict) {
   framework::EpisodeResult result;
   result.end_reason = "aborted by the supervisor";
   console.on_end(result);
+  EXPECT_TRUE(state(console)["lookahead"].is_null()) << "no look-ahead runs after the end";
   // The wall time counts from the start and stops at the end.
   const double wall_at_end = nlohmann::json::parse(console.state_json())["wall_s"];
   EXPECT_GT(wall_at_end, 0.0);

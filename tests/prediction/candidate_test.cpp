@@ -138,6 +138,22 @@ TEST(Candidate, BothArmsPullTogetherAndTheLimitStopsThemOnEitherArmsForce) {
                InputError);
 }
 
+// The look-ahead's progress: (0, total) first, then after each simulation (a vertical pull taken
+// from its pull_move's counts with it), up to (total, total).
+TEST(Candidate, ProgressCountsTheSimulatedCandidatesUpToAll) {
+  const LookaheadWorld world = world_with_one_ap(coarse_config());
+  const std::vector<Candidate> candidates{{Arm::psm1, BlockId{4, 5}, PullTrajectory::vertical},
+                                          {Arm::psm1, BlockId{4, 5}, PullTrajectory::tilt20},
+                                          {Arm::psm1, BlockId{4, 5}, PullTrajectory::pull_move}};
+  std::vector<std::pair<int, int>> calls;
+  simulate_candidates(world, candidates, false, 2, {},
+                      [&](int done, int total) { calls.emplace_back(done, total); });
+  ASSERT_EQ(calls.size(), 3u);  // the start, then two simulations for three candidates
+  EXPECT_EQ(calls.front(), std::make_pair(0, 3));
+  EXPECT_EQ(calls.back(), std::make_pair(3, 3));
+  EXPECT_LT(calls[0].first, calls[1].first);
+}
+
 TEST(Candidate, RejectsABlockOutsideTheGrid) {
   const LookaheadWorld world = world_with_one_ap(coarse_config());
   EXPECT_THROW(simulate_candidate(world, {Arm::psm1, BlockId{8, 1}, PullTrajectory::vertical}, false),
