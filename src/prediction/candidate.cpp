@@ -96,11 +96,88 @@ struct ArmPull {
 };
 
 /// The simulation of `grasps` pulled together (one candidate, or both arms; see simulate_candidate
-/// and simulate_pair). With `vertical` (a single pull_move only), also the vertical pull's outcome:
-/// pull_move is the vertical pull to h and then a lateral move, their setpoints are the same tick by
-/// tick up to the end of the vertical segment, so the vertical pull is the same simulation stopped
-/// there. On the tick that passes h, the tissue is first solved with the tip at h (the vertical
-/// pull's last setpoint; it then holds still), then at pull_move's setpoint.
+/// and simulate_pair), on its own copy of the tissue.
+class PullRun {
+ public:
+  PullRun(const LookaheadWorld& world, const std::vector<Candidate>& grasps)
+      : world_(world),
+        grasps_(grasps),
+        tissue_(world.config, world.mesh, world.discs),
+        awareness_(world.config.awareness, world.config.force, tissue_.observe(world.roi_mm),
+                   world.arm_base_y_mm) {
+    const int grid = world.config.awareness.grid;
+    for (const Candidate& c : grasps) {
+      if (c.block.i < 1 || c.block.j < 1 || c.block.i > grid || c.block.j > grid)
+        throw InputError(
+            fmt::format("prediction: block {} outside the {} × {} grid", block_label(c.block), grid, grid));
+    }
+  }
+
+  /// The reach's ticks settle the tissue before the jaws close on it (nothing is held yet); then
+  /// each arm grasps its block point and its pull's primitive (motion/) is built.
+  void grasp_at_rest() {
+    const RobotState robot;
+    const Context rest = awareness_.compute_fluents(tissue_.observe(world_.roi_mm), robot);
+    const Vec3 first_tip = rest.block(grasps_.front().block).point_mm;
+    tissue_.step({first_tip, first_tip});
+    const TissueObservation settled = tissue_.observe(world_.roi_mm);
+    const Context context = awareness_.compute_fluents(settled, robot);
+    tips_ = {first_tip, first_tip};
+    for (const Candidate& c : grasps_) {
+      ArmPull pull{c, context.block(c.block).point_mm, nullptr};
+      tissue_.grasp(c.arm, pull.grasp_tip);
+      pull.primitive = pull_primitive(world_, c, context, settled, pull.grasp_tip);
+      tip(c.arm) = pull.grasp_tip;
+      pulls_.push_back(std::move(pull));
+    }
+  }
+
+  /// Advances every pull by a tick: false once all are done.
+  bool tick() {
+    const bool running =
+        std::any_of(pulls_.begin(), pulls_.end(), [](const ArmPull& p) { return !p.primitive->done(); });
+    if (!running) return false;
+    for (ArmPull& p : pulls_) tip(p.candidate.arm) = p.primitive->tick(world_.config.motion.tick_s).tip_mm;
+    return true;
+  }
+
+  /// Solves the tissue with the tools at `at` and reads it: the largest measured force of the
+  /// pulling arms, the ROI's visibility, the first arm's path from its grasp.
+  std::tuple<double, double, double> reading(const std::array<Vec3, 2>& at) {
+    tissue_.step(at);
+    ++ticks_;
+    const TissueObservation observation = tissue_.observe(world_.roi_mm);
+    double force = 0.0;
+    for (const ArmPull& p : pulls_)
+      force = std::max(force, awareness_.measured_force_n(observation, p.candidate.arm));
+    const Vec3& first = at[static_cast<std::size_t>(arm_index(grasps_.front().arm))];
+    return {force, awareness_.roi_visibility(observation).first, (first - pulls_.front().grasp_tip).norm()};
+  }
+
+  const std::array<Vec3, 2>& tips() const { return tips_; }
+  /// The first pull's vertical segment: where it ends and when.
+  const motion::Segment& rise() const { return pulls_.front().primitive->segments().front(); }
+  double elapsed_s() const { return pulls_.front().primitive->elapsed_s(); }
+  int ticks() const { return ticks_; }
+
+ private:
+  Vec3& tip(Arm arm) { return tips_[static_cast<std::size_t>(arm_index(arm))]; }
+
+  const LookaheadWorld& world_;
+  const std::vector<Candidate>& grasps_;
+  sim::TissueSimulation tissue_;
+  const awareness::SituationAwareness awareness_;
+  std::vector<ArmPull> pulls_;
+  std::array<Vec3, 2> tips_{Vec3::Zero(), Vec3::Zero()};
+  int ticks_ = 0;
+};
+
+/// Runs `grasps` (PullRun) with ε of world.config.force. With `vertical` (a single pull_move only),
+/// also the vertical pull's outcome: pull_move is the vertical pull to h and then a lateral move,
+/// their setpoints are the same tick by tick up to the end of the vertical segment, so the
+/// vertical pull is the same simulation stopped there. On the tick that passes h, the tissue is
+/// first solved with the tip at h (the vertical pull's last setpoint; it then holds still), then
+/// at pull_move's setpoint.
 Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& grasps, bool any_force,
                   Outcome* vertical, const Cancel& cancel) {
   const auto start = std::chrono::steady_clock::now();
@@ -113,84 +190,39 @@ Outcome run_pulls(const LookaheadWorld& world, const std::vector<Candidate>& gra
     record.out.cancelled = true;
     return true;
   };
-  if (cancelled()) {
-    if (vertical) *vertical = as_vertical(record.out);
-    return record.out;
-  }
   bool vertical_pending = vertical != nullptr;
-  sim::TissueSimulation tissue(world.config, world.mesh, world.discs);
-  const awareness::SituationAwareness awareness(world.config.awareness, world.config.force,
-                                                tissue.observe(world.roi_mm), world.arm_base_y_mm);
-  const int grid = world.config.awareness.grid;
-  for (const Candidate& c : grasps) {
-    if (c.block.i < 1 || c.block.j < 1 || c.block.i > grid || c.block.j > grid)
-      throw InputError(
-          fmt::format("prediction: block {} outside the {} × {} grid", block_label(c.block), grid, grid));
-  }
   const double limit = world.config.force.limit_n;
-  try {
-    // The reach's ticks settle the tissue before the jaws close on it (nothing is held yet).
-    RobotState robot;
-    const Context rest = awareness.compute_fluents(tissue.observe(world.roi_mm), robot);
-    const Vec3 first_tip = rest.block(grasps.front().block).point_mm;
-    tissue.step({first_tip, first_tip});
-    const TissueObservation settled = tissue.observe(world.roi_mm);
-    const Context context = awareness.compute_fluents(settled, robot);
-    std::vector<ArmPull> pulls;
-    std::array<Vec3, 2> tips{first_tip, first_tip};
-    for (const Candidate& c : grasps) {
-      ArmPull pull{c, context.block(c.block).point_mm, nullptr};
-      tissue.grasp(c.arm, pull.grasp_tip);
-      pull.primitive = pull_primitive(world, c, context, settled, pull.grasp_tip);
-      tips[static_cast<std::size_t>(arm_index(c.arm))] = pull.grasp_tip;
-      pulls.push_back(std::move(pull));
-    }
-    // The end of the vertical segment, where the vertical pull's outcome is taken.
-    const motion::Segment& rise = pulls.front().primitive->segments().front();
-    const double rise_end_s = rise.t_start_s + rise.profile.duration_s();
-    // A tick's reading: the largest measured force of the pulling arms, the ROI's visibility, and
-    // the first arm's path from its grasp.
-    const auto reading = [&](const std::array<Vec3, 2>& at) {
-      tissue.step(at);
-      ++record.out.ticks;
-      const TissueObservation observation = tissue.observe(world.roi_mm);
-      double force = 0.0;
-      for (const ArmPull& p : pulls)
-        force = std::max(force, awareness.measured_force_n(observation, p.candidate.arm));
-      const Vec3& tip = at[static_cast<std::size_t>(arm_index(grasps.front().arm))];
-      return std::make_tuple(force, awareness.roi_visibility(observation).first,
-                             (tip - pulls.front().grasp_tip).norm());
-    };
-    const auto all_done = [&] {
-      return std::all_of(pulls.begin(), pulls.end(), [](const ArmPull& p) { return p.primitive->done(); });
-    };
-    double visibility = 0.0;
-    while (!all_done()) {
-      if (cancelled()) break;
-      for (ArmPull& p : pulls)
-        tips[static_cast<std::size_t>(arm_index(p.candidate.arm))] =
-            p.primitive->tick(world.config.motion.tick_s).tip_mm;
-      if (vertical_pending && pulls.front().primitive->elapsed_s() >= rise_end_s) {
-        // The vertical pull's last tick: its setpoint is h, where it then holds still.
-        const auto [force, seen, lift] = reading({rise.to_mm, rise.to_mm});
-        record.take(force, seen, lift, limit);
-        PullRecord at_h = record;
-        at_h.finish(seen, any_force);
-        *vertical = as_vertical(at_h.out);
-        vertical->wall_ms = ms_since(start);
-        vertical_pending = false;
+  if (!cancelled()) {
+    PullRun run(world, grasps);
+    try {
+      run.grasp_at_rest();
+      const double rise_end_s = run.rise().t_start_s + run.rise().profile.duration_s();
+      double visibility = 0.0;
+      while (!cancelled() && run.tick()) {
+        if (vertical_pending && run.elapsed_s() >= rise_end_s) {
+          // The vertical pull's last tick: its setpoint is h, where it then holds still.
+          const auto [force, seen, lift] = run.reading({run.rise().to_mm, run.rise().to_mm});
+          record.take(force, seen, lift, limit);
+          PullRecord at_h = record;
+          at_h.finish(seen, any_force);
+          at_h.out.ticks = run.ticks();
+          *vertical = as_vertical(at_h.out);
+          vertical->wall_ms = ms_since(start);
+          vertical_pending = false;
+          visibility = seen;
+          if (record.out.limit_reached && !any_force) break;
+        }
+        const auto [force, seen, lift] = run.reading(run.tips());
         visibility = seen;
-        if (record.out.limit_reached && !any_force) break;
+        const bool was_reached = record.out.limit_reached;
+        record.take(force, seen, lift, limit);
+        if (record.out.limit_reached && !was_reached && !any_force) break;
       }
-      const auto [force, seen, lift] = reading(tips);
-      visibility = seen;
-      const bool was_reached = record.out.limit_reached;
-      record.take(force, seen, lift, limit);
-      if (record.out.limit_reached && !was_reached && !any_force) break;
+      record.finish(visibility, any_force);
+    } catch (const SimulationError& e) {
+      record.out.error = e.what();
     }
-    record.finish(visibility, any_force);
-  } catch (const SimulationError& e) {
-    record.out.error = e.what();
+    record.out.ticks = run.ticks();
   }
   record.out.wall_ms = ms_since(start);
   // The pull ended (ε, a failed solve, a cancel) before h: the vertical pull ended with it.
