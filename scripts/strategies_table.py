@@ -4,7 +4,7 @@
 Usage: strategies_table.py OUT_DIR
 Reads OUT_DIR/strategies/{paper,robust,predictive}_env{0,10}.jsonl (one episode per line, `fras
 campaign --out`) and OUT_DIR/strategies/oracle_env{0,10}.json (`fras oracle --episodes K --json`,
-last line) where present, and prints one markdown table: per strategy and environment set, success,
+last line, or the single-environment lines of `fras oracle --seed S --json`) where present, and prints one markdown table: per strategy and environment set, success,
 visibility mean ± std, episodes with a lateral re-plan (B) and a re-grasp (C), max tool force (mean,
 peak), decision time (the plan's median, the look-ahead's median and max), the prediction's error (mean absolute,
 visibility points and N), and the oracle's limits on the seeds it ran.
@@ -52,10 +52,18 @@ def strategy_row(name, env, rows):
             f"{decision} | {err} |")
 
 
+def oracle_environments(path):
+    """The per-environment results of an oracle output: the campaign form's JSON (its last line,
+    with per_environment), or one single-environment JSON line per seed (`fras oracle --seed S
+    --json`, concatenated), in seed order."""
+    lines = [json.loads(line) for line in path.read_text().splitlines() if line.startswith("{")]
+    if lines and "per_environment" in lines[-1]:
+        return lines[-1]["per_environment"]
+    return sorted(lines, key=lambda e: e["seed"])
+
+
 def oracle_row(env, path):
-    text = [line for line in path.read_text().splitlines() if line.startswith("{")]
-    summary = json.loads(text[-1])
-    per = summary["per_environment"]
+    per = oracle_environments(path)
     under = [100 * e["best_under_limit"] for e in per]
     anyf = [100 * e["best_any"] for e in per if e["best_any"] is not None]  # null: --under-limit-only
     mu, su = mean_std(under)
@@ -63,16 +71,26 @@ def oracle_row(env, path):
     at_any = f"{ma:.1f} % ± {sa:.1f} %" if anyf else "not run"
     exposable = 100 * sum(e["exposable_under_limit"] for e in per) / len(per)
     seeds = f"{per[0]['seed']}–{per[-1]['seed']}"
-    return (f"| oracle, under ε (at any force) | {ENVS[env]} | {len(per)} (seeds {seeds}) | {exposable:.0f} % exposable | "
-            f"{mu:.1f} % ± {su:.1f} % ({at_any}) | – | – | "
-            f"{summary['wall_s_mean']:.0f} s per environment | – |")
+    wall = statistics.mean(e["wall_s"] for e in per)
+    row = (f"| oracle, under ε (at any force) | {ENVS[env]} | {len(per)} (seeds {seeds}) | {exposable:.0f} % exposable | "
+           f"{mu:.1f} % ± {su:.1f} % ({at_any}) | – | – | "
+           f"{wall:.0f} s per environment | – |")
+    paired = [e for e in per if e.get("pairs")]
+    if paired:
+        both = [100 * max(e["best_under_limit"], e["best_both_arms"]) for e in paired]
+        raised = sum(e["both_arms_raise_the_limit"] for e in paired)
+        exposable_both = 100 * sum(b > 100 * e["threshold"] for b, e in zip(both, paired)) / len(paired)
+        mb, sb = mean_std(both)
+        row += (f"\n| oracle, one arm or both together ({paired[0]['pairs']} pairs of each arm's best blocks) | {ENVS[env]} | "
+                f"{len(paired)} | {exposable_both:.0f} % exposable | {mb:.1f} % ± {sb:.1f} % | – | – | "
+                f"two arms raise the limit in {raised} of {len(paired)} | – |")
+    return row
 
 
 def oracle_seeds_rows(env, path, strategies):
     """Each strategy on the oracle's seeds only, against the oracle: mean visibility, and success on
     the environments the oracle can expose under ε."""
-    text = [line for line in path.read_text().splitlines() if line.startswith("{")]
-    per = {e["seed"]: e for e in json.loads(text[-1])["per_environment"]}
+    per = {e["seed"]: e for e in oracle_environments(path)}
     lines = []
     for name, rows in strategies:
         same = [r for r in rows if r["seed"] in per]
