@@ -34,13 +34,18 @@ TEST(Oracle, CandidatesAreEveryReachableBlockWithEveryTrajectory) {
   EXPECT_EQ(candidates.back().arm, Arm::psm1);
 }
 
-TEST(Oracle, ItsLimitsAreTheBestOfItsCandidates) {
+// A 2 × 2 grid on a coarse tissue (10 mm elements, 0.25 s ticks) with one AP disc.
+LookaheadWorld two_by_two_world() {
   Config config;
   config.tissue.element_mm = 10.0;
   config.motion.tick_s = 0.25;
   config.awareness.grid = 2;
-  const LookaheadWorld world = make_lookahead_world(
-      config, {sim::AttachmentDisc{Vec3(-5.0, -10.0, 0.0), 5.0}}, Vec3(5.0, 5.0, 0.0), true);
+  return make_lookahead_world(config, {sim::AttachmentDisc{Vec3(-5.0, -10.0, 0.0), 5.0}}, Vec3(5.0, 5.0, 0.0),
+                              true);
+}
+
+TEST(Oracle, ItsLimitsAreTheBestOfItsCandidates) {
+  const LookaheadWorld world = two_by_two_world();
   const std::vector<Candidate> candidates = all_candidates(three_blocks());
   const OracleResult oracle = run_oracle(world, candidates, 2);
   EXPECT_EQ(oracle.candidates, static_cast<int>(candidates.size()));
@@ -94,12 +99,7 @@ TEST(Oracle, PairsEachArmsBestBlocksWithTheOtherArms) {
 }
 
 TEST(Oracle, ItsPairsAreSimulatedAndTheBestOfThemKept) {
-  Config config;
-  config.tissue.element_mm = 10.0;
-  config.motion.tick_s = 0.25;
-  config.awareness.grid = 2;
-  const LookaheadWorld world = make_lookahead_world(
-      config, {sim::AttachmentDisc{Vec3(-5.0, -10.0, 0.0), 5.0}}, Vec3(5.0, 5.0, 0.0), true);
+  const LookaheadWorld world = two_by_two_world();
   const OracleResult oracle = run_oracle(world, all_candidates(three_blocks()), 2, false, 1);
   ASSERT_EQ(oracle.pairs, 1);  // psm1 has (1,2), psm2 (1,1) and (2,1): one block each
   ASSERT_TRUE(oracle.best_both_arms_outcome.partner.has_value());
