@@ -171,13 +171,13 @@ void Console::on_lookahead(double t_s, int done, int total) {
 
 bool Console::stop_requested() {
   std::lock_guard lock(mutex_);
-  return abort_ || interrupted() || shutting_down_;
+  return stopping_locked();
 }
 
 bool Console::before_tick(int /*tick*/, double t_s) {
   std::unique_lock lock(mutex_);
   for (;;) {
-    if (abort_ || interrupted() || shutting_down_) {
+    if (stopping_locked()) {
       if (!abort_) {
         abort_ = true;
         append_locked(
@@ -214,9 +214,9 @@ bool Console::before_tick(int /*tick*/, double t_s) {
       pace_wall_origin_ = now;
       return true;
     }
-    while (Clock::now() < due && !abort_ && !paused_ && !interrupted() && !shutting_down_)
+    while (Clock::now() < due && !paused_ && !stopping_locked())
       changed_.wait_until(lock, std::min(due, Clock::now() + kPoll));
-    if (!abort_ && !paused_ && !interrupted() && !shutting_down_) return true;
+    if (!paused_ && !stopping_locked()) return true;
   }
 }
 
@@ -228,7 +228,7 @@ framework::PlanVerdict Console::review_plan(const Context& /*context*/, const Pl
   verdict_.reset();
   if (surface_dirty_) encode_surface_locked();
   append_locked(nlohmann::json{{"type", "review"}, {"actions", plan_summary(plan)}}.dump());
-  while (!verdict_ && !abort_ && !interrupted() && !shutting_down_) changed_.wait_for(lock, kPoll);
+  while (!verdict_ && !stopping_locked()) changed_.wait_for(lock, kPoll);
   awaiting_ = false;
   pace_t_origin_s_ = -1.0;
   // An abort during the review lets the plan through: its first tick stops the episode.

@@ -111,6 +111,8 @@ class Console final : public framework::EpisodeObserver, public framework::Episo
   void append_locked(std::string line);
   void encode_surface_locked();
   bool interrupted() const { return interrupted_ && interrupted_->load(); }
+  /// The episode is to stop: an abort, a Ctrl-C or a shut-down (mutex_ held).
+  bool stopping_locked() const { return abort_ || interrupted() || shutting_down_; }
 
   ConsoleOptions options_;
   bool replay_ = false;
