@@ -8,6 +8,14 @@
 
 namespace fras {
 
+std::vector<Prediction> Context::predictions_best_first() const {
+  std::vector<Prediction> best = predictions;
+  std::stable_sort(best.begin(), best.end(), [](const Prediction& a, const Prediction& b) {
+    return a.visible_pct != b.visible_pct ? a.visible_pct > b.visible_pct : a.force_centi_n < b.force_centi_n;
+  });
+  return best;
+}
+
 int block_distance_mm(const Context& context, BlockId a, BlockId b) {
   return static_cast<int>(std::lround((context.block(a).point_mm - context.block(b).point_mm).norm()));
 }

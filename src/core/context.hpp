@@ -53,6 +53,12 @@ struct Context {
   std::vector<Prediction> predictions;
   int visibility_threshold_pct = 70;
 
+  /// The predictions best first: highest predicted visibility, then least force (ties keep their
+  /// order).
+  std::vector<Prediction> predictions_best_first() const;
+  /// Predicted to expose the ROI: visibility above δ (asp/predictive.lp's predicted_exposes).
+  bool predicted_to_expose(const Prediction& p) const { return p.visible_pct > visibility_threshold_pct; }
+
   const BlockFacts& block(BlockId id) const { return blocks.at(index(id)); }
   BlockFacts& block(BlockId id) { return blocks.at(index(id)); }
   std::size_t index(BlockId id) const { return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1)); }

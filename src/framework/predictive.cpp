@@ -38,10 +38,7 @@ bool needs_lookahead(const Context& context) {
 }
 
 std::string describe_predictions(const Context& context, double lookahead_ms) {
-  std::vector<Prediction> best = context.predictions;
-  std::stable_sort(best.begin(), best.end(), [](const Prediction& a, const Prediction& b) {
-    return a.visible_pct != b.visible_pct ? a.visible_pct > b.visible_pct : a.force_centi_n < b.force_centi_n;
-  });
+  const std::vector<Prediction> best = context.predictions_best_first();
   constexpr std::size_t kShown = 4;
   std::string words = fmt::format(
       "look-ahead: {} candidates in {:.0f} ms; predicted:", context.predictions.size(), lookahead_ms);
@@ -49,9 +46,8 @@ std::string describe_predictions(const Context& context, double lookahead_ms) {
     words += fmt::format("{} {} {} {} % at {:.2f} N", k == 0 ? "" : ",", block_label(best[k].block),
                          describe(best[k].trajectory), best[k].visible_pct, best[k].force_centi_n / 100.0);
   }
-  const bool any = std::any_of(best.begin(), best.end(), [&context](const Prediction& p) {
-    return p.visible_pct > context.visibility_threshold_pct;
-  });
+  const bool any = std::any_of(best.begin(), best.end(),
+                               [&context](const Prediction& p) { return context.predicted_to_expose(p); });
   if (!any) words += "; none is predicted to expose the ROI: the paper's rules choose";
   return words;
 }

@@ -74,12 +74,8 @@ const char* plan_status(const Plan& plan) {
 /// (highest predicted visibility, then least force): block, trajectory, predicted visibility and
 /// force, whether it is predicted to expose the ROI (> δ) and whether the plan pulls it.
 nlohmann::json predictions_json(const Context& context, const Plan& plan) {
-  std::vector<Prediction> best = context.predictions;
-  std::stable_sort(best.begin(), best.end(), [](const Prediction& a, const Prediction& b) {
-    return a.visible_pct != b.visible_pct ? a.visible_pct > b.visible_pct : a.force_centi_n < b.force_centi_n;
-  });
   nlohmann::json out = nlohmann::json::array();
-  for (const Prediction& p : best) {
+  for (const Prediction& p : context.predictions_best_first()) {
     const bool chosen = std::any_of(plan.actions.begin(), plan.actions.end(), [&p](const Action& a) {
       return a.kind == ActionKind::pull && a.block == p.block && a.trajectory == p.trajectory;
     });
@@ -87,7 +83,7 @@ nlohmann::json predictions_json(const Context& context, const Plan& plan) {
                    {"trajectory", to_string(p.trajectory)},
                    {"visible_pct", p.visible_pct},
                    {"force_N", p.force_centi_n / 100.0},
-                   {"exposes", p.visible_pct > context.visibility_threshold_pct},
+                   {"exposes", context.predicted_to_expose(p)},
                    {"chosen", chosen}});
   }
   return out;

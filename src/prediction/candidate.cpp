@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <tuple>
@@ -25,6 +26,16 @@ namespace {
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// body(k) for every k < n in parallel (TBB), at most `threads` at once (0 = all cores).
+template <class Body>
+void in_parallel(std::size_t n, int threads, const Body& body) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<std::size_t>(threads));
+  tbb::parallel_for(std::size_t{0}, n, body);
 }
 
 /// The pull of the candidate from the block point, as the episode's motion control builds it.
@@ -251,6 +262,16 @@ Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const
   return run_pulls(world, {first, second}, any_force, nullptr, {});
 }
 
+std::vector<Outcome> simulate_pairs(const LookaheadWorld& world,
+                                    const std::vector<std::pair<Candidate, Candidate>>& pairs, bool any_force,
+                                    int threads) {
+  std::vector<Outcome> outcomes(pairs.size());
+  in_parallel(pairs.size(), threads, [&](std::size_t k) {
+    outcomes[k] = simulate_pair(world, pairs[k].first, pairs[k].second, any_force);
+  });
+  return outcomes;
+}
+
 std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
                                          const std::vector<Candidate>& candidates, bool any_force,
                                          int threads, const Cancel& cancel, const Progress& progress) {
@@ -264,30 +285,26 @@ std::vector<Outcome> simulate_candidates(const LookaheadWorld& world,
   std::vector<bool> shared(candidates.size(), false);
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (candidates[k].trajectory != PullTrajectory::pull_move) continue;
-    for (std::size_t v = 0; v < candidates.size(); ++v) {
+    Task task{k, std::nullopt};
+    for (std::size_t v = 0; v < candidates.size() && !task.vertical; ++v) {
       if (!shared[v] && candidates[v].trajectory == PullTrajectory::vertical &&
           candidates[v].arm == candidates[k].arm && candidates[v].block == candidates[k].block) {
         shared[v] = true;
-        tasks.push_back({k, v});
-        break;
+        task.vertical = v;
       }
     }
-    if (tasks.empty() || tasks.back().index != k) tasks.push_back({k, std::nullopt});
+    tasks.push_back(task);
   }
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (candidates[k].trajectory != PullTrajectory::pull_move && !shared[k])
       tasks.push_back({k, std::nullopt});
   }
   std::vector<Outcome> outcomes(candidates.size());
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<std::size_t>(threads));
   const int total = static_cast<int>(candidates.size());
   int done = 0;
   std::mutex progress_mutex;
   if (progress) progress(0, total);
-  tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
+  in_parallel(tasks.size(), threads, [&](std::size_t t) {
     const Task& task = tasks[t];
     Outcome vertical;
     outcomes[task.index] =

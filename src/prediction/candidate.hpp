@@ -94,6 +94,11 @@ std::pair<Outcome, Outcome> simulate_vertical_and_pull_move(const LookaheadWorld
 Outcome simulate_pair(const LookaheadWorld& world, const Candidate& first, const Candidate& second,
                       bool any_force);
 
+/// Every pair of `pairs` (simulate_pair) in parallel, as simulate_candidates runs candidates.
+std::vector<Outcome> simulate_pairs(const LookaheadWorld& world,
+                                    const std::vector<std::pair<Candidate, Candidate>>& pairs, bool any_force,
+                                    int threads = 0);
+
 /// Every candidate of `candidates` in parallel (TBB; at most `threads` at once, 0 = all cores),
 /// in the given order; a vertical pull whose block's pull_move is also asked for comes from
 /// simulate_vertical_and_pull_move.

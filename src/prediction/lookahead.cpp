@@ -30,14 +30,11 @@ LookaheadResult Lookahead::predict(const Context& context, const std::vector<Blo
     else
       known_.emplace(key(o.candidate), o);
   }
-  if (result.cancelled) {
-    result.wall_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return result;
+  if (!result.cancelled) {
+    result.simulated = static_cast<int>(simulated.size());
+    result.outcomes.reserve(candidates.size());
+    for (const Candidate& c : candidates) result.outcomes.push_back(known_.at(key(c)));
   }
-  result.simulated = static_cast<int>(simulated.size());
-  result.outcomes.reserve(candidates.size());
-  for (const Candidate& c : candidates) result.outcomes.push_back(known_.at(key(c)));
   result.wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -1,13 +1,9 @@
 #include "prediction/oracle.hpp"
 
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <limits>
-#include <memory>
 
 namespace fras::prediction {
 
@@ -70,8 +66,7 @@ OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate
       ++result.failed;
       continue;
     }
-    if (!have_limited || o.visibility > result.best_under_limit ||
-        (o.visibility == result.best_under_limit && o.force_n < result.best_under_limit_outcome.force_n)) {
+    if (!have_limited || better_under_limit(o, result.best_under_limit_outcome)) {
       result.best_under_limit = o.visibility;
       result.best_under_limit_outcome = o;
       have_limited = true;
@@ -85,14 +80,7 @@ OracleResult run_oracle(const LookaheadWorld& world, const std::vector<Candidate
     }
   }
   const std::vector<std::pair<Candidate, Candidate>> pairs = best_pairs(outcomes, pair_top);
-  std::vector<Outcome> together(pairs.size());
-  std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<std::size_t>(threads));
-  tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
-    together[k] = simulate_pair(world, pairs[k].first, pairs[k].second, false);
-  });
+  const std::vector<Outcome> together = simulate_pairs(world, pairs, false, threads);
   result.pairs = static_cast<int>(pairs.size());
   bool have_pair = false;
   for (const Outcome& o : together) {
