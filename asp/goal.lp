@@ -3,7 +3,7 @@
 #program check(t).
 % --- Goal: the ROI is visible at the horizon t (the paper's goal constraint on visible_ROI(t)).
 #external query(t).
-:- query(t), not visible_roi(t), not no_plan(no_admissible_grasp).
+:- query(t), not visible_roi(t), not no_plan(no_admissible_grasp), not no_plan(best_predicted_held).
 
 #program base.
 % --- Grasp-point preference (§III-A), over the plan's grasp point ---------------------------------

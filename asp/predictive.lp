@@ -3,7 +3,9 @@
 % situation awareness writes what it predicts: predicted(B,T,V,F), block B pulled along trajectory T
 % (vertical, tilt20, tilt40, pull_move) ends with V % of P_close visible (where the force limit
 % stops it, or at the end), the measured force having reached at most F cN; visibility_threshold_pct(D)
-% is δ in %. Without predictions (the paper's strategy) none of these rules fires.
+% is δ in %, visible_pct(P) the visibility now in % (rounded down), and prefer_most_visible is set by
+% reasoner.prediction_choice: most_visible. Without predictions (the paper's strategy) none of these
+% rules fires.
 
 #program base.
 
@@ -22,5 +24,21 @@ prediction_succeeds :- predicted_exposes(B,T), admissible(A,B).
 % priority 3, above the grasp preference (goal.lp): the least predicted force; equal forces are
 % told apart by the grasp preference (priorities 2 to 0).
 #minimize { F@3,B,T : pull_trajectory(B,T), predicted(B,T,V,F) }.
+
+% --- prefer_most_visible (reasoner.prediction_choice: most_visible) ------------------------------
+% Priority 4, above the force: the most of the ROI predicted visible (cost 100 - V).
+#minimize { 100-V@4,B,T : prefer_most_visible, pull_trajectory(B,T), predicted(B,T,V,F) }.
+% Where no admissible candidate is predicted to expose the ROI, the grasp is still the one predicted
+% to uncover most of it under ε, instead of the paper's rules.
+predicted_candidate :- predicted(B,T,V,F), admissible(A,B).
+choose_most_visible :- prefer_most_visible, not prediction_succeeds, predicted_candidate.
+:- choose_most_visible, target(A,B), not predicted(B,_,_,_).
+1 { pull_trajectory(B,T) : predicted(B,T,V,F) } 1 :- choose_most_visible, target(A,B).
+% The grasp the force limit stopped uncovers as much as any admissible candidate is predicted to:
+% keep it (no lateral move, no release, recovery.lp); the plan is empty and says why.
+predicted_better :- visible_pct(P), predicted(B,T,V,F), admissible(A,B), V > P.
+held_best :- prefer_most_visible, not prediction_succeeds, in_hand_held(A,0), max_height(A,0),
+             not visible_roi(0), not predicted_better.
+no_plan(best_predicted_held) :- held_best.
 
 #show pull_trajectory/2.

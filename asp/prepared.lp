@@ -23,3 +23,5 @@
 #external visible_roi(0).
 #external no_plan(no_admissible_grasp).     % recovery.lp: nothing admissible is left
 #external prediction_succeeds.              % predictive.lp: a new grasp is predicted to expose the ROI
+#external held_best.                        % predictive.lp: the stopped grasp is kept
+#external no_plan(best_predicted_held).

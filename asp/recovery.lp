@@ -18,16 +18,17 @@ pull_held_ok(A,t) :- in_hand_held(A,t), not max_height(A,t), not visible_roi(t).
 % tool is already there (the move was done, or the grasp itself is over the ROI). One lateral move
 % per grasp: after a move that ended (or that the force limit stopped) with the ROI still hidden,
 % the arm re-grasps instead. The predictive strategy re-grasps where a new grasp is predicted to
-% expose the ROI (prediction_succeeds, asp/predictive.lp).
+% expose the ROI (prediction_succeeds, asp/predictive.lp), and keeps a grasp that uncovers as much
+% as any new one is predicted to (held_best): it neither moves nor re-grasps.
 lateral_grasp(A,t) :- in_hand_held(A,t), max_height(A,t), not held_near_ap(A), not visible_roi(t), not moved(A,t),
-                      not prediction_succeeds.
+                      not prediction_succeeds, not held_best.
 lateral(A,t) :- lateral_grasp(A,t), not held_over_roi(A), not at_roi(A,t).
 
 % --- Recovery (C) and the other cases: release and grasp elsewhere -------------------------------
 % The force limit stopped the arm and no lateral move is left (the grasp is near an AP, or the
 % move was already done): release; the new grasp point is then chosen with the full objective,
 % never a failed block nor the one just released (admissible/2).
-regrasp(A,t) :- in_hand_held(A,t), max_height(A,t), not lateral(A,t), not visible_roi(t).
+regrasp(A,t) :- in_hand_held(A,t), max_height(A,t), not lateral(A,t), not visible_roi(t), not held_best.
 release_ok(A,t) :- regrasp(A,t).
 % A jaw closed on nothing is opened before grasping anew.
 holding(A,t) :- in_hand_held(A,t).
@@ -43,7 +44,7 @@ progress_possible :- visible_roi(0).
 progress_possible :- pull_held_ok(A,0).
 progress_possible :- lateral(A,0).
 progress_possible :- admissible(A,B).
-no_plan(no_admissible_grasp) :- not progress_possible.
+no_plan(no_admissible_grasp) :- not progress_possible, not held_best.
 
 % --- Why a grasp is released, for the explanation: release_reason(A,B,Case) for the arm A holding
 % block B (none: a jaw closed on nothing) in the observed state. near_ap: the force limit stopped

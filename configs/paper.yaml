@@ -59,6 +59,8 @@ reasoner:
   prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
   strategy: paper            # paper (the rules alone) | predictive (the look-ahead's predictions as facts, asp/predictive.lp)
   lookahead_k: 8             # predictive: the objective's k best grasp points simulated before the grasp
+  lookahead_widen: false     # predictive: none of the k best predicted to expose the ROI: predict the next k, until one is or all are predicted
+  prediction_choice: least_force  # predictive: least_force (among those predicted to expose, else the paper's rules) or most_visible (the most uncovered under ε, also where none exposes, kept once nothing is predicted to uncover more)
   lookahead_element_mm: 0    # predictive: the look-ahead mesh's element size, mm (0 = tissue.element_mm)
   lookahead_tick_s: 0        # predictive: the look-ahead's control tick, s (0 = motion.tick_s)
 solver:

@@ -59,6 +59,8 @@ reasoner:
   prepare_ahead: true        # build the next plan's clingo Control (knowledge base loaded, steps ground) in the background after each plan
   strategy: predictive       # the look-ahead's predictions as facts (asp/predictive.lp)
   lookahead_k: 8             # predictive: the objective's k best grasp points simulated before the grasp
+  lookahead_widen: false     # predictive: none of the k best predicted to expose the ROI: predict the next k, until one is or all are predicted
+  prediction_choice: least_force  # predictive: least_force (among those predicted to expose, else the paper's rules) or most_visible (the most uncovered under ε, also where none exposes, kept once nothing is predicted to uncover more)
   lookahead_element_mm: 0    # 0 = the episode's mesh: its predictions are within a point of the executed pull; the 10 mm mesh's were 31 points off (EXPERIMENTS.md)
   lookahead_tick_s: 0        # 0 = the episode's tick: ε stops the predicted pull on the tick it stops the executed one (0.25 s overshoots by up to 0.1 N)
 solver:

@@ -276,6 +276,10 @@ void add_reasoner_and_solver_fields(std::vector<Field>& f) {
   f.push_back(enum_field<Strategy>("reasoner.strategy", FRAS_MEMBER(reasoner.strategy),
                                    {{"paper", Strategy::paper}, {"predictive", Strategy::predictive}}));
   f.push_back(integer_field("reasoner.lookahead_k", FRAS_MEMBER(reasoner.lookahead_k), 1, 64));
+  f.push_back(bool_field("reasoner.lookahead_widen", FRAS_MEMBER(reasoner.lookahead_widen)));
+  f.push_back(enum_field<PredictionChoice>(
+      "reasoner.prediction_choice", FRAS_MEMBER(reasoner.prediction_choice),
+      {{"least_force", PredictionChoice::least_force}, {"most_visible", PredictionChoice::most_visible}}));
   f.push_back(
       number_field("reasoner.lookahead_element_mm", FRAS_MEMBER(reasoner.lookahead_element_mm), 0, kInf));
   f.push_back(number_field("reasoner.lookahead_tick_s", FRAS_MEMBER(reasoner.lookahead_tick_s), 0, 10));
@@ -552,6 +556,10 @@ const char* to_string(RobotBackend backend) {
 
 const char* to_string(Strategy strategy) {
   return strategy == Strategy::paper ? "paper" : "predictive";
+}
+
+const char* to_string(PredictionChoice choice) {
+  return choice == PredictionChoice::least_force ? "least_force" : "most_visible";
 }
 
 const char* to_string(Objective objective) {

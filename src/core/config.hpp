@@ -26,6 +26,11 @@ enum class Objective { clearance, paper };
 /// How the reasoner chooses a grasp: by the rules alone (the paper's), or with the look-ahead's
 /// predicted outcome of its best candidates as facts (predictive; asp/predictive.lp).
 enum class Strategy { paper, predictive };
+/// How the predictive strategy chooses among its predictions (asp/predictive.lp): least_force, the
+/// least force among those predicted to expose the ROI, else the paper's rules; most_visible, the
+/// most of the ROI uncovered under ε (then the least force), also where none exposes it, and the
+/// grasp is kept once nothing admissible is predicted to uncover more.
+enum class PredictionChoice { least_force, most_visible };
 /// Where move(A, B) carries the grasped tissue in x–y (Alg. 1 compute_target gives (x_B, y_B, z_i)):
 /// the current position of B's material point, or p_ROI itself (B is the block above the ROI).
 enum class MoveTarget { block_point, roi };
@@ -132,6 +137,10 @@ struct ReasonerConfig {
   Strategy strategy = Strategy::paper;
   /// predictive: the ASP objective's k best grasp points whose outcome the look-ahead simulates.
   int lookahead_k = 8;
+  /// predictive: when none of the k best is predicted to expose the ROI, predict the next k of the
+  /// objective, until one is or every admissible grasp point has been predicted.
+  bool lookahead_widen = false;
+  PredictionChoice prediction_choice = PredictionChoice::least_force;
   /// predictive: the look-ahead mesh's element size, mm (0 = the episode's own tissue.element_mm).
   double lookahead_element_mm = 0.0;
   /// predictive: the look-ahead's control tick, s (0 = motion.tick_s); quasi-static, so a longer
@@ -277,6 +286,7 @@ const char* to_string(ForceMeasure measure);
 const char* to_string(ClosePoints points);
 const char* to_string(Objective objective);
 const char* to_string(Strategy strategy);
+const char* to_string(PredictionChoice choice);
 const char* to_string(AttachmentModel model);
 const char* to_string(GraspModel model);
 const char* to_string(MoveTarget target);

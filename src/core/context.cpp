@@ -16,6 +16,10 @@ std::vector<Prediction> Context::predictions_best_first() const {
   return best;
 }
 
+int visible_pct(const Context& context) {
+  return static_cast<int>(std::floor(100.0 * context.visibility + 1e-9));
+}
+
 int block_distance_mm(const Context& context, BlockId a, BlockId b) {
   return static_cast<int>(std::lround((context.block(a).point_mm - context.block(b).point_mm).norm()));
 }
@@ -69,8 +73,11 @@ std::string context_to_asp(const Context& context, int clearance_cap_mm) {
     line(fmt::format("predicted({},{},{},{})", block_term(p.block), to_string(p.trajectory), p.visible_pct,
                      p.force_centi_n));
   }
-  if (!context.predictions.empty())
+  if (!context.predictions.empty()) {
     line(fmt::format("visibility_threshold_pct({})", context.visibility_threshold_pct));
+    line(fmt::format("visible_pct({})", visible_pct(context)));
+    if (context.prefer_most_visible) line("prefer_most_visible");
+  }
   return out;
 }
 

@@ -52,6 +52,8 @@ struct Context {
   /// The predictive strategy's look-ahead (empty otherwise), and δ in % for its rules.
   std::vector<Prediction> predictions;
   int visibility_threshold_pct = 70;
+  /// reasoner.prediction_choice most_visible: asp/predictive.lp prefers the most visible prediction.
+  bool prefer_most_visible = false;
 
   /// The predictions best first: highest predicted visibility, then least force (ties keep their
   /// order).
@@ -63,6 +65,9 @@ struct Context {
   BlockFacts& block(BlockId id) { return blocks.at(index(id)); }
   std::size_t index(BlockId id) const { return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1)); }
 };
+
+/// visible_pct/1: the visibility now in %, rounded down as the predictions' visibilities are.
+int visible_pct(const Context& context);
 
 /// distance(B1,B2) (docs/architecture.md, "Blocks"): Euclidean distance between block points in whole mm
 /// (rounded).
@@ -77,7 +82,8 @@ std::optional<BlockId> roi_block(const Context& context);
 /// line, each ending in '.'): grid/1, block/1, block_point/4 (whole mm), reachable/2, fixed/1,
 /// above_roi/1, closed_gripper/1, at/2, in_hand/2, max_height/1, moved/1, visible_roi/0, failed/1,
 /// ignore_aps/0, and the derived clearance/2 and roi_distance/2 (whole mm); with predictions,
-/// predicted/4 and visibility_threshold_pct/1.
+/// predicted/4, visibility_threshold_pct/1, visible_pct/1 (the visibility now, %, rounded down) and
+/// prefer_most_visible/0.
 std::string context_to_asp(const Context& context, int clearance_cap_mm);
 
 }  // namespace fras

@@ -21,6 +21,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
@@ -144,18 +145,30 @@ prediction::Outcome Episode::predict(BlockId block, PullTrajectory trajectory) {
 
 void Episode::add_predictions(Context& context) {
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<BlockId> ranked = ranked_grasp_points(reasoner_, context, config_.reasoner.lookahead_k);
-  const prediction::LookaheadResult looked = lookahead_->predict(
-      context, ranked, 0, [this] { return control_->stop_requested(); },
-      [this](int done, int total) { observer_->on_lookahead(t_s_, done, total); });
-  if (looked.cancelled) {
-    aborted_ = true;
-    return;
-  }
-  for (const prediction::Outcome& o : looked.outcomes)
-    context.predictions.push_back(prediction::to_prediction(o, config_.force.limit_n));
+  const int k = config_.reasoner.lookahead_k;
   context.visibility_threshold_pct =
       static_cast<int>(std::lround(100.0 * config_.awareness.visibility_threshold));
+  context.prefer_most_visible = config_.reasoner.prediction_choice == PredictionChoice::most_visible;
+  std::vector<BlockId> ranked;
+  // The objective's k best; with reasoner.lookahead_widen, k more while none of those predicted so
+  // far is predicted to expose the ROI and the objective has more to give.
+  for (bool widen = true; widen;) {
+    const std::vector<BlockId> next = ranked_grasp_points(reasoner_, context, k, ranked);
+    ranked.insert(ranked.end(), next.begin(), next.end());
+    const prediction::LookaheadResult looked = lookahead_->predict(
+        context, ranked, 0, [this] { return control_->stop_requested(); },
+        [this](int done, int total) { observer_->on_lookahead(t_s_, done, total); });
+    if (looked.cancelled) {
+      aborted_ = true;
+      return;
+    }
+    context.predictions.clear();
+    for (const prediction::Outcome& o : looked.outcomes)
+      context.predictions.push_back(prediction::to_prediction(o, config_.force.limit_n));
+    widen = config_.reasoner.lookahead_widen && static_cast<int>(next.size()) == k &&
+            std::none_of(context.predictions.begin(), context.predictions.end(),
+                         [&context](const Prediction& p) { return context.predicted_to_expose(p); });
+  }
   result_.lookahead_ms.push_back(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
 }

@@ -6,7 +6,9 @@
 
 namespace fras::framework {
 
-std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context context, int k) {
+std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context context, int k,
+                                         const std::vector<BlockId>& ranked_before) {
+  for (BlockId block : ranked_before) context.block(block).failed = true;
   for (ArmFacts& arm : context.arms) {
     if (arm.in_hand) context.block(*arm.in_hand).failed = true;
     const Vec3 tip = arm.tip_mm;
@@ -48,7 +50,10 @@ std::string describe_predictions(const Context& context, double lookahead_ms) {
   }
   const bool any = std::any_of(best.begin(), best.end(),
                                [&context](const Prediction& p) { return context.predicted_to_expose(p); });
-  if (!any) words += "; none is predicted to expose the ROI: the paper's rules choose";
+  if (!any)
+    words += context.prefer_most_visible
+                 ? "; none is predicted to expose the ROI: the most visible one is grasped, and kept"
+                 : "; none is predicted to expose the ROI: the paper's rules choose";
   return words;
 }
 

@@ -15,9 +15,10 @@
 namespace fras::framework {
 
 /// The k grasp points the reasoner would choose, best first, for a new grasp from `context`
-/// (nothing held: a held grasp is released, its block not chosen again). Fewer when fewer are
-/// admissible.
-std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context context, int k);
+/// (nothing held: a held grasp is released, its block not chosen again), after those of `ranked`
+/// (the k next ones: ranked is marked failed first). Fewer when fewer are admissible.
+std::vector<BlockId> ranked_grasp_points(reasoner::Reasoner& reasoner, Context context, int k,
+                                         const std::vector<BlockId>& ranked = {});
 
 /// Whether a decision on `context` commits a new grasp the look-ahead should predict: the ROI is
 /// hidden and no arm holds tissue that may still be pulled (a held grasp the force limit stopped

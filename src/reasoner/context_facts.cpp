@@ -78,6 +78,7 @@ ContextView sized_view(const Clingo::Control& ctl) {
       view.grid = args[0].type() == Clingo::SymbolType::Number ? args[0].number() : -1;
     if (name == "visible_roi" && args.empty()) view.visible_roi = true;
     if (name == "ignore_aps" && args.empty()) view.ignore_aps = true;
+    if (name == "prefer_most_visible" && args.empty()) view.prefer_most_visible = true;
   }
   // At most awareness.grid's largest value: N² blocks are allocated below.
   if (view.grid < 1 || view.grid > 64) {
@@ -157,6 +158,8 @@ class FactReader {
       }
     } else if (name == "visibility_threshold_pct" && args.size() == 1) {
       view_.visibility_threshold_pct = number(0);
+    } else if (name == "visible_pct" && args.size() == 1) {
+      view_.visible_pct = number(0);
     } else if (name == "ap_distance_sum" && args.size() == 2) {
       if (BlockView* b = block_at(args[0])) b->ap_distance_sum_mm = number(1), has_ap_sum_ = true;
     }

@@ -52,6 +52,8 @@ struct ContextView {
   bool ignore_aps = false;
   std::vector<PredictionView> predictions;  ///< predicted/4 (the predictive strategy)
   int visibility_threshold_pct = 70;        ///< visibility_threshold_pct/1
+  int visible_pct = 0;                      ///< visible_pct/1: the visibility now, %, rounded down
+  bool prefer_most_visible = false;         ///< prefer_most_visible/0
 
   const BlockView* find(BlockId id) const;
   std::optional<BlockId> roi_block() const;

@@ -175,8 +175,11 @@ Observation observation_of(const ContextView& view, bool with_sums) {
                                              Number(p.visible_pct), Number(p.force_centi_n)};
     obs.of("predicted").push_back(Clingo::Function("", {args.data(), args.size()}));
   }
-  if (!view.predictions.empty())
+  if (!view.predictions.empty()) {
     obs.of("visibility_threshold_pct").push_back(Number(view.visibility_threshold_pct));
+    obs.of("visible_pct").push_back(Number(view.visible_pct));
+    if (view.prefer_most_visible) obs.of("prefer_most_visible").push_back(Number(1));
+  }
   for (const Clingo::Symbol& atom : arm_atoms(view)) {
     const auto args = atom.arguments();
     obs.of(atom.name())

@@ -59,7 +59,7 @@ std::vector<Clingo::AST::Statement> parse_kb(const std::vector<std::filesystem::
 /// quarter of a plan's time on a 10 × 10 grid); these rules are parsed once per Reasoner and are
 /// part of the Control prepared ahead. The ground program is the same as for the context facts of
 /// context_facts() (the agreement with the clingo CLI is tested).
-constexpr std::array<std::pair<std::string_view, int>, 18> kObserved{{
+constexpr std::array<std::pair<std::string_view, int>, 20> kObserved{{
     {"grid", 1},
     {"block", 1},
     {"fixed", 1},
@@ -78,6 +78,8 @@ constexpr std::array<std::pair<std::string_view, int>, 18> kObserved{{
     {"ignore_aps", 0},
     {"predicted", 4},
     {"visibility_threshold_pct", 1},
+    {"visible_pct", 1},
+    {"prefer_most_visible", 0},
 }};
 
 /// The rules of kObserved: `name(X) :- X = @name().` and their arity-0 and arity-2 forms.

@@ -56,6 +56,39 @@ TEST(PredictiveSlow, ExposesTheROIWhereThePaperStrategyEndsAtTheReplanLimit) {
   EXPECT_EQ(predictive.safety_violations, 0);
 }
 
+// reasoner.lookahead_widen with reasoner.prediction_choice most_visible, on the coarse mesh and tick
+// above. Seed 16: none of the objective's 8 best exposes the ROI and the paper's rules end at the
+// re-plan limit; the wider look-ahead finds a grasp further down the objective that does, and it is
+// exposed with no re-plan. Seed 17: nothing exposes it under ε (the oracle's limit is 50 %); the
+// grasp predicted to uncover most is pulled and kept, reaching the oracle's limit with no re-plan
+// where the least-force choice falls back to the paper's rules and ends at the re-plan limit.
+TEST(PredictiveSlow, AWiderLookaheadAndTheMostVisibleChoiceReachTheOraclesLimit) {
+  const std::vector<std::string> coarse{"tissue.element_mm=10", "motion.tick_s=0.25",
+                                        "reasoner.lookahead_element_mm=10"};
+  std::vector<std::string> most_visible = coarse;
+  most_visible.insert(most_visible.end(),
+                      {"reasoner.lookahead_widen=true", "reasoner.prediction_choice=most_visible"});
+  const EpisodeResult narrow = run_profile("predictive", 16, coarse);
+  EXPECT_FALSE(narrow.visible);
+  EXPECT_EQ(narrow.end_reason.rfind("re-plan limit", 0), 0u) << narrow.end_reason;
+  const EpisodeResult wide = run_profile("predictive", 16, most_visible);
+  EXPECT_EQ(wide.end_reason, "ROI exposed");
+  EXPECT_TRUE(wide.replans.empty());
+  EXPECT_EQ(wide.safety_violations, 0);
+
+  Config config = load_config(FRAS_SOURCE_DIR "/configs/paper.yaml", coarse);
+  const experiments::OracleEnvironment oracle = experiments::oracle_environment(config, 17, 2);
+  ASSERT_LE(oracle.result.best_under_limit, config.awareness.visibility_threshold);
+  const EpisodeResult least = run_profile("predictive", 17, coarse);
+  const EpisodeResult held = run_profile("predictive", 17, most_visible);
+  EXPECT_EQ(held.end_reason.rfind("no plan: the best predicted grasp is held", 0), 0u) << held.end_reason;
+  EXPECT_TRUE(held.replans.empty());
+  EXPECT_DOUBLE_EQ(held.visibility, oracle.result.best_under_limit);
+  EXPECT_GE(held.visibility, least.visibility);
+  EXPECT_LT(held.replans.size(), least.replans.size());
+  EXPECT_EQ(held.safety_violations, 0);
+}
+
 /// A supervisor who asks to stop at the `stop_at`-th poll of the look-ahead.
 class StopDuringLookahead final : public EpisodeControl {
  public:

@@ -221,9 +221,17 @@ TEST(Reasoner, ControlPreparedAheadPlansAsOneBuiltInTheCall) {
     const Arm roi_arm = c.block(roi).reachable_by.value_or(Arm::psm1);
     Context held_roi = stopped_grasp_context(c, roi, roi_arm);
     held_roi.arms[arm_index(roi_arm)].at.reset();  // so that held_over_roi/1 alone says it
-    for (const Context* context :
-         std::initializer_list<const Context*>{&c, &b, &r, &moved, &empty_jaw, &over_roi, &visible,
-                                               &first_grasp, &stuck, &reached, &held_roi}) {
+    // reasoner.prediction_choice most_visible: the stopped grasp kept (held_best, no_plan), and a new
+    // grasp predicted to expose the ROI.
+    Context held_best = b;
+    held_best.prefer_most_visible = true;
+    held_best.visibility = 0.5;
+    held_best.predictions = {{*a.actions[0].block, PullTrajectory::vertical, 50, 30}};
+    Context exposing = held_best;
+    exposing.predictions = {{roi, PullTrajectory::tilt20, 90, 40}};
+    for (const Context* context : std::initializer_list<const Context*>{
+             &c, &b, &r, &moved, &empty_jaw, &over_roi, &visible, &first_grasp, &stuck, &reached, &held_roi,
+             &held_best, &exposing}) {
       ahead.await_prepared();
       const Plan p = ahead.plan(*context);
       const Plan q = cold.plan(*context);
@@ -233,10 +241,52 @@ TEST(Reasoner, ControlPreparedAheadPlansAsOneBuiltInTheCall) {
       EXPECT_EQ(p.atoms, q.atoms) << seed;
     }
     EXPECT_EQ(ahead.plan(stuck).status, PlanStatus::no_plan) << seed;
+    EXPECT_EQ(ahead.plan(held_best).status, PlanStatus::no_plan) << seed;
   }
   ahead.await_prepared();
   EXPECT_GT(ahead.last_prepare_ms(), 0.0);
   EXPECT_EQ(cold.last_prepare_ms(), 0.0);
+}
+
+TEST(Reasoner, MostVisibleGraspsTheBestPredictionAndKeepsItOnceNothingIsPredictedToUncoverMore) {
+  // reasoner.prediction_choice most_visible (asp/predictive.lp), none predicted to expose the ROI
+  // (δ = 70 %): the grasp and trajectory predicted to uncover most of it, then, once the force limit
+  // stopped that pull, the grasp kept while no admissible candidate is predicted to uncover more, and
+  // the paper's lateral move where one is.
+  const Context c = random_context(7, 0.3, 11);
+  Reasoner reasoner(testing::test_config(), Encoding::fras, asp_dir());
+  const Plan first = reasoner.plan(c);
+  ASSERT_EQ(first.status, PlanStatus::found);
+  const BlockId preferred = *first.actions[0].block;
+  std::optional<BlockId> other;
+  for (const BlockFacts& b : c.blocks) {
+    if (b.id != preferred && b.reachable_by && !b.fixed && !b.above_roi) other = b.id;
+  }
+  ASSERT_TRUE(other);
+  Context most = c;
+  most.prefer_most_visible = true;
+  most.predictions = {{preferred, PullTrajectory::vertical, 40, 20},
+                      {*other, PullTrajectory::tilt40, 60, 45}};
+  const Plan chosen = reasoner.plan(most);
+  ASSERT_EQ(chosen.status, PlanStatus::found);
+  EXPECT_EQ(chosen.actions.back().block, other);
+  EXPECT_EQ(chosen.actions.back().trajectory, PullTrajectory::tilt40);
+  Context least = most;  // least_force: nothing exposes, the paper's rules choose
+  least.prefer_most_visible = false;
+  EXPECT_EQ(action_atoms(reasoner.plan(least)), action_atoms(first));
+
+  Context held = stopped_grasp_context(c, *other, *c.block(*other).reachable_by);
+  held.prefer_most_visible = true;
+  held.visibility = 0.61;
+  held.predictions = {{preferred, PullTrajectory::vertical, 61, 20}};
+  const Plan kept = reasoner.plan(held);
+  EXPECT_EQ(kept.status, PlanStatus::no_plan);
+  EXPECT_TRUE(kept.actions.empty());
+  EXPECT_NE(kept.reason.find("best predicted grasp is held"), std::string::npos) << kept.reason;
+  held.predictions = {{preferred, PullTrajectory::vertical, 62, 20}};  // one point more: not kept
+  const Plan moved = reasoner.plan(held);
+  ASSERT_EQ(moved.status, PlanStatus::found);
+  EXPECT_NE(moved.actions.at(0).kind, ActionKind::grasp);
 }
 
 TEST(Reasoner, ReasonerEndsWhilePreparingAhead) {
