@@ -48,6 +48,11 @@ for env in 0 10; do
       --episodes "$episodes" --seed0 1 --jobs "$jobs" --out "$out/strategies/${profile}_env$env.jsonl" --json \
       --set roi.attachment_clearance_mm=$env
   done
+  # The predictive strategy with the wider look-ahead and the most-visible choice.
+  timed "strategies/predictive_most_visible_env$env" "$fras" campaign --config configs/predictive.yaml \
+    --scenario standard --episodes "$episodes" --seed0 1 --jobs "$jobs" --json \
+    --out "$out/strategies/predictive_most_visible_env$env.jsonl" --set roi.attachment_clearance_mm=$env \
+    --set reasoner.lookahead_widen=true --set reasoner.prediction_choice=most_visible
   limit_only=(--under-limit-only)
   if [[ "${FRAS_ORACLE_ANY_FORCE:-0}" == 1 ]]; then limit_only=(); fi
   "$fras" oracle --config configs/paper.yaml --episodes "${FRAS_ORACLE_EPISODES:-5}" --seed0 1 --jobs "$jobs" --json \

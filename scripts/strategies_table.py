@@ -2,7 +2,7 @@
 """The strategies table of EXPERIMENTS.md from the campaign and oracle outputs of reproduce.sh.
 
 Usage: strategies_table.py OUT_DIR
-Reads OUT_DIR/strategies/{paper,robust,predictive}_env{0,10}.jsonl (one episode per line, `fras
+Reads OUT_DIR/strategies/{paper,robust,predictive,predictive_most_visible}_env{0,10}.jsonl (one episode per line, `fras
 campaign --out`) and OUT_DIR/strategies/oracle_env{0,10}.json (`fras oracle --episodes K --json`,
 last line, or the single-environment lines of `fras oracle --seed S --json`) where present, and prints one markdown table: per strategy and environment set, success,
 visibility mean ± std, episodes with a lateral re-plan (B) and a re-grasp (C), max tool force (mean,
@@ -107,6 +107,14 @@ def oracle_seeds_rows(env, path, strategies):
     return lines
 
 
+LABELS = {
+    "paper": "`configs/paper.yaml`",
+    "robust": "`configs/robust.yaml`",
+    "predictive": "`configs/predictive.yaml`",
+    "predictive_most_visible": "`configs/predictive.yaml`, `lookahead_widen=true`, `prediction_choice=most_visible`",
+}
+
+
 def main():
     out = Path(sys.argv[1]) / "strategies"
     print("| strategy | environments | episodes | success | visibility mean ± std | re-plans B / C (all) | "
@@ -115,10 +123,10 @@ def main():
     same_seeds = []
     for env in ENVS:
         strategies = []
-        for name in ("paper", "robust", "predictive"):
+        for name, label in LABELS.items():
             path = out / f"{name}_env{env}.jsonl"
             if path.exists():
-                strategies.append((f"`configs/{name}.yaml`", episodes(path)))
+                strategies.append((label, episodes(path)))
                 print(strategy_row(strategies[-1][0], env, strategies[-1][1]))
         oracle = out / f"oracle_env{env}.json"
         if oracle.exists():
