@@ -1,6 +1,6 @@
 % reasoner.prediction_choice most_visible after Scenario B's stopped pull (scenario_b.lp): 45 % of
-% the ROI is visible and no admissible grasp is predicted to uncover more (the best, (2,3), 40 %):
-% the grasp is kept, neither moved laterally nor released.
+% the ROI is visible and no admissible grasp is predicted to uncover more (the best, (2,4) tilted 20°,
+% 45 %): the grasp is kept, neither moved laterally nor released.
 grid(4).
 block(b(1,1)). block_point(b(1,1),-37,-45,5).
 reachable(psm2,b(1,1)).
