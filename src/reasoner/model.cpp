@@ -188,10 +188,11 @@ void read_atom(Clingo::Symbol s, const ImplicitBlocks& blocks, bool fras_encodin
     plan.status = PlanStatus::no_plan;
     const bool held = s.arguments().size() == 1 && s.arguments()[0].type() == Clingo::SymbolType::Function &&
                       std::string_view(s.arguments()[0].name()) == "best_predicted_held";
-    plan.reason = held ? "the best predicted grasp is held: its pull ended (at the force limit or at h) and "
-                         "no admissible grasp point is predicted to uncover more of the ROI (asp/predictive.lp)"
-                       : "no admissible grasp point: every reachable block is fixed (close to an AP), failed "
-                         "or just released, and the current grasp can neither be pulled nor moved";
+    plan.reason =
+        held ? "the best predicted grasp is held: its pull ended (at the force limit or at h) and "
+               "no admissible grasp point is predicted to uncover more of the ROI (asp/predictive.lp)"
+             : "no admissible grasp point: every reachable block is fixed (close to an AP), failed "
+               "or just released, and the current grasp can neither be pulled nor moved";
   }
 }
 
