@@ -16,8 +16,8 @@ std::vector<Prediction> Context::predictions_best_first() const {
   return best;
 }
 
-int visible_pct(const Context& context) {
-  return static_cast<int>(std::floor(100.0 * context.visibility + 1e-9));
+int visibility_pct(double visibility) {
+  return static_cast<int>(std::floor(100.0 * visibility + 1e-9));
 }
 
 int block_distance_mm(const Context& context, BlockId a, BlockId b) {
@@ -75,7 +75,7 @@ std::string context_to_asp(const Context& context, int clearance_cap_mm) {
   }
   if (!context.predictions.empty()) {
     line(fmt::format("visibility_threshold_pct({})", context.visibility_threshold_pct));
-    line(fmt::format("visible_pct({})", visible_pct(context)));
+    line(fmt::format("visible_pct({})", visibility_pct(context.visibility)));
     if (context.prefer_most_visible) line("prefer_most_visible");
   }
   return out;

@@ -66,8 +66,9 @@ struct Context {
   std::size_t index(BlockId id) const { return static_cast<std::size_t>((id.j - 1) * grid + (id.i - 1)); }
 };
 
-/// visible_pct/1: the visibility now in %, rounded down as the predictions' visibilities are.
-int visible_pct(const Context& context);
+/// A visibility |P_v| / |P_close| in whole %, rounded down: visible_pct/1 and the predictions'
+/// visibilities alike, so that asp/predictive.lp compares the two on the same scale.
+int visibility_pct(double visibility);
 
 /// distance(B1,B2) (docs/architecture.md, "Blocks"): Euclidean distance between block points in whole mm
 /// (rounded).

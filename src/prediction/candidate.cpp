@@ -328,7 +328,7 @@ Prediction to_prediction(const Outcome& outcome, double force_limit_n) {
     p.force_centi_n = static_cast<int>(std::ceil(100.0 * force_limit_n));
     return p;
   }
-  p.visible_pct = static_cast<int>(std::floor(100.0 * outcome.visibility + 1e-9));
+  p.visible_pct = visibility_pct(outcome.visibility);
   p.force_centi_n = static_cast<int>(std::ceil(100.0 * outcome.force_n - 1e-9));
   return p;
 }

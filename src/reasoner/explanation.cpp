@@ -116,7 +116,7 @@ ContextView view_of(const Context& context, int clearance_cap_mm, bool with_ap_d
   for (const Prediction& p : context.predictions)
     view.predictions.push_back({p.block, p.trajectory, p.visible_pct, p.force_centi_n});
   view.visibility_threshold_pct = context.visibility_threshold_pct;
-  view.visible_pct = visible_pct(context);
+  view.visible_pct = visibility_pct(context.visibility);
   view.prefer_most_visible = context.prefer_most_visible;
   for (Arm arm : kArms) {
     const ArmFacts& a = context.arms[arm_index(arm)];
