@@ -35,8 +35,8 @@ choose_most_visible :- prefer_most_visible, not prediction_succeeds, predicted_c
 :- choose_most_visible, target(A,B), not predicted(B,_,_,_).
 1 { pull_trajectory(B,T) : predicted(B,T,V,F) } 1 :- choose_most_visible, target(A,B).
 % The grasp whose pull ended (max_height: at ε, or at h with the ROI hidden) uncovers as much as any
-% admissible candidate is predicted to:
-% keep it (no lateral move, no release, recovery.lp); the plan is empty and says why.
+% admissible candidate is predicted to: keep it (no lateral move, no release, recovery.lp); the plan
+% is empty and says why.
 predicted_better :- visible_pct(P), predicted(B,T,V,F), admissible(A,B), V > P.
 held_best :- prefer_most_visible, not prediction_succeeds, in_hand_held(A,0), max_height(A,0),
              not visible_roi(0), not predicted_better.
