@@ -4,6 +4,8 @@
 
 #include "command.hpp"
 #include "common_options.hpp"
+#include "core/errors.hpp"
+#include "experiments/campaign.hpp"
 #include "experiments/distributed.hpp"
 #include "experiments/oracle.hpp"
 
@@ -19,7 +21,8 @@ namespace {
 struct OracleOptions {
   CommonOptions common;
   std::uint64_t seed = 1;
-  int episodes = 0;  ///< 0: the single environment of --seed
+  int episodes = 0;
+  bool campaign = false;  ///< --episodes given: the campaign form (else the environment of --seed)
   std::uint64_t seed0 = 1;
   int jobs = 0;
   bool under_limit_only = false;  ///< stop every candidate at ε: no limit at any force
@@ -51,9 +54,17 @@ void print_environment(const experiments::OracleEnvironment& e) {
 }
 
 int run(const OracleOptions& o) {
+  if (o.jobs < 0) throw InputError(fmt::format("--jobs: expected an integer >= 0, got {}", o.jobs));
+  if (o.campaign) {
+    experiments::CampaignSpec spec;
+    spec.episodes = o.episodes;
+    spec.seed0 = o.seed0;
+    spec.jobs = o.jobs;
+    experiments::check_campaign_spec(spec);
+  }
   const Config config = o.common.load();
   const experiments::Distributed mpi;
-  if (o.episodes <= 0) {
+  if (!o.campaign) {
     const experiments::OracleEnvironment e =
         experiments::oracle_environment(config, o.seed, o.jobs, !o.under_limit_only, o.both_arms_top);
     print_environment(e);
@@ -75,12 +86,15 @@ void add_oracle_command(CLI::App& app, Handler& handler) {
   CLI::App* command = app.add_subcommand(
       "oracle", "The physical limit: every candidate grasp and pull of an environment, on its own mesh");
   add_common_options(*command, o->common);
-  command->add_option("--seed", o->seed, "The environment's seed")
-      ->check(seed_check())
-      ->capture_default_str();
-  command->add_option("--episodes", o->episodes, "Campaign form: this many environments from --seed0");
+  CLI::Option* seed = command->add_option("--seed", o->seed, "The environment's seed")
+                          ->check(seed_check())
+                          ->capture_default_str();
+  CLI::Option* episodes =
+      command->add_option("--episodes", o->episodes, "Campaign form: this many environments from --seed0")
+          ->excludes(seed);
   command->add_option("--seed0", o->seed0, "Seed of the campaign's first environment")
       ->check(seed_check())
+      ->needs(episodes)
       ->capture_default_str();
   command->add_option("--jobs", o->jobs, "Threads for the candidates (0 = all cores)")->capture_default_str();
   command->add_flag("--under-limit-only", o->under_limit_only,
@@ -90,7 +104,10 @@ void add_oracle_command(CLI::App& app, Handler& handler) {
                    "Both arms together: pair each arm's this many best blocks under ε (0 = one arm only)")
       ->check(CLI::Range(0, 49))
       ->capture_default_str();
-  command->callback([&handler, o] { handler = [o] { return run(*o); }; });
+  command->callback([&handler, o, episodes] {
+    o->campaign = episodes->count() > 0;
+    handler = [o] { return run(*o); };
+  });
 }
 
 }  // namespace fras::cli

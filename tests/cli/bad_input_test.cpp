@@ -28,6 +28,17 @@ TEST(CliBadInput, CampaignSeedsDoNotWrapPastTheLargestSeed) {
   expect_refused("campaign --seed0 18446744073709551615 --episodes 2", "--seed0");
 }
 
+TEST(CliBadInput, OracleRefusesABadCampaignFormBeforeAnyWork) {
+  // Each of these used to start minutes of simulation: a count or thread number below the range
+  // ran the single environment or all cores, and --seed0 alone was ignored.
+  expect_refused("oracle --episodes 0", "--episodes: expected an integer >= 1, got 0");
+  expect_refused("oracle --episodes -3", "--episodes");
+  expect_refused("oracle --jobs -1", "--jobs: expected an integer >= 0, got -1");
+  expect_refused("oracle --seed0 5", "--seed0 requires --episodes");
+  expect_refused("oracle --seed 3 --episodes 2", "--seed excludes --episodes");
+  expect_refused("oracle --episodes 2 --seed0 18446744073709551615", "--seed0");
+}
+
 TEST(CliBadInput, GraspOffTheTissueNamesTheNearestTissue) {
   const CliResult r = run_cli("sim --grasp 1000,0 --lift 1");
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
