@@ -4,7 +4,6 @@
 
 #include "command.hpp"
 #include "common_options.hpp"
-#include "core/errors.hpp"
 #include "experiments/campaign.hpp"
 #include "experiments/distributed.hpp"
 #include "experiments/oracle.hpp"
@@ -54,14 +53,12 @@ void print_environment(const experiments::OracleEnvironment& e) {
 }
 
 int run(const OracleOptions& o) {
-  if (o.jobs < 0) throw InputError(fmt::format("--jobs: expected an integer >= 0, got {}", o.jobs));
-  if (o.campaign) {
-    experiments::CampaignSpec spec;
-    spec.episodes = o.episodes;
-    spec.seed0 = o.seed0;
-    spec.jobs = o.jobs;
-    experiments::check_campaign_spec(spec);
-  }
+  // The single environment is checked as a campaign of one from --seed (its --jobs).
+  experiments::CampaignSpec spec;
+  spec.episodes = o.campaign ? o.episodes : 1;
+  spec.seed0 = o.campaign ? o.seed0 : o.seed;
+  spec.jobs = o.jobs;
+  experiments::check_campaign_spec(spec);
   const Config config = o.common.load();
   const experiments::Distributed mpi;
   if (!o.campaign) {
